@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.16)
+project(vpbench VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: vpbench is a benchmark, a Debug default would mislead.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(VPBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VPBENCH_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+if(VPBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/Dependencies.cmake)
+
+# The commit the binary was built from, recorded in every result for provenance.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE VPBENCH_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT VPBENCH_GIT_COMMIT)
+  set(VPBENCH_GIT_COMMIT "unknown")
+endif()
+
+add_subdirectory(src)
+add_subdirectory(solvers)
+add_subdirectory(src/cli)
+
+enable_testing()
+add_subdirectory(tests)
+if(VPBENCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

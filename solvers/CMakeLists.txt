@@ -1,0 +1,9 @@
+# vpsolvers: solver framework and solver families. Depends on vpcore's instance,
+# solution and verification only (never on mesh/visibility/Embree).
+add_library(vpsolvers STATIC
+  framework.cpp registry.cpp coverage.cpp reduce.cpp boundary.cpp
+  greedy.cpp lambda_greedy.cpp ilp_cbc.cpp
+)
+target_include_directories(vpsolvers PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(vpsolvers PUBLIC vpcore PRIVATE PkgConfig::CBC PkgConfig::IPOPT)
+target_compile_options(vpsolvers PRIVATE -Wall -Wextra)

@@ -1,0 +1,69 @@
+// Covered area A(X) and boundary length L(X) of the covered submesh, maintained
+// incrementally (Kaba et al. 2017, eq. 3-4), and the lambda-greedy next-best-view
+// step NBV(lambda) of Kaba Alg. 1. Shared by lambda-greedy, alternating-lambda
+// and the RL agents.
+//
+// Boundary rule for an edge with d adjacent faces of which c are covered: it is
+// on bd(X) when c >= 1 and (c < d or d == 1). For manifold meshes this is eq. 4
+// exactly (an interior edge is on the boundary when exactly one side is covered;
+// a mesh-boundary edge when its face is covered). A non-manifold edge (d > 2)
+// counts as boundary while it is partially covered: the covered sheet has a
+// rim there. Without adjacency (OR-Library) L = 0 and L^lambda is taken as 1.
+#pragma once
+#include <vector>
+
+#include "instance/instance.hpp"
+
+namespace vp {
+
+class BoundaryCover {
+ public:
+  explicit BoundaryCover(const Instance& inst);
+  const Instance& instance() const { return inst_; }
+
+  void reset();
+  void select(ViewId v);
+  bool selected(ViewId v) const { return selected_[v.index()]; }
+  double area() const { return area_; }
+  double boundary() const { return boundary_; }
+  const std::vector<ViewId>& order() const { return order_; }
+
+  // Area and boundary change if v were added now (cached; only views near the
+  // last selection are re-evaluated).
+  double delta_area(ViewId v);
+  double delta_boundary(ViewId v);
+
+  // Kaba eq. 3 for the union with view v: f = A(F u f_v) / L(F u f_v)^lambda,
+  // divided by the view cost (1 in the paper's case).
+  double score(ViewId v, double lambda);
+
+  // Kaba Alg. 1: the view maximising the score among those overlapping the
+  // covered submesh (all views while nothing is covered). lambda = 0 drops the
+  // overlap restriction, so that NBV(0) is exactly Chvatal's greedy step.
+  // Fallback when no overlapping view adds area: all views. Ties: lowest id.
+  // Returns ViewId(-1) when no view adds area.
+  ViewId nbv(double lambda);
+
+  // L(X) recomputed from scratch (tests compare it with the incremental value).
+  double boundary_from_scratch() const;
+
+ private:
+  void refresh(std::size_t j);
+  bool on_boundary(std::size_t e, int covered) const {
+    int d = static_cast<int>(degree_[e]);
+    return covered >= 1 && (covered < d || d == 1);
+  }
+  const Instance& inst_;
+  std::vector<char> selected_, covered_;
+  std::vector<int> edge_count_;
+  std::vector<std::int32_t> degree_;
+  std::vector<int> overlap_;          // |S_j intersect F|
+  std::vector<double> d_area_, d_bnd_;
+  std::vector<char> fresh_;
+  std::vector<int> scratch_;          // per-edge increments while evaluating
+  std::vector<std::int32_t> touched_, dirty_mark_;
+  std::vector<ViewId> order_;
+  double area_ = 0, boundary_ = 0;
+};
+
+}  // namespace vp

@@ -1,0 +1,97 @@
+#include "solvers/coverage.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <numeric>
+
+namespace vp {
+
+CoverState::CoverState(const Instance& inst)
+    : inst_(inst), selected_(inst.num_views(), 0), count_(inst.num_faces(), 0) {}
+
+void CoverState::select(ViewId v) {
+  if (selected_[v.index()]) return;
+  selected_[v.index()] = 1;
+  cost_ += inst_.view_cost[v.index()];
+  for (FaceId f : inst_.faces_of(v))
+    if (count_[f.index()]++ == 0) covered_ += inst_.face_weight[f.index()];
+  order_.push_back(v);
+}
+
+void CoverState::deselect(ViewId v) {
+  if (!selected_[v.index()]) return;
+  selected_[v.index()] = 0;
+  cost_ -= inst_.view_cost[v.index()];
+  for (FaceId f : inst_.faces_of(v))
+    if (--count_[f.index()] == 0) covered_ -= inst_.face_weight[f.index()];
+  order_.erase(std::find(order_.begin(), order_.end(), v));
+}
+
+void CoverState::clear() {
+  std::fill(selected_.begin(), selected_.end(), 0);
+  std::fill(count_.begin(), count_.end(), 0);
+  order_.clear();
+  covered_ = cost_ = 0;
+}
+
+double CoverState::gain(ViewId v) const {
+  double g = 0;
+  for (FaceId f : inst_.faces_of(v))
+    if (count_[f.index()] == 0) g += inst_.face_weight[f.index()];
+  return g;
+}
+
+double CoverState::loss(ViewId v) const {
+  double l = 0;
+  for (FaceId f : inst_.faces_of(v))
+    if (count_[f.index()] == 1) l += inst_.face_weight[f.index()];
+  return l;
+}
+
+void remove_redundant(CoverState& s, double required) {
+  std::vector<ViewId> order = s.order();
+  std::vector<std::size_t> idx(order.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  const auto& cost = s.instance().view_cost;
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+    double ca = cost[order[a].index()], cb = cost[order[b].index()];
+    if (ca != cb) return ca > cb;
+    return a > b;
+  });
+  for (std::size_t k : idx) {
+    ViewId v = order[k];
+    if (s.covered() - s.loss(v) >= required) s.deselect(v);
+  }
+}
+
+void improve_swaps(CoverState& s, double required, const std::function<bool()>& stop) {
+  const Instance& inst = s.instance();
+  bool improved = true;
+  while (improved && !stop()) {
+    improved = false;
+    std::vector<ViewId> sel = s.order();
+    for (std::size_t a = 0; a < sel.size() && !improved && !stop(); ++a)
+      for (std::size_t b = a + 1; b < sel.size() && !improved; ++b) {
+        double pair_cost = inst.view_cost[sel[a].index()] + inst.view_cost[sel[b].index()];
+        s.deselect(sel[a]);
+        s.deselect(sel[b]);
+        double deficit = required - s.covered();
+        for (std::size_t j = 0; j < inst.num_views(); ++j) {
+          ViewId c(static_cast<std::int32_t>(j));
+          if (s.selected(c) || c == sel[a] || c == sel[b] || inst.view_cost[j] >= pair_cost) continue;
+          if (s.gain(c) >= deficit) {
+            s.select(c);
+            improved = true;
+            break;
+          }
+        }
+        if (!improved) {
+          s.select(sel[a]);
+          s.select(sel[b]);
+        }
+      }
+    if (improved) remove_redundant(s, required);
+  }
+}
+
+}  // namespace vp

@@ -1,0 +1,45 @@
+// The state of one solution, updated incrementally (the OR-tools
+// SetCoverInvariant idea): selected flags, per-face cover counts, covered weight
+// and cost. Heuristics share it; verification does not (solution/verify.cpp).
+#pragma once
+#include <vector>
+
+#include "instance/instance.hpp"
+
+namespace vp {
+
+class CoverState {
+ public:
+  explicit CoverState(const Instance& inst);
+  const Instance& instance() const { return inst_; }
+
+  void select(ViewId v);
+  void deselect(ViewId v);
+  void clear();
+  bool selected(ViewId v) const { return selected_[v.index()]; }
+  int count(FaceId f) const { return count_[f.index()]; }
+  double covered() const { return covered_; }
+  double cost() const { return cost_; }
+  const std::vector<ViewId>& order() const { return order_; }
+
+  double gain(ViewId v) const;  // weight v would newly cover
+  double loss(ViewId v) const;  // weight only v covers (lost if removed)
+
+ private:
+  const Instance& inst_;
+  std::vector<char> selected_;
+  std::vector<int> count_;
+  std::vector<ViewId> order_;
+  double covered_ = 0, cost_ = 0;
+};
+
+// Removes views whose loss keeps the target, most expensive first (ties: the
+// latest selected first). The shared local-improvement pass of every heuristic.
+void remove_redundant(CoverState& s, double required);
+
+// 2-for-1 swaps: replace two selected views by one unselected view when the
+// target still holds and cost drops; then redundancy removal. Bounded by the
+// termination check passed in.
+void improve_swaps(CoverState& s, double required, const std::function<bool()>& stop);
+
+}  // namespace vp

@@ -1,0 +1,258 @@
+// Parameters, termination, progress and the complete run (reductions, solve,
+// map back, verification) shared by every solver.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "solution/verify.hpp"
+#include "solvers/reduce.hpp"
+#include "solvers/solver.hpp"
+
+namespace vp {
+
+std::string to_string(ParamType t) {
+  switch (t) {
+    case ParamType::Int: return "int";
+    case ParamType::Real: return "real";
+    case ParamType::Bool: return "bool";
+    case ParamType::String: return "string";
+    case ParamType::RealList: return "real-list";
+  }
+  return "?";
+}
+
+namespace {
+bool parse_double(const std::string& s, double& v) {
+  const char* b = s.data();
+  if (!s.empty() && *b == '+') ++b;
+  auto [p, ec] = std::from_chars(b, s.data() + s.size(), v);
+  return ec == std::errc() && p == s.data() + s.size() && std::isfinite(v);
+}
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(s);
+  while (std::getline(in, item, ',')) out.push_back(item);
+  return out;
+}
+void check_value(const ParamSpec& p, const std::string& v) {
+  auto bad = [&](const std::string& why) {
+    throw InputError("", "", fmt::format("--param {}={}: {}", p.name, v, why));
+  };
+  double d;
+  switch (p.type) {
+    case ParamType::Int: {
+      long long i;
+      auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), i);
+      if (ec != std::errc() || ptr != v.data() + v.size()) bad("expected an integer");
+      if (i < p.min || i > p.max) bad(fmt::format("out of range [{}, {}]", p.min, p.max));
+      break;
+    }
+    case ParamType::Real:
+      if (!parse_double(v, d)) bad("expected a finite number");
+      if (d < p.min || d > p.max) bad(fmt::format("out of range [{}, {}]", p.min, p.max));
+      break;
+    case ParamType::Bool:
+      if (v != "true" && v != "false" && v != "1" && v != "0") bad("expected true or false");
+      break;
+    case ParamType::RealList: {
+      auto items = split_list(v);
+      if (items.empty()) bad("expected a comma-separated list of numbers");
+      for (const auto& it : items) {
+        if (!parse_double(it, d)) bad(fmt::format("'{}' is not a number", it));
+        if (d < p.min || d > p.max) bad(fmt::format("{} out of range [{}, {}]", it, p.min, p.max));
+      }
+      break;
+    }
+    case ParamType::String: break;
+  }
+}
+}  // namespace
+
+ParamSet ParamSet::parse(const SolverInfo& info, const std::vector<std::string>& kv) {
+  ParamSet ps;
+  ps.specs_ = info.params;
+  for (const auto& p : info.params) ps.values_[p.name] = p.default_value;
+  for (const auto& item : kv) {
+    auto eq = item.find('=');
+    if (eq == std::string::npos) throw InputError("", "", fmt::format("--param '{}' is not key=value", item));
+    std::string k = item.substr(0, eq), v = item.substr(eq + 1);
+    auto it = std::find_if(info.params.begin(), info.params.end(), [&](const ParamSpec& p) { return p.name == k; });
+    if (it == info.params.end()) {
+      std::string names;
+      for (const auto& p : info.params) names += (names.empty() ? "" : ", ") + p.name;
+      throw InputError("", "", fmt::format("solver {} has no parameter '{}' (it has: {})", info.name, k,
+                                           names.empty() ? "none" : names));
+    }
+    check_value(*it, v);
+    ps.values_[k] = v;
+  }
+  return ps;
+}
+
+const ParamSpec& ParamSet::spec(const std::string& name, ParamType t) const {
+  for (const auto& p : specs_)
+    if (p.name == name && p.type == t) return p;
+  throw std::logic_error("no parameter " + name + " of type " + to_string(t));
+}
+
+std::int64_t ParamSet::get_int(const std::string& name) const {
+  spec(name, ParamType::Int);
+  return std::stoll(values_.at(name));
+}
+double ParamSet::get_real(const std::string& name) const {
+  spec(name, ParamType::Real);
+  double d = 0;
+  parse_double(values_.at(name), d);
+  return d;
+}
+bool ParamSet::get_bool(const std::string& name) const {
+  spec(name, ParamType::Bool);
+  const auto& v = values_.at(name);
+  return v == "true" || v == "1";
+}
+const std::string& ParamSet::get_string(const std::string& name) const {
+  spec(name, ParamType::String);
+  return values_.at(name);
+}
+std::vector<double> ParamSet::get_list(const std::string& name) const {
+  spec(name, ParamType::RealList);
+  std::vector<double> out;
+  for (const auto& it : split_list(values_.at(name))) {
+    double d = 0;
+    parse_double(it, d);
+    out.push_back(d);
+  }
+  return out;
+}
+nlohmann::json ParamSet::to_json() const {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& p : specs_) {
+    const auto& v = values_.at(p.name);
+    switch (p.type) {
+      case ParamType::Int: j[p.name] = std::stoll(v); break;
+      case ParamType::Real: j[p.name] = get_real(p.name); break;
+      case ParamType::Bool: j[p.name] = get_bool(p.name); break;
+      case ParamType::RealList: j[p.name] = get_list(p.name); break;
+      case ParamType::String: j[p.name] = v; break;
+    }
+  }
+  return j;
+}
+
+Termination::Termination(double time_limit_s, std::int64_t iteration_limit, double target,
+                         const std::atomic<bool>* external)
+    : start_(std::chrono::steady_clock::now()),
+      time_limit_(time_limit_s),
+      iteration_limit_(iteration_limit),
+      target_(target),
+      external_(external) {}
+
+double Termination::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+double Termination::remaining() const { return std::max(0.0, time_limit_ - elapsed()); }
+bool Termination::timed_out() const { return elapsed() >= time_limit_; }
+bool Termination::stop() const { return timed_out() || (external_ && external_->load(std::memory_order_relaxed)); }
+
+void Progress::improved(double objective, const std::string& comment) {
+  if (!(objective < best_)) return;
+  best_ = objective;
+  trace_.push_back({term_.elapsed(), best_, bound_});
+  print(comment);
+}
+
+void Progress::bound(double lb, const std::string& comment) {
+  if (bound_ && !(lb > *bound_)) return;
+  bound_ = lb;
+  trace_.push_back({term_.elapsed(), best_, bound_});
+  print(comment);
+}
+
+void Progress::print(const std::string& comment) {
+  if (!verbose_) return;
+  std::string ub = std::isfinite(best_) ? fmt::format("{:.6g}", best_) : "-";
+  std::string lb = bound_ ? fmt::format("{:.6g}", *bound_) : "-";
+  std::string gap = (bound_ && std::isfinite(best_) && best_ > 0) ? fmt::format("{:.2f}%", 100 * (best_ - *bound_) / best_) : "-";
+  fmt::print(stderr, "{:>9.3f}s  ub {:>12}  lb {:>12}  gap {:>8}  {}\n", term_.elapsed(), ub, lb, gap, comment);
+}
+
+const SolverEntry& find_solver(const std::string& name) {
+  for (const auto& e : solver_registry())
+    if (e.info.name == name) return e;
+  std::string names;
+  for (const auto& e : solver_registry()) names += (names.empty() ? "" : ", ") + e.info.name;
+  throw InputError("", "", fmt::format("unknown solver '{}' (known: {})", name, names));
+}
+
+Solution run_solver(const Instance& inst, const std::string& label, const RunOptions& opt) {
+  if (!(opt.rcc > 0 && opt.rcc <= 1)) throw InputError("", "", fmt::format("--rcc {} must be in (0, 1]", opt.rcc));
+  if (!(opt.time_limit > 0)) throw InputError("", "", fmt::format("--time-limit {} must be > 0", opt.time_limit));
+  const SolverEntry& entry = find_solver(opt.solver);
+  ParamSet params = ParamSet::parse(entry.info, opt.params);
+  Termination term(opt.time_limit, opt.iteration_limit, opt.target, opt.stop);
+
+  // Reductions keep the problem identical for the target (solvers/reduce.hpp).
+  // Constructive baselines (greedy, lambda-greedy, RL) see the original so that
+  // they are the published algorithms step for step (and use the adjacency).
+  const bool reduce = opt.reduce && entry.info.caps.reduces;
+  Reduction red = reduce ? reduce_instance(inst, opt.rcc) : identity_reduction(inst);
+  const Instance& work = red.reduced ? *red.reduced : inst;
+
+  Problem p{work, opt.rcc, 0, opt.seed, true, opt.verbose};
+  p.required = opt.rcc * work.coverable_weight() * (1.0 - kCoverageTolerance);
+  p.unit_costs = std::all_of(work.view_cost.begin(), work.view_cost.end(), [](double c) { return c == 1.0; });
+  Progress progress(term, opt.verbose);
+  if (opt.verbose && red.reduced)
+    fmt::print(stderr, "reduce: {} views x {} faces -> {} x {} ({})\n", inst.num_views(), inst.num_coverable(),
+               work.num_views(), work.num_faces(), red.summary);
+
+  Solution sol;
+  sol.instance = label;
+  sol.instance_fingerprint = inst.fingerprint();
+  sol.solver = opt.solver;
+  sol.params = params.to_json();
+  sol.seed = opt.seed;
+  sol.rcc = opt.rcc;
+  SolverResult r;
+  try {
+    r = entry.make()->solve(p, params, term, progress);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    r.status = SolveStatus::Error;
+    r.extra["error"] = e.what();
+  }
+  sol.time_s = term.elapsed();
+  sol.status = r.status;
+  for (ViewId v : r.selected) sol.selected.push_back(red.original_view(v));
+  sol.lower_bound = r.lower_bound;
+  sol.trace = progress.trace();
+  sol.extra = r.extra;
+  if (red.reduced) sol.extra["reduction"] = red.summary;
+  // Objective and coverage from the original instance, never from the solver.
+  std::vector<char> covered(inst.num_faces(), 0);
+  double cw = 0;
+  sol.objective = 0;
+  for (ViewId v : sol.selected) {
+    sol.objective += inst.view_cost[v.index()];
+    for (FaceId f : inst.faces_of(v))
+      if (!covered[f.index()]++) cw += inst.face_weight[f.index()];
+  }
+  sol.coverage = inst.coverable_weight() > 0 ? cw / inst.coverable_weight() : 1.0;
+  if (sol.status != SolveStatus::Error && sol.status != SolveStatus::Infeasible && !sol.selected.empty()) {
+    Verdict v = verify(inst, sol);
+    if (!v.ok) {
+      sol.status = SolveStatus::Error;
+      sol.extra["verification"] = v.problems;
+    }
+  }
+  return sol;
+}
+
+}  // namespace vp

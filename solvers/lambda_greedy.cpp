@@ -1,0 +1,77 @@
+// lambda-greedy and alternating-lambda (Kaba et al. 2017, §5 eq. 3-4, Alg. 1, §6):
+// at each step take NBV(lambda), the view maximising f_lambda = A / L^lambda of
+// the union with the current coverage, until the rcc target is met.
+// alternating-lambda: a greedy first step, then lambda alternates 1, 0, 1, ...
+#include <algorithm>
+
+#include "solvers/boundary.hpp"
+#include "solvers/coverage.hpp"
+#include "solvers/solvers.hpp"
+
+namespace vp {
+
+namespace {
+SolverResult run_sequence(const Problem& p, const ParamSet& params, Progress& progress,
+                          const std::function<double(std::size_t)>& lambda_at, const std::string& name) {
+  BoundaryCover bc(p.inst);
+  while (bc.area() < p.required) {
+    ViewId v = bc.nbv(lambda_at(bc.order().size()));
+    if (v.value() < 0) break;
+    bc.select(v);
+  }
+  SolverResult r;
+  if (bc.area() < p.required) {
+    r.status = SolveStatus::Infeasible;
+    return r;
+  }
+  CoverState s(p.inst);
+  for (ViewId v : bc.order()) s.select(v);
+  r.extra["steps"] = bc.order().size();
+  if (params.get_bool("prune")) remove_redundant(s, p.required);
+  r.selected = s.order();
+  r.status = SolveStatus::Feasible;
+  progress.improved(s.cost(), name);
+  return r;
+}
+
+class LambdaGreedy final : public Solver {
+ public:
+  SolverResult solve(const Problem& p, const ParamSet& params, const Termination&, Progress& progress) override {
+    double lambda = params.get_real("lambda");
+    return run_sequence(p, params, progress, [&](std::size_t) { return lambda; }, "lambda-greedy");
+  }
+};
+
+class AlternatingLambda final : public Solver {
+ public:
+  SolverResult solve(const Problem& p, const ParamSet& params, const Termination&, Progress& progress) override {
+    double lambda = params.get_real("lambda");
+    return run_sequence(p, params, progress, [&](std::size_t step) { return step % 2 == 0 ? 0.0 : lambda; },
+                        "alternating-lambda");
+  }
+};
+}  // namespace
+
+SolverEntry lambda_greedy_entry() {
+  SolverInfo info{"lambda-greedy",
+                  "Kaba's lambda-greedy: maximise A(X)/L(X)^lambda of the union with the covered submesh (Alg. 1); "
+                  "lambda = 0 is Chvatal's greedy",
+                  "Kaba, Uzunbas & Lim 2017, eq. 3-4 and Alg. 1",
+                  {{"lambda", ParamType::Real, "1", 0, 10, "boundary-length exponent of eq. 3"},
+                   {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views after construction"}},
+                  {}};
+  return {info, [] { return std::make_unique<LambdaGreedy>(); }};
+}
+
+SolverEntry alternating_lambda_entry() {
+  SolverInfo info{"alternating-lambda",
+                  "Kaba's Alternating-lambda baseline: a greedy first step, then lambda alternates between the "
+                  "given value and 0",
+                  "Kaba, Uzunbas & Lim 2017, §6",
+                  {{"lambda", ParamType::Real, "1", 0, 10, "the non-zero lambda of the alternation"},
+                   {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views after construction"}},
+                  {}};
+  return {info, [] { return std::make_unique<AlternatingLambda>(); }};
+}
+
+}  // namespace vp

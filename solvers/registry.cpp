@@ -1,0 +1,16 @@
+// The solver registry: adding a solver is one file plus one line here.
+#include "solvers/solvers.hpp"
+
+namespace vp {
+
+const std::vector<SolverEntry>& solver_registry() {
+  static const std::vector<SolverEntry> registry = {
+      greedy_entry(),
+      lambda_greedy_entry(),
+      alternating_lambda_entry(),
+      ilp_cbc_entry(),
+  };
+  return registry;
+}
+
+}  // namespace vp

@@ -1,0 +1,23 @@
+// Registry entries of each solver family (one file each) and the constructive
+// building blocks that other solvers reuse (greedy completion, the lambda-greedy
+// next-best-view step of Kaba Alg. 1).
+#pragma once
+#include "solvers/coverage.hpp"
+#include "solvers/solver.hpp"
+
+namespace vp {
+
+SolverEntry greedy_entry();
+SolverEntry lambda_greedy_entry();
+SolverEntry alternating_lambda_entry();
+SolverEntry ilp_cbc_entry();
+SolverEntry lp_ipopt_entry();
+SolverEntry annealing_entry();
+SolverEntry lagrangian_entry();
+SolverEntry local_search_entry();
+
+// Greedy completion of a partial state `s` until `required` weight is covered
+// (no pruning); returns the selection order.
+std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverState& s);
+
+}  // namespace vp

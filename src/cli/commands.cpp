@@ -1,0 +1,186 @@
+// Verbs of the first half of the data flow: scenes, extraction, instance
+// inspection and conversion, verification.
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "core/io.hpp"
+#include "instance/formats.hpp"
+#include "mesh/scenes.hpp"
+#include "solution/verify.hpp"
+#include "visibility/extract.hpp"
+
+namespace vp::cli {
+
+int scene(const SceneArgs& a) {
+  TriMesh m = make_scene(a.name, SceneParams{a.detail, a.seed});
+  write_mesh(m, a.output, a.ascii);
+  fmt::print(stderr, "scene {}: {} vertices, {} triangles -> {}\n", a.name, m.vertices.size(), m.triangles.size(), a.output);
+  return kExitOk;
+}
+
+int scenes() {
+  for (const auto& s : scene_catalogue()) fmt::print("{:<8} {}  (default views {})\n", s.name, s.description, s.default_views);
+  return kExitOk;
+}
+
+int extract(const ExtractArgs& a) {
+  if (a.mesh.empty() == a.scene.empty()) throw InputError("", "", "extract needs exactly one of MESH or --scene NAME");
+  TriMesh mesh;
+  MeshReport report;
+  std::string source, views_spec = a.views, mesh_hash;
+  if (!a.scene.empty()) {
+    mesh = make_scene(a.scene, SceneParams{a.detail, a.scene_seed});
+    source = fmt::format("scene:{} detail={} seed={}", a.scene, a.detail, a.scene_seed);
+    for (const auto& s : scene_catalogue())
+      if (s.name == a.scene && views_spec.empty()) views_spec = s.default_views;
+    mesh_hash = "procedural";
+  } else {
+    mesh = load_mesh(a.mesh, &report);
+    source = a.mesh;
+    mesh_hash = hash_hex(read_file(a.mesh));
+  }
+  if (views_spec.empty()) views_spec = "sphere:300";
+  Camera cam;
+  cam.near = -1;  // automatic unless given
+  cam.far = 0;
+  if (!a.camera.empty()) cam = parse_camera(a.camera, cam);
+  resolve_camera_limits(cam, mesh.bounds());
+  cam.validate("--camera");
+  std::vector<View> views = generate_views(views_spec, mesh);
+  ExtractOptions opt;
+  opt.mode = parse_sampling_mode(a.sampling);
+  opt.samples = a.samples;
+  opt.min_fraction = a.min_fraction;
+  opt.min_hits = a.min_hits;
+  opt.min_clearance = a.min_clearance;
+  opt.drop_inside = !a.keep_inside;
+  opt.threads = a.threads;
+  if (!a.quiet)
+    fmt::print(stderr, "extract: {} faces, {} candidate views ({}), {} sampling...\n", mesh.num_faces(), views.size(),
+               views_spec, a.sampling);
+  ExtractStats st;
+  Instance inst = extract_instance(mesh, views, cam, opt, &st);
+  inst.name = !a.scene.empty() ? a.scene : std::filesystem::path(a.mesh).stem().string();
+  inst.meta.insert(inst.meta.begin(), {{"source", source},
+                                       {"source_hash", mesh_hash},
+                                       {"views", views_spec},
+                                       {"degenerate_faces_dropped", std::to_string(report.degenerate_dropped)}});
+  write_vpi(inst, a.output);
+  if (!a.quiet) {
+    if (!a.mesh.empty())
+      fmt::print(stderr, "mesh: {} faces, {} degenerate dropped, {} boundary edges, {} non-manifold edges\n",
+                 mesh.num_faces(), report.degenerate_dropped, report.boundary_edges, report.nonmanifold_edges);
+    fmt::print(stderr, "views: {} kept, {} inside the solid, {} too close to the surface\n", inst.num_views(),
+               st.dropped_inside, st.dropped_close);
+    fmt::print(stderr, "visibility: {} nonzeros, {} rays, {:.3f} s ({:.0f} views/s); coverable {:.2f}% of the area\n",
+               inst.nnz(), st.rays, st.seconds, inst.num_views() / std::max(st.seconds, 1e-9),
+               100.0 * inst.coverable_weight() / std::max(inst.total_weight(), 1e-300));
+    fmt::print(stderr, "wrote {} (fingerprint {})\n", a.output, inst.fingerprint());
+  }
+  return kExitOk;
+}
+
+int info(const InfoArgs& a) {
+  Instance inst = read_instance(a.instance, parse_instance_format(a.format));
+  std::size_t mn = SIZE_MAX, mx = 0;
+  double area_mn = 1e300, area_mx = 0, area_sum = 0;
+  std::size_t empty_views = 0;
+  for (std::size_t j = 0; j < inst.num_views(); ++j) {
+    auto fs = inst.faces_of(ViewId(static_cast<std::int32_t>(j)));
+    mn = std::min(mn, fs.size());
+    mx = std::max(mx, fs.size());
+    double area = 0;
+    for (FaceId f : fs) area += inst.face_weight[f.index()];
+    area_mn = std::min(area_mn, area);
+    area_mx = std::max(area_mx, area);
+    area_sum += area;
+    if (fs.empty()) ++empty_views;
+  }
+  std::size_t boundary = 0, interior = 0, nonmanifold = 0;
+  for (std::size_t e = 0; e < inst.num_edges(); ++e) {
+    auto d = inst.faces_of_edge(EdgeId(static_cast<std::int32_t>(e))).size();
+    (d == 1 ? boundary : d == 2 ? interior : nonmanifold)++;
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(inst.num_views(), 1));
+  bool unit_costs = std::all_of(inst.view_cost.begin(), inst.view_cost.end(), [](double c) { return c == 1.0; });
+  if (a.json) {
+    nlohmann::json j;
+    j["name"] = inst.name;
+    j["fingerprint"] = inst.fingerprint();
+    j["views"] = inst.num_views();
+    j["faces"] = inst.num_faces();
+    j["nnz"] = inst.nnz();
+    j["edges"] = {{"total", inst.num_edges()}, {"boundary", boundary}, {"interior", interior}, {"nonmanifold", nonmanifold}};
+    j["total_weight"] = inst.total_weight();
+    j["coverable_weight"] = inst.coverable_weight();
+    j["coverable_faces"] = inst.num_coverable();
+    j["unit_costs"] = unit_costs;
+    j["faces_per_view"] = {{"min", mn}, {"mean", inst.nnz() / n}, {"max", mx}};
+    j["weight_per_view"] = {{"min", area_mn}, {"mean", area_sum / n}, {"max", area_mx}};
+    j["empty_views"] = empty_views;
+    j["has_geometry"] = inst.has_geometry();
+    nlohmann::json meta = nlohmann::json::object();
+    for (const auto& [k, v] : inst.meta) meta[k] = v;
+    j["meta"] = meta;
+    fmt::print("{}\n", j.dump(2));
+    return kExitOk;
+  }
+  fmt::print("instance      {}\n", inst.name);
+  fmt::print("fingerprint   {}\n", inst.fingerprint());
+  fmt::print("views         {} ({} costs{})\n", inst.num_views(), unit_costs ? "unit" : "weighted",
+             empty_views ? fmt::format(", {} see nothing", empty_views) : "");
+  fmt::print("faces         {} ({} coverable, {} seen by no view)\n", inst.num_faces(), inst.num_coverable(),
+             inst.num_faces() - inst.num_coverable());
+  fmt::print("nonzeros      {} (density {:.3f}%)\n", inst.nnz(),
+             100.0 * inst.nnz() / std::max(1.0, n * static_cast<double>(inst.num_faces())));
+  fmt::print("total weight  {:.6g}\n", inst.total_weight());
+  fmt::print("coverable     {:.6g} ({:.2f}%)\n", inst.coverable_weight(),
+             100.0 * inst.coverable_weight() / std::max(inst.total_weight(), 1e-300));
+  if (inst.num_edges())
+    fmt::print("edges         {} ({} boundary, {} interior, {} non-manifold)\n", inst.num_edges(), boundary, interior,
+               nonmanifold);
+  else
+    fmt::print("edges         none (no adjacency: lambda-greedy boundary length is 0)\n");
+  fmt::print("faces/view    min {} mean {:.1f} max {}\n", mn, inst.nnz() / n, mx);
+  fmt::print("weight/view   min {:.6g} mean {:.6g} max {:.6g}\n", area_mn, area_sum / n, area_mx);
+  if (inst.camera)
+    fmt::print("camera        hfov {} vfov {} near {:.4g} far {:.4g} incidence {}\n", inst.camera->hfov_deg,
+               inst.camera->vfov_deg, inst.camera->near, inst.camera->far, inst.camera->incidence_deg);
+  for (const auto& [k, v] : inst.meta) fmt::print("meta          {} = {}\n", k, v);
+  return kExitOk;
+}
+
+int convert(const ConvertArgs& a) {
+  Instance inst = read_instance(a.input, parse_instance_format(a.from));
+  if (a.to == "vpi") {
+    write_vpi(inst, a.output);
+  } else {
+    for (const auto& w : write_orlib_scp(inst, a.output)) fmt::print(stderr, "convert: warning: {}\n", w);
+  }
+  fmt::print(stderr, "convert: {} -> {} ({} views, {} faces, {} nonzeros)\n", a.input, a.output, inst.num_views(),
+             inst.num_faces(), inst.nnz());
+  return kExitOk;
+}
+
+int verify(const VerifyArgs& a) {
+  Instance inst = read_instance(a.instance, parse_instance_format(a.format));
+  Solution sol = read_solution(a.solution);
+  Verdict v = verify(inst, sol);
+  if (!a.quiet) {
+    if (v.ok)
+      fmt::print("OK: {} views, objective {}, coverage {:.6f} (rcc {}), solver {}\n", sol.selected.size(), v.objective,
+                 v.coverage, sol.rcc, sol.solver);
+    else
+      for (const auto& p : v.problems) fmt::print("FAIL: {}: {}\n", a.solution, p);
+  }
+  return v.ok ? kExitOk : kExitFailed;
+}
+
+}  // namespace vp::cli

@@ -1,0 +1,77 @@
+// The vpbench verbs, one function each; main.cpp (the only CLI11 translation
+// unit) parses options into these structs. Each returns an exit status
+// (docs/cli.md) and throws InputError for bad input.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vp::cli {
+
+struct SceneArgs {
+  std::string name, output;
+  double detail = 1.0;
+  std::uint64_t seed = 1;
+  bool ascii = false;
+};
+int scene(const SceneArgs& a);
+int scenes();
+
+struct ExtractArgs {
+  std::string mesh;            // mesh file, or empty with scene set
+  std::string scene;
+  double detail = 1.0;
+  std::uint64_t scene_seed = 1;
+  std::string views;           // generator spec; empty = the scene's default / sphere:300
+  std::string camera;
+  std::string sampling = "faces";
+  int samples = 1;
+  double min_fraction = 0.5;
+  int min_hits = 1;
+  double min_clearance = -1;
+  bool keep_inside = false;
+  int threads = 0;
+  std::string output;
+  bool quiet = false;
+};
+int extract(const ExtractArgs& a);
+
+struct InfoArgs {
+  std::string instance, format = "auto";
+  bool json = false;
+};
+int info(const InfoArgs& a);
+
+struct ConvertArgs {
+  std::string input, output, to = "vpi", from = "auto";
+};
+int convert(const ConvertArgs& a);
+
+struct SolveArgs {
+  std::string instance, format = "auto", solver, output;
+  std::vector<std::string> params;
+  double rcc = 1.0;
+  double time_limit = 60.0;
+  std::int64_t iteration_limit = -1;
+  double target = -1;
+  std::uint64_t seed = 1;
+  bool quiet = false;
+  bool no_reduce = false;
+};
+int solve(const SolveArgs& a);
+int solvers(bool json);
+
+struct VerifyArgs {
+  std::string instance, solution, format = "auto";
+  bool quiet = false;
+};
+int verify(const VerifyArgs& a);
+
+struct DemoArgs {
+  std::string scene = "knot";
+  std::string output_dir = "vpbench-demo";
+  double time_limit = 20.0;
+};
+int demo(const DemoArgs& a);
+
+}  // namespace vp::cli

@@ -1,0 +1,143 @@
+// Verbs of the second half of the data flow: solver listing, solving (with
+// verification), and the end-to-end demo.
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "instance/formats.hpp"
+#include "mesh/scenes.hpp"
+#include "solution/verify.hpp"
+#include "solvers/solver.hpp"
+#include "visibility/extract.hpp"
+
+namespace vp::cli {
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_sigint(int) { g_stop.store(true); }
+
+std::string caps_text(const Capabilities& c) {
+  std::string s;
+  auto add = [&](bool on, const char* name) {
+    if (on) s += (s.empty() ? "" : ", ") + std::string(name);
+  };
+  add(c.proves_optimality, "proves optimality");
+  add(c.lower_bound, "lower bound");
+  add(c.anytime, "anytime");
+  add(c.stochastic, "stochastic");
+  add(c.reduces, "exact reductions");
+  return s.empty() ? "constructive" : s;
+}
+}  // namespace
+
+int solvers(bool json) {
+  if (json) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const auto& e : solver_registry()) {
+      nlohmann::json ps = nlohmann::json::array();
+      for (const auto& p : e.info.params)
+        ps.push_back({{"name", p.name}, {"type", to_string(p.type)}, {"default", p.default_value},
+                      {"min", p.min}, {"max", p.max}, {"help", p.help}});
+      arr.push_back({{"name", e.info.name}, {"summary", e.info.summary}, {"citation", e.info.citation},
+                     {"params", ps},
+                     {"capabilities", {{"proves_optimality", e.info.caps.proves_optimality},
+                                       {"lower_bound", e.info.caps.lower_bound},
+                                       {"anytime", e.info.caps.anytime},
+                                       {"stochastic", e.info.caps.stochastic},
+                                       {"reduces", e.info.caps.reduces}}}});
+    }
+    fmt::print("{}\n", arr.dump(2));
+    return kExitOk;
+  }
+  for (const auto& e : solver_registry()) {
+    fmt::print("{}\n  {}\n  source: {}\n  capabilities: {}\n", e.info.name, e.info.summary, e.info.citation,
+               caps_text(e.info.caps));
+    for (const auto& p : e.info.params) {
+      std::string range = (p.type == ParamType::Int || p.type == ParamType::Real || p.type == ParamType::RealList)
+                              ? fmt::format(" in [{}, {}]", p.min, p.max)
+                              : "";
+      fmt::print("  --param {}=<{}>  default {}{}: {}\n", p.name, to_string(p.type), p.default_value, range, p.help);
+    }
+    fmt::print("\n");
+  }
+  return kExitOk;
+}
+
+int solve(const SolveArgs& a) {
+  Instance inst = read_instance(a.instance, parse_instance_format(a.format));
+  RunOptions opt;
+  opt.solver = a.solver;
+  opt.params = a.params;
+  opt.rcc = a.rcc;
+  opt.time_limit = a.time_limit;
+  opt.iteration_limit = a.iteration_limit;
+  opt.target = a.target;
+  opt.seed = a.seed;
+  opt.verbose = !a.quiet;
+  opt.reduce = !a.no_reduce;
+  opt.stop = &g_stop;
+  // Ctrl-C stops the run; the best solution so far is still verified and written.
+  auto previous = std::signal(SIGINT, on_sigint);
+  Solution sol = run_solver(inst, a.instance, opt);
+  std::signal(SIGINT, previous);
+  write_solution(sol, a.output);
+  if (!a.quiet) {
+    std::string lb = sol.lower_bound ? fmt::format("{}", *sol.lower_bound) : "none";
+    fmt::print(stderr, "{}: status {}, {} views, objective {}, coverage {:.6f}, lower bound {}, {:.3f} s -> {}\n",
+               sol.solver, to_string(sol.status), sol.selected.size(), sol.objective, sol.coverage, lb, sol.time_s,
+               a.output);
+    if (sol.extra.contains("verification"))
+      for (const auto& p : sol.extra["verification"]) fmt::print(stderr, "verification failed: {}\n", p.get<std::string>());
+  }
+  return sol.status == SolveStatus::Error ? kExitFailed : kExitOk;
+}
+
+int demo(const DemoArgs& a) {
+  namespace fs = std::filesystem;
+  fs::create_directories(a.output_dir);
+  fmt::print("vpbench demo: scene '{}' -> candidate views -> Embree visibility -> instance -> solvers -> verify\n",
+             a.scene);
+  TriMesh mesh = make_scene(a.scene);
+  std::string views_spec = "sphere:300";
+  for (const auto& s : scene_catalogue())
+    if (s.name == a.scene) views_spec = s.default_views;
+  std::vector<View> views = generate_views(views_spec, mesh);
+  Camera cam;
+  cam.near = -1;
+  resolve_camera_limits(cam, mesh.bounds());
+  ExtractStats st;
+  Instance inst = extract_instance(mesh, views, cam, ExtractOptions{}, &st);
+  inst.name = a.scene;
+  inst.meta.insert(inst.meta.begin(), {{"source", "scene:" + a.scene}, {"views", views_spec}});
+  std::string path = (fs::path(a.output_dir) / (a.scene + ".vpi")).string();
+  write_vpi(inst, path);
+  fmt::print("  mesh        {} triangles\n", mesh.num_faces());
+  fmt::print("  views       {} candidates ({}), {} kept\n", views.size(), views_spec, inst.num_views());
+  fmt::print("  extraction  {} nonzeros, {} rays in {:.3f} s; coverable {:.2f}% of the area\n", inst.nnz(), st.rays,
+             st.seconds, 100.0 * inst.coverable_weight() / inst.total_weight());
+  fmt::print("  instance    {} (fingerprint {})\n", path, inst.fingerprint());
+  fmt::print("\n  {:<20} {:>6} {:>6} {:>10} {:>8} {:>9}  {}\n", "solver", "rcc", "views", "coverage", "bound", "time",
+             "verified");
+  for (double rcc : {0.99, 1.0})
+    for (const auto& e : solver_registry()) {
+      RunOptions opt;
+      opt.solver = e.info.name;
+      opt.rcc = rcc;
+      opt.time_limit = a.time_limit;
+      Solution sol = run_solver(inst, path, opt);
+      Verdict v = verify(inst, sol);
+      std::string lb = sol.lower_bound ? fmt::format("{:.0f}", *sol.lower_bound) : "-";
+      fmt::print("  {:<20} {:>6} {:>6} {:>10.6f} {:>8} {:>8.3f}s  {} ({})\n", e.info.name, rcc, sol.selected.size(),
+                 sol.coverage, lb, sol.time_s, v.ok ? "yes" : "NO", to_string(sol.status));
+      write_solution(sol, (fs::path(a.output_dir) / fmt::format("{}-{}-rcc{}.json", a.scene, e.info.name, rcc)).string());
+    }
+  fmt::print("\nfiles in {}/ ; try: vpbench info {}\n", a.output_dir, path);
+  return kExitOk;
+}
+
+}  // namespace vp::cli

@@ -1,0 +1,136 @@
+// The vpbench command line: the only translation unit that includes CLI11
+// (it is slow to compile). Options are parsed into the Args structs of
+// commands.hpp; the verbs themselves live in commands*.cpp.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+
+#ifndef VPBENCH_VERSION
+#define VPBENCH_VERSION "unknown"
+#endif
+#ifndef VPBENCH_GIT_COMMIT
+#define VPBENCH_GIT_COMMIT "unknown"
+#endif
+
+int main(int argc, char** argv) {
+  using namespace vp::cli;
+  CLI::App app{"vpbench: model-based view planning as a verified set-cover benchmark.\n"
+               "Data flow: mesh -> candidate views -> Embree visibility -> instance -> solver -> verified solution."};
+  app.set_version_flag("--version", std::string(VPBENCH_VERSION " (" VPBENCH_GIT_COMMIT ")"));
+  app.require_subcommand(1);
+  app.footer("Exit status: 0 ok, 1 check failed (e.g. verify), 2 bad input, 3 internal error.\n"
+             "Formats and semantics: docs/formats.md, docs/cli.md.");
+
+  DemoArgs demo_a;
+  auto* demo_c = app.add_subcommand("demo", "Run the main job end to end on an embedded scene: scene -> views -> "
+                                            "extraction -> instance -> solvers -> verification");
+  demo_c->add_option("--scene", demo_a.scene, "Embedded scene")->capture_default_str();
+  demo_c->add_option("-o,--output-dir", demo_a.output_dir, "Folder for the files it writes")->capture_default_str();
+  demo_c->add_option("--time-limit", demo_a.time_limit, "Seconds per solver run")->capture_default_str();
+
+  SceneArgs scene_a;
+  auto* scene_c = app.add_subcommand("scene", "Write an embedded procedural scene as a mesh file (.ply .obj .off .stl)");
+  scene_c->add_option("name", scene_a.name, "Scene name (see `vpbench scenes`)")->required();
+  scene_c->add_option("-o,--output", scene_a.output, "Output mesh file")->required();
+  scene_c->add_option("--detail", scene_a.detail, "Resolution multiplier in (0, 16]")->capture_default_str();
+  scene_c->add_option("--seed", scene_a.seed, "Seed for scenes with random parts")->capture_default_str();
+  scene_c->add_flag("--ascii", scene_a.ascii, "ASCII instead of binary PLY");
+  auto* scenes_c = app.add_subcommand("scenes", "List the embedded procedural scenes");
+
+  ExtractArgs ex;
+  auto* ex_c = app.add_subcommand("extract", "Build a set-cover instance: candidate views x camera x Embree visibility");
+  ex_c->add_option("mesh", ex.mesh, "Mesh file (any format assimp reads)");
+  ex_c->add_option("--scene", ex.scene, "Use an embedded scene instead of a mesh file");
+  ex_c->add_option("--detail", ex.detail, "Scene resolution multiplier")->capture_default_str();
+  ex_c->add_option("--scene-seed", ex.scene_seed, "Scene seed")->capture_default_str();
+  ex_c->add_option("--views", ex.views,
+                   "Candidate views: sphere:N[,radius=F] | hemisphere:N[,radius=F,min_elevation=DEG] | "
+                   "normals:N[,standoff=D,seed=S] | grid:spacing=D,height=H,yaw=K,pitch=A;B | file:PATH "
+                   "(default: the scene's own, else sphere:300)");
+  ex_c->add_option("--camera", ex.camera,
+                   "Camera: hfov=60,vfov=45,near=AUTO,far=AUTO,incidence=70,width=128,height=96 "
+                   "(degrees; near/far default to 0.01 and 4 x bounding radius)");
+  ex_c->add_option("--sampling", ex.sampling, "faces (sample points per face) or pixels (one ray per pixel)")
+      ->check(CLI::IsMember({"faces", "pixels"}))
+      ->capture_default_str();
+  ex_c->add_option("--samples", ex.samples, "Sample points per face, 1 (centroid) to 7")->capture_default_str();
+  ex_c->add_option("--min-fraction", ex.min_fraction, "Fraction of a face's samples that must be seen")->capture_default_str();
+  ex_c->add_option("--min-hits", ex.min_hits, "Pixel rays a face needs (pixels mode)")->capture_default_str();
+  ex_c->add_option("--min-clearance", ex.min_clearance, "Drop views closer than this to the surface (default: near)");
+  ex_c->add_flag("--keep-inside", ex.keep_inside, "Keep views inside a closed mesh's solid");
+  ex_c->add_option("-j,--threads", ex.threads, "Threads (0 = all cores); output is identical for any count")->capture_default_str();
+  ex_c->add_option("-o,--output", ex.output, "Output instance file (.vpi)")->required();
+  ex_c->add_flag("-q,--quiet", ex.quiet, "No summary on stderr");
+
+  InfoArgs info_a;
+  auto* info_c = app.add_subcommand("info", "Describe an instance: views, faces, nonzeros, areas, per-view statistics");
+  info_c->add_option("instance", info_a.instance, "Instance file (.vpi, OR-Library scp/rail, .gz)")->required();
+  info_c->add_option("--format", info_a.format, "auto, vpi, orlib, rail")->capture_default_str();
+  info_c->add_flag("--json", info_a.json, "Print JSON instead of text");
+
+  ConvertArgs conv;
+  auto* conv_c = app.add_subcommand("convert", "Convert between the native format and OR-Library scp");
+  conv_c->add_option("input", conv.input, "Input instance")->required();
+  conv_c->add_option("output", conv.output, "Output file")->required();
+  conv_c->add_option("--to", conv.to, "vpi or orlib")->check(CLI::IsMember({"vpi", "orlib"}))->capture_default_str();
+  conv_c->add_option("--from", conv.from, "auto, vpi, orlib, rail")->capture_default_str();
+
+  bool solvers_json = false;
+  auto* solvers_c = app.add_subcommand("solvers", "List every registered solver with its parameters and capabilities");
+  solvers_c->add_flag("--json", solvers_json, "Print JSON");
+
+  SolveArgs sv;
+  auto* solve_c = app.add_subcommand("solve", "Solve an instance with one solver; the answer is verified before it is written");
+  solve_c->add_option("instance", sv.instance, "Instance file")->required();
+  solve_c->add_option("--solver", sv.solver, "Solver name (see `vpbench solvers`)")->required();
+  solve_c->add_option("--param", sv.params, "Solver parameter key=value (repeatable)");
+  solve_c->add_option("--rcc", sv.rcc, "Relative coverage criterion in (0, 1] (Kaba §5.1)")->capture_default_str();
+  solve_c->add_option("--time-limit", sv.time_limit, "Seconds")->capture_default_str();
+  solve_c->add_option("--iteration-limit", sv.iteration_limit, "Solver iterations (-1 = none)")->capture_default_str();
+  solve_c->add_option("--target", sv.target, "Stop once an objective <= this is found (-1 = none)")->capture_default_str();
+  solve_c->add_option("--seed", sv.seed, "Random seed")->capture_default_str();
+  solve_c->add_option("--format", sv.format, "auto, vpi, orlib, rail")->capture_default_str();
+  solve_c->add_flag("--no-reduce", sv.no_reduce, "Skip the exact instance reductions");
+  solve_c->add_option("-o,--output", sv.output, "Solution file (JSON)")->required();
+  solve_c->add_flag("-q,--quiet", sv.quiet, "No progress on stderr");
+
+  VerifyArgs vf;
+  auto* verify_c = app.add_subcommand("verify", "Recompute coverage and cost of a solution; exit 0 only if it holds");
+  verify_c->add_option("instance", vf.instance, "Instance file")->required();
+  verify_c->add_option("solution", vf.solution, "Solution file")->required();
+  verify_c->add_option("--format", vf.format, "auto, vpi, orlib, rail")->capture_default_str();
+  verify_c->add_flag("-q,--quiet", vf.quiet, "Only the exit status");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : vp::kExitBadInput;
+  }
+  try {
+    if (*demo_c) return demo(demo_a);
+    if (*scene_c) return scene(scene_a);
+    if (*scenes_c) return scenes();
+    if (*ex_c) return extract(ex);
+    if (*info_c) return info(info_a);
+    if (*conv_c) return convert(conv);
+    if (*solvers_c) return solvers(solvers_json);
+    if (*solve_c) return solve(sv);
+    if (*verify_c) return verify(vf);
+  } catch (const vp::InputError& e) {
+    fmt::print(stderr, "vpbench: error: {}\n", e.what());
+    return vp::kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "vpbench: error: out of memory\n");
+    return vp::kExitInternal;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "vpbench: internal error: {}\n", e.what());
+    return vp::kExitInternal;
+  }
+  return vp::kExitInternal;
+}

@@ -1,0 +1,101 @@
+#include "core/io.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <bit>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "core/error.hpp"
+
+namespace vp {
+
+namespace fs = std::filesystem;
+
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path, "", "is a directory, expected a file");
+  if (!fs::exists(path, ec)) throw InputError(path, "", "no such file");
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, "", fmt::format("cannot open: {}", std::strerror(errno)));
+  gzbuffer(f, 1 << 17);
+  std::string out;
+  char buf[1 << 16];
+  for (;;) {
+    int n = gzread(f, buf, sizeof buf);
+    if (n < 0) {
+      int err = 0;
+      std::string msg = gzerror(f, &err);
+      gzclose(f);
+      throw InputError(path, fmt::format("byte {}", out.size()), "read error: " + msg);
+    }
+    if (n == 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  // A truncated gzip stream reads as a short file with no error from gzread;
+  // gzclose reports it.
+  int rc = gzclose(f);
+  if (rc != Z_OK && rc != Z_BUF_ERROR)
+    throw InputError(path, fmt::format("byte {}", out.size()), "corrupt or truncated gzip stream");
+  if (rc == Z_BUF_ERROR)
+    throw InputError(path, fmt::format("byte {}", out.size()), "truncated gzip stream");
+  return out;
+}
+
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  fs::path target(path);
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) throw InputError(path, "", "output path is a directory");
+  fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec)) throw InputError(path, "", "output folder does not exist");
+  std::random_device rd;
+  fs::path tmp = dir / fmt::format(".{}.tmp{:08x}", target.filename().string(), rd());
+  try {
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) throw InputError(path, "", fmt::format("cannot write: {}", std::strerror(errno)));
+      writer(out);
+      out.flush();
+      if (!out) throw InputError(path, "", "write failed (disk full?)");
+    }
+    // fsync so that a crash after the rename cannot expose an empty file.
+    if (FILE* f = std::fopen(tmp.c_str(), "rb")) {
+      ::fsync(fileno(f));
+      std::fclose(f);
+    }
+    fs::rename(tmp, target, ec);
+    if (ec) throw InputError(path, "", "cannot rename into place: " + ec.message());
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
+void Fnv1a::bytes(const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h_ ^= p[i];
+    h_ *= 0x100000001b3ULL;
+  }
+}
+
+void Fnv1a::f64(double v) {
+  if (v == 0.0) v = 0.0;  // +0 and -0 hash alike
+  u64(std::bit_cast<std::uint64_t>(v));
+}
+
+std::string Fnv1a::hex() const { return fmt::format("{:016x}", h_); }
+
+std::string hash_hex(std::string_view data) {
+  Fnv1a h;
+  h.bytes(data.data(), data.size());
+  return h.hex();
+}
+
+}  // namespace vp

@@ -1,0 +1,37 @@
+// File input/output shared by every format: whole-file reads (transparently
+// gunzipped), atomic writes, and the content hash used for fingerprints.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <string_view>
+
+namespace vp {
+
+// Reads a whole file; gzip-compressed files are decompressed (zlib detects the
+// magic, plain files pass through). Throws InputError naming the file.
+std::string read_file(const std::string& path);
+
+// Writes a file atomically: the content goes to a temporary file in the same
+// folder, which is renamed over `path` only after `writer` returned and the data
+// were flushed. A failure or interruption leaves no partial `path` behind.
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer);
+
+// 64-bit FNV-1a; stable across platforms and versions (docs/formats.md).
+class Fnv1a {
+ public:
+  void bytes(const void* data, std::size_t n);
+  void u64(std::uint64_t v) { bytes(&v, sizeof v); }
+  void f64(double v);
+  void str(std::string_view s) { u64(s.size()); bytes(s.data(), s.size()); }
+  std::uint64_t digest() const { return h_; }
+  std::string hex() const;
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
+std::string hash_hex(std::string_view data);
+
+}  // namespace vp

@@ -1,0 +1,113 @@
+#include "instance/instance.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/io.hpp"
+
+namespace vp {
+
+void Instance::finalize(const std::string& source) {
+  const std::size_t n = num_views(), m = num_faces();
+  auto bad = [&](const std::string& pos, const std::string& why) { throw InputError(source, pos, why); };
+  if (set_offsets.size() != n + 1 || set_offsets.front() != 0 ||
+      set_offsets.back() != static_cast<std::int64_t>(set_faces.size()))
+    bad("", "inconsistent set offsets");
+  for (std::size_t j = 0; j < n; ++j)
+    if (!(std::isfinite(view_cost[j]) && view_cost[j] > 0))
+      bad(fmt::format("view {}", j), fmt::format("cost {} must be finite and > 0", view_cost[j]));
+  for (std::size_t i = 0; i < m; ++i)
+    if (!(std::isfinite(face_weight[i]) && face_weight[i] >= 0))
+      bad(fmt::format("face {}", i), fmt::format("weight {} must be finite and >= 0", face_weight[i]));
+  for (std::size_t j = 0; j < n; ++j) {
+    if (set_offsets[j + 1] < set_offsets[j]) bad(fmt::format("view {}", j), "negative set size");
+    for (auto k = set_offsets[j]; k < set_offsets[j + 1]; ++k) {
+      auto f = set_faces[k].value();
+      if (f < 0 || static_cast<std::size_t>(f) >= m)
+        bad(fmt::format("view {}", j), fmt::format("face id {} out of range [0, {})", f, m));
+      if (k > set_offsets[j] && set_faces[k - 1].value() >= f)
+        bad(fmt::format("view {}", j), fmt::format("face ids not strictly increasing at {}", f));
+    }
+  }
+  if (!views.empty() && views.size() != n) bad("", fmt::format("{} view poses for {} views", views.size(), n));
+  if (has_mesh()) {
+    if (mesh.triangles.size() != m) bad("", fmt::format("{} triangles for {} faces", mesh.triangles.size(), m));
+    for (std::size_t f = 0; f < m; ++f)
+      for (auto v : mesh.triangles[f])
+        if (v < 0 || static_cast<std::size_t>(v) >= mesh.vertices.size())
+          bad(fmt::format("triangle {}", f), fmt::format("vertex {} out of range", v));
+  }
+  const std::size_t ne = num_edges();
+  if (edge_offsets.size() != ne + 1 || edge_offsets.front() != 0 ||
+      edge_offsets.back() != static_cast<std::int64_t>(edge_faces.size()))
+    bad("", "inconsistent edge offsets");
+  for (std::size_t e = 0; e < ne; ++e) {
+    if (!(std::isfinite(edge_length[e]) && edge_length[e] >= 0))
+      bad(fmt::format("edge {}", e), "length must be finite and >= 0");
+    if (edge_offsets[e + 1] <= edge_offsets[e]) bad(fmt::format("edge {}", e), "edge has no adjacent face");
+    for (auto k = edge_offsets[e]; k < edge_offsets[e + 1]; ++k) {
+      auto f = edge_faces[k].value();
+      if (f < 0 || static_cast<std::size_t>(f) >= m)
+        bad(fmt::format("edge {}", e), fmt::format("face id {} out of range [0, {})", f, m));
+      if (k > edge_offsets[e] && edge_faces[k - 1].value() >= f)
+        bad(fmt::format("edge {}", e), "adjacent face ids not strictly increasing");
+    }
+  }
+
+  // Transpose view -> faces into face -> views (counting sort keeps views sorted).
+  face_offsets_.assign(m + 1, 0);
+  for (FaceId f : set_faces) ++face_offsets_[f.index() + 1];
+  for (std::size_t i = 0; i < m; ++i) face_offsets_[i + 1] += face_offsets_[i];
+  face_views_.resize(set_faces.size());
+  {
+    std::vector<std::int64_t> next(face_offsets_.begin(), face_offsets_.end() - 1);
+    for (std::size_t j = 0; j < n; ++j)
+      for (auto k = set_offsets[j]; k < set_offsets[j + 1]; ++k)
+        face_views_[next[set_faces[k].index()]++] = ViewId(static_cast<std::int32_t>(j));
+  }
+  face_edge_offsets_.assign(m + 1, 0);
+  for (FaceId f : edge_faces) ++face_edge_offsets_[f.index() + 1];
+  for (std::size_t i = 0; i < m; ++i) face_edge_offsets_[i + 1] += face_edge_offsets_[i];
+  face_edges_.resize(edge_faces.size());
+  {
+    std::vector<std::int64_t> next(face_edge_offsets_.begin(), face_edge_offsets_.end() - 1);
+    for (std::size_t e = 0; e < ne; ++e)
+      for (auto k = edge_offsets[e]; k < edge_offsets[e + 1]; ++k)
+        face_edges_[next[edge_faces[k].index()]++] = EdgeId(static_cast<std::int32_t>(e));
+  }
+  total_weight_ = coverable_weight_ = 0;
+  num_coverable_ = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    total_weight_ += face_weight[i];
+    if (face_offsets_[i + 1] > face_offsets_[i]) {
+      coverable_weight_ += face_weight[i];
+      ++num_coverable_;
+    }
+  }
+}
+
+std::string Instance::fingerprint() const {
+  Fnv1a h;
+  h.str("vpbench-instance-fingerprint/1");
+  h.u64(num_views());
+  h.u64(num_faces());
+  for (double c : view_cost) h.f64(c);
+  for (double w : face_weight) h.f64(w);
+  for (auto o : set_offsets) h.u64(static_cast<std::uint64_t>(o));
+  for (FaceId f : set_faces) h.u64(static_cast<std::uint64_t>(f.value()));
+  h.u64(num_edges());
+  for (double l : edge_length) h.f64(l);
+  for (auto o : edge_offsets) h.u64(static_cast<std::uint64_t>(o));
+  for (FaceId f : edge_faces) h.u64(static_cast<std::uint64_t>(f.value()));
+  return h.hex();
+}
+
+std::string Instance::meta_value(const std::string& key) const {
+  for (const auto& [k, v] : meta)
+    if (k == key) return v;
+  return {};
+}
+
+}  // namespace vp

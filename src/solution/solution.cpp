@@ -1,0 +1,142 @@
+#include "solution/solution.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "core/io.hpp"
+
+namespace vp {
+
+static constexpr const char* kFormat = "vpbench-solution/1";
+
+std::string to_string(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::Optimal: return "optimal";
+    case SolveStatus::Feasible: return "feasible";
+    case SolveStatus::Infeasible: return "infeasible";
+    case SolveStatus::TimeLimit: return "time_limit";
+    case SolveStatus::Error: return "error";
+  }
+  return "error";
+}
+
+SolveStatus parse_solve_status(const std::string& s) {
+  for (auto st : {SolveStatus::Optimal, SolveStatus::Feasible, SolveStatus::Infeasible, SolveStatus::TimeLimit,
+                  SolveStatus::Error})
+    if (to_string(st) == s) return st;
+  throw InputError("", "", fmt::format("unknown status '{}'", s));
+}
+
+static nlohmann::json num_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json to_json(const Solution& s) {
+  nlohmann::json j;
+  j["format"] = kFormat;
+  j["instance"] = s.instance;
+  j["instance_fingerprint"] = s.instance_fingerprint;
+  j["solver"] = s.solver;
+  j["params"] = s.params;
+  j["seed"] = s.seed;
+  j["status"] = to_string(s.status);
+  auto sel = nlohmann::json::array();
+  for (ViewId v : s.selected) sel.push_back(v.value());
+  j["selected"] = sel;
+  j["objective"] = s.objective;
+  j["coverage"] = s.coverage;
+  j["rcc"] = s.rcc;
+  j["lower_bound"] = s.lower_bound ? nlohmann::json(*s.lower_bound) : nlohmann::json(nullptr);
+  j["time_s"] = s.time_s;
+  auto tr = nlohmann::json::array();
+  for (const auto& p : s.trace)
+    tr.push_back({num_or_null(p.time_s), num_or_null(p.objective), p.bound ? num_or_null(*p.bound) : nlohmann::json(nullptr)});
+  j["trace"] = tr;
+  for (const auto& [k, v] : s.extra.items()) j[k] = v;
+  return j;
+}
+
+Solution solution_from_json(const nlohmann::json& j, const std::string& src) {
+  auto bad = [&](const std::string& field, const std::string& why) { throw InputError(src, "field \"" + field + "\"", why); };
+  if (!j.is_object()) throw InputError(src, "", "a solution must be a JSON object");
+  auto need = [&](const char* k) -> const nlohmann::json& {
+    if (!j.contains(k)) bad(k, "missing");
+    return j[k];
+  };
+  const auto& fmt_ = need("format");
+  if (!fmt_.is_string() || fmt_.get<std::string>() != kFormat)
+    bad("format", fmt::format("expected \"{}\"", kFormat));
+  Solution s;
+  auto str = [&](const char* k) {
+    const auto& v = need(k);
+    if (!v.is_string()) bad(k, "must be a string");
+    return v.get<std::string>();
+  };
+  auto num = [&](const char* k) {
+    const auto& v = need(k);
+    if (!v.is_number()) bad(k, "must be a number");
+    double d = v.get<double>();
+    if (!std::isfinite(d)) bad(k, "must be finite");
+    return d;
+  };
+  s.instance = str("instance");
+  s.instance_fingerprint = str("instance_fingerprint");
+  s.solver = str("solver");
+  s.params = need("params");
+  if (!s.params.is_object()) bad("params", "must be an object");
+  const auto& seed = need("seed");
+  if (!seed.is_number_unsigned()) bad("seed", "must be a non-negative integer");
+  s.seed = seed.get<std::uint64_t>();
+  try {
+    s.status = parse_solve_status(str("status"));
+  } catch (const InputError& e) {
+    bad("status", e.reason());
+  }
+  const auto& sel = need("selected");
+  if (!sel.is_array()) bad("selected", "must be an array of view ids");
+  for (std::size_t i = 0; i < sel.size(); ++i) {
+    if (!sel[i].is_number_integer()) bad("selected", fmt::format("entry {} is not an integer", i));
+    auto v = sel[i].get<std::int64_t>();
+    if (v < 0 || v > std::numeric_limits<std::int32_t>::max()) bad("selected", fmt::format("entry {} ({}) is not a valid view id", i, v));
+    s.selected.push_back(ViewId(static_cast<std::int32_t>(v)));
+  }
+  s.objective = num("objective");
+  s.coverage = num("coverage");
+  s.rcc = num("rcc");
+  const auto& lb = need("lower_bound");
+  if (!lb.is_null()) {
+    if (!lb.is_number()) bad("lower_bound", "must be a number or null");
+    s.lower_bound = lb.get<double>();
+  }
+  s.time_s = num("time_s");
+  static const char* known[] = {"format", "instance", "instance_fingerprint", "solver", "params", "seed", "status",
+                                "selected", "objective", "coverage", "rcc", "lower_bound", "time_s", "trace"};
+  for (const auto& [k, v] : j.items())
+    if (std::find(std::begin(known), std::end(known), k) == std::end(known)) s.extra[k] = v;
+  if (j.contains("trace") && j["trace"].is_array())
+    for (const auto& p : j["trace"])
+      if (p.is_array() && p.size() == 3 && p[0].is_number())
+        s.trace.push_back({p[0].get<double>(), p[1].is_number() ? p[1].get<double>() : std::nan(""),
+                           p[2].is_number() ? std::optional<double>(p[2].get<double>()) : std::nullopt});
+  return s;
+}
+
+void write_solution(const Solution& s, const std::string& path) {
+  std::string text = to_json(s).dump(2) + "\n";
+  write_file_atomic(path, [&](std::ostream& out) { out << text; });
+}
+
+Solution read_solution(const std::string& path) {
+  std::string text = read_file(path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, fmt::format("byte {}", e.byte), "invalid JSON");
+  }
+  return solution_from_json(j, path);
+}
+
+}  // namespace vp

@@ -1,0 +1,46 @@
+// A solution record: what a solver answered, in one shape for every solver
+// (docs/formats.md, "vpbench-solution/1").
+#pragma once
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/ids.hpp"
+
+namespace vp {
+
+// What the solve established (kept apart from "did the call work", HiGHS-style).
+enum class SolveStatus { Optimal, Feasible, Infeasible, TimeLimit, Error };
+std::string to_string(SolveStatus s);
+SolveStatus parse_solve_status(const std::string& s);
+
+struct TracePoint {
+  double time_s;
+  double objective;                  // best feasible so far (NaN when none)
+  std::optional<double> bound;       // best lower bound so far
+};
+
+struct Solution {
+  std::string instance;              // instance name or path
+  std::string instance_fingerprint;
+  std::string solver;
+  nlohmann::json params = nlohmann::json::object();
+  std::uint64_t seed = 0;
+  SolveStatus status = SolveStatus::Error;
+  std::vector<ViewId> selected;      // in selection order
+  double objective = 0;              // sum of costs of `selected`
+  double coverage = 0;               // covered fraction of the coverable weight
+  double rcc = 1.0;
+  std::optional<double> lower_bound;
+  double time_s = 0;
+  std::vector<TracePoint> trace;
+  nlohmann::json extra = nlohmann::json::object();  // solver-specific fields (e.g. best_during_training)
+};
+
+nlohmann::json to_json(const Solution& s);
+Solution solution_from_json(const nlohmann::json& j, const std::string& source);
+void write_solution(const Solution& s, const std::string& path);
+Solution read_solution(const std::string& path);
+
+}  // namespace vp
