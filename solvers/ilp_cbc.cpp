@@ -6,6 +6,7 @@
 // (y may stay continuous: with x integral, y_i <= 1 is reachable exactly when
 // some view covers i.) Status optimal only with CBC's proof; otherwise the best
 // solution and CBC's bound.
+#include <CbcEventHandler.hpp>
 #include <CbcModel.hpp>
 #include <CoinPackedMatrix.hpp>
 #include <OsiClpSolverInterface.hpp>
@@ -20,6 +21,18 @@
 namespace vp {
 
 namespace {
+// CBC's own "-seconds" is only checked between phases; this handler also stops
+// it at every node and solution event when the Termination says so (Ctrl-C).
+class StopHandler final : public CbcEventHandler {
+ public:
+  explicit StopHandler(const Termination& t) : term_(&t) {}
+  CbcAction event(CbcEvent) override { return term_->stop() ? stop : noAction; }
+  CbcEventHandler* clone() const override { return new StopHandler(*this); }
+
+ private:
+  const Termination* term_;
+};
+
 class IlpCbc final : public Solver {
  public:
   SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
@@ -89,9 +102,11 @@ class IlpCbc final : public Solver {
 
     CbcModel model(solver);
     CbcMain0(model);
-    model.setBestSolution(start.data(), ncols, s.cost(), true);
+    StopHandler handler(term);
+    model.passInEventHandler(&handler);
     model.setLogLevel(0);
     model.messageHandler()->setLogLevel(0);
+    model.setBestSolution(start.data(), ncols, s.cost(), true);
     std::string seconds = fmt::format("{}", std::max(0.01, term.remaining()));
     std::string seed = fmt::format("{}", static_cast<int>(p.seed % 1000000));
     std::string threads = fmt::format("{}", params.get_int("threads"));

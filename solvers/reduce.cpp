@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <map>
+#include <unordered_map>
 #include <numeric>
 
 namespace vp {
@@ -11,6 +11,8 @@ namespace vp {
 Reduction identity_reduction(const Instance&) { return {}; }
 
 namespace {
+constexpr std::int64_t kDominanceBudget = 20'000'000;  // element comparisons per pass
+
 // Is sorted a a subset of sorted b?
 template <class T>
 bool subset(const std::vector<T>& a, const std::vector<T>& b) {
@@ -20,21 +22,30 @@ bool subset(const std::vector<T>& a, const std::vector<T>& b) {
 
 Reduction reduce_instance(const Instance& inst, double rcc) {
   const std::size_t n = inst.num_views(), m = inst.num_faces();
-  // Rows as sorted view lists, merged by identical content.
-  std::map<std::vector<std::int32_t>, double> merged;
+  // Rows as sorted view lists, merged by identical content (first occurrence
+  // order, so the reduced instance is deterministic).
+  struct VecHash {
+    std::size_t operator()(const std::vector<std::int32_t>& v) const noexcept {
+      std::size_t h = 1469598103934665603ULL;
+      for (auto x : v) h = (h ^ static_cast<std::size_t>(x)) * 1099511628211ULL;
+      return h;
+    }
+  };
+  std::unordered_map<std::vector<std::int32_t>, std::size_t, VecHash> index;
+  std::vector<std::vector<std::int32_t>> rows;
+  std::vector<double> weights;
   for (std::size_t i = 0; i < m; ++i) {
     auto vs = inst.views_of(FaceId(static_cast<std::int32_t>(i)));
     if (vs.empty()) continue;
     std::vector<std::int32_t> key;
     key.reserve(vs.size());
     for (ViewId v : vs) key.push_back(v.value());
-    merged[key] += inst.face_weight[i];
-  }
-  std::vector<std::vector<std::int32_t>> rows;
-  std::vector<double> weights;
-  for (auto& [k, w] : merged) {
-    rows.push_back(k);
-    weights.push_back(w);
+    auto [it, inserted] = index.try_emplace(key, rows.size());
+    if (inserted) {
+      rows.push_back(std::move(key));
+      weights.push_back(0.0);
+    }
+    weights[it->second] += inst.face_weight[i];
   }
   const std::size_t rows_merged = rows.size();
   std::size_t rows_dominated = 0, cols_dominated = 0;
@@ -49,7 +60,11 @@ Reduction reduce_instance(const Instance& inst, double rcc) {
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return rows[a].size() < rows[b].size(); });
     std::vector<char> dead(rows.size(), 0);
+    // Dominance checks are quadratic in the worst case: a work budget keeps the
+    // reduction cheap next to solving (stopping early is still exact).
+    std::int64_t budget = kDominanceBudget;
     for (std::size_t k : order) {
+      if (budget <= 0) break;
       if (dead[k]) continue;
       // Supersets of row k all contain its rarest view.
       auto rare = *std::min_element(rows[k].begin(), rows[k].end(),
@@ -57,6 +72,7 @@ Reduction reduce_instance(const Instance& inst, double rcc) {
       for (auto i : rows_of_view[rare]) {
         if (static_cast<std::size_t>(i) == k || dead[i] || rows[i].size() < rows[k].size()) continue;
         if (rows[i].size() == rows[k].size()) continue;  // equal rows were merged already
+        budget -= static_cast<std::int64_t>(rows[i].size());
         if (subset(rows[k], rows[i])) {
           dead[i] = 1;
           ++rows_dominated;
@@ -77,6 +93,7 @@ Reduction reduce_instance(const Instance& inst, double rcc) {
     std::vector<std::vector<std::int32_t>> cols(n);
     for (std::size_t r = 0; r < rows.size(); ++r)
       for (auto v : rows[r]) cols[v].push_back(static_cast<std::int32_t>(r));
+    budget = kDominanceBudget;
     for (std::size_t j = 0; j < n; ++j) {
       if (cols[j].empty()) {
         keep_col[j] = 0;
@@ -88,7 +105,8 @@ Reduction reduce_instance(const Instance& inst, double rcc) {
         if (cols[k].size() < cols[j].size()) continue;
         bool equal = cols[k].size() == cols[j].size() && inst.view_cost[k] == inst.view_cost[j];
         if (equal && k > j) continue;  // identical columns: keep the lower id
-        if (subset(cols[j], cols[k])) {
+        budget -= static_cast<std::int64_t>(cols[k].size());
+        if (budget > 0 && subset(cols[j], cols[k])) {
           keep_col[j] = 0;
           ++cols_dominated;
           break;

@@ -1,0 +1,112 @@
+// The vpbench command end to end, as a user runs it: exit statuses, messages
+// and files left behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "test_util.hpp"
+
+namespace vp {
+namespace {
+
+struct Run {
+  int status;
+  std::string out;  // stdout + stderr
+};
+
+Run vpbench(const std::string& args, const std::filesystem::path& dir) {
+  auto log = dir / "cmd.log";
+  std::string cmd = std::string(VPBENCH_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  int rc = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::filesystem::remove(log);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
+}
+
+TEST(Cli, SceneExtractInfoConvertSolveVerify) {
+  auto d = test::temp_dir();
+  auto p = [&](const char* f) { return (d / f).string(); };
+  ASSERT_EQ(vpbench("scene knot --detail 0.5 -o " + p("knot.ply"), d).status, 0);
+  auto ex = vpbench("extract " + p("knot.ply") +
+                        " --views sphere:80 --camera hfov=60,vfov=45,near=0.1,far=10,incidence=70 -o " + p("knot.vpi"),
+                    d);
+  ASSERT_EQ(ex.status, 0) << ex.out;
+  EXPECT_NE(ex.out.find("nonzeros"), std::string::npos);
+  auto info = vpbench("info " + p("knot.vpi"), d);
+  ASSERT_EQ(info.status, 0) << info.out;
+  EXPECT_NE(info.out.find("views         80"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("coverable"), std::string::npos);
+  ASSERT_EQ(vpbench("convert " + p("knot.vpi") + " " + p("knot.scp") + " --to orlib", d).status, 0);
+  ASSERT_EQ(vpbench("convert " + p("knot.scp") + " " + p("back.vpi") + " --to vpi", d).status, 0);
+  auto s = vpbench("solve " + p("knot.vpi") + " --solver lambda-greedy --param lambda=1 --rcc 0.99 -o " + p("l.json"), d);
+  ASSERT_EQ(s.status, 0) << s.out;
+  auto v = vpbench("verify " + p("knot.vpi") + " " + p("l.json"), d);
+  EXPECT_EQ(v.status, 0) << v.out;
+  EXPECT_NE(v.out.find("OK"), std::string::npos);
+  // The same solution does not verify against another instance.
+  auto other = vpbench("verify " + p("back.vpi") + " " + p("l.json"), d);
+  EXPECT_EQ(other.status, 1) << other.out;
+  EXPECT_NE(other.out.find("another instance"), std::string::npos) << other.out;
+  auto terrain = vpbench("extract --scene terrain --detail 0.3 --views hemisphere:50 -o " + p("t.vpi"), d);
+  EXPECT_EQ(terrain.status, 0) << terrain.out;
+}
+
+TEST(Cli, BadInputExitsTwoNamingTheFileAndLeavesNoOutput) {
+  auto d = test::temp_dir();
+  auto p = [&](const char* f) { return (d / f).string(); };
+  test::write_text(d / "bad.txt", " 3 4\n 1 2 x 1\n");
+  test::write_text(d / "bad.ply", "ply\nformat ascii 1.0\nelement vertex 9999\nend_header\n1 2\n");
+  struct Case {
+    std::string args, must_mention;
+  };
+  const Case cases[] = {
+      {"info " + p("bad.txt"), "line 2"},
+      {"info " + p("missing.vpi"), "no such file"},
+      {"info " + d.string(), "directory"},
+      {"convert " + p("bad.txt") + " " + p("out.vpi"), "bad.txt"},
+      {"extract " + p("bad.ply") + " -o " + p("out.vpi"), "bad.ply"},
+      {"extract --scene knot --camera hfov=0 -o " + p("out.vpi"), "hfov"},
+      {"extract --scene knot --camera near=5,far=1 -o " + p("out.vpi"), "near"},
+      {"extract --scene knot --views sphere:-3 -o " + p("out.vpi"), "view count"},
+      {"extract --scene nowhere -o " + p("out.vpi"), "unknown scene"},
+      {"extract --scene knot --detail 0.3 --views sphere:20 -o " + p("no/such/dir/out.vpi"), "does not exist"},
+      {"solve " + p("bad.txt") + " --solver greedy -o " + p("out.json"), "line 2"},
+      {"scene knot -o " + p("out.xyz"), "extension"},
+  };
+  for (const auto& c : cases) {
+    auto r = vpbench(c.args, d);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.must_mention), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_FALSE(std::filesystem::exists(d / "out.vpi")) << c.args;
+    EXPECT_FALSE(std::filesystem::exists(d / "out.json")) << c.args;
+  }
+  for (const auto& e : std::filesystem::directory_iterator(d)) {
+    auto name = e.path().filename().string();
+    EXPECT_TRUE(name == "bad.txt" || name == "bad.ply") << "left behind: " << name;
+  }
+  // rcc outside (0, 1]
+  ASSERT_EQ(vpbench("extract --scene cube --detail 0.25 --views sphere:20 -o " + p("c.vpi"), d).status, 0);
+  auto r = vpbench("solve " + p("c.vpi") + " --solver greedy --rcc 1.5 -o " + p("out.json"), d);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("rcc"), std::string::npos);
+}
+
+TEST(Cli, HelpAndSolverListingTellTheTruth) {
+  auto d = test::temp_dir();
+  auto help = vpbench("--help", d);
+  EXPECT_EQ(help.status, 0);
+  for (const char* verb : {"demo", "scene", "extract", "info", "convert", "solvers", "solve", "verify"})
+    EXPECT_NE(help.out.find(verb), std::string::npos) << verb;
+  auto list = vpbench("solvers", d);
+  EXPECT_EQ(list.status, 0);
+  for (const char* s : {"greedy", "lambda-greedy", "alternating-lambda", "ilp-cbc"})
+    EXPECT_NE(list.out.find(s), std::string::npos) << s;
+  EXPECT_EQ(vpbench("frobnicate", d).status, 2);
+}
+
+}  // namespace
+}  // namespace vp

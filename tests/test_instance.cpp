@@ -1,0 +1,146 @@
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include "core/error.hpp"
+#include "instance/formats.hpp"
+#include "mesh/scenes.hpp"
+#include "test_util.hpp"
+#include "visibility/extract.hpp"
+
+namespace vp {
+namespace {
+
+Instance small_extracted() {
+  TriMesh knot = make_scene("knot", {0.4, 1});
+  auto views = generate_views("sphere:40", knot);
+  Camera c;
+  c.near = -1;
+  resolve_camera_limits(c, knot.bounds());
+  Instance inst = extract_instance(knot, views, c, {});
+  inst.name = "knot-small";
+  inst.meta.emplace_back("source", "scene:knot detail=0.4");
+  return inst;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+TEST(NativeFormat, ExactRoundTrip) {
+  auto dir = test::temp_dir();
+  Instance a = small_extracted();
+  auto path = (dir / "k.vpi").string();
+  write_vpi(a, path);
+  Instance b = read_instance(path);
+  EXPECT_EQ(a.fingerprint(), b.fingerprint());
+  EXPECT_EQ(vpi_text(a), vpi_text(b));
+  EXPECT_EQ(b.num_views(), 40u);
+  EXPECT_EQ(b.face_weight, a.face_weight);  // doubles round-trip bit for bit
+  ASSERT_TRUE(b.camera.has_value());
+  EXPECT_EQ(b.views[3].position, a.views[3].position);
+  EXPECT_EQ(b.mesh.triangles, a.mesh.triangles);
+  EXPECT_EQ(b.meta_value("source"), "scene:knot detail=0.4");
+}
+
+TEST(OrlibFormat, RoundTripPlainAndGzip) {
+  auto dir = test::temp_dir();
+  test::write_text(dir / "tiny.txt", " 3 4\n 1 2 3 1\n 2 1 2\n 2 2 3\n 2 3 4\n");
+  Instance a = read_instance((dir / "tiny.txt").string());
+  EXPECT_EQ(a.num_faces(), 3u);
+  EXPECT_EQ(a.num_views(), 4u);
+  EXPECT_EQ(a.nnz(), 6u);
+  EXPECT_DOUBLE_EQ(a.view_cost[2], 3.0);
+  auto warnings = write_orlib_scp(a, (dir / "back.scp").string());
+  EXPECT_TRUE(warnings.empty());
+  Instance b = read_instance((dir / "back.scp").string(), InstanceFormat::OrlibScp);
+  EXPECT_EQ(a.fingerprint(), b.fingerprint());
+  // Native -> OR-Library -> native keeps the set system.
+  write_vpi(a, (dir / "t.vpi").string());
+  EXPECT_EQ(read_instance((dir / "t.vpi").string()).fingerprint(), a.fingerprint());
+  // gzip, detected by content.
+  gzFile gz = gzopen((dir / "tiny.txt.gz").c_str(), "wb");
+  std::string text = " 3 4\n 1 2 3 1\n 2 1 2\n 2 2 3\n 2 3 4\n";
+  gzwrite(gz, text.data(), static_cast<unsigned>(text.size()));
+  gzclose(gz);
+  EXPECT_EQ(read_instance((dir / "tiny.txt.gz").string()).fingerprint(), a.fingerprint());
+  // rail format: by column.
+  test::write_text(dir / "rail_tiny.txt", "3 4\n1 1 1\n1 2 1 2\n3 2 2 3\n1 1 3\n");
+  Instance r = read_instance((dir / "rail_tiny.txt").string(), InstanceFormat::OrlibRail);
+  EXPECT_EQ(r.num_views(), 4u);
+  EXPECT_EQ(r.nnz(), 6u);
+}
+
+TEST(OrlibFormat, Scp41FromSharedData) {
+  std::string path = test::shared_data() + "/orlib/scp41.txt";
+  VP_REQUIRE_SHARED(path);
+  Instance inst = read_instance(path);
+  EXPECT_EQ(inst.num_faces(), 200u);
+  EXPECT_EQ(inst.num_views(), 1000u);
+  EXPECT_EQ(inst.nnz(), 4009u);
+}
+
+TEST(OrlibFormat, Rail507FromSharedData) {
+  std::string path = test::shared_data() + "/orlib/rail507.txt";
+  VP_REQUIRE_SHARED(path);
+  Instance inst = read_instance(path);
+  EXPECT_EQ(inst.num_faces(), 507u);
+  EXPECT_EQ(inst.num_views(), 63009u);
+}
+
+TEST(Formats, MalformedFilesNameFileAndPosition) {
+  auto dir = test::temp_dir();
+  struct Case {
+    const char* name;
+    const char* text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"trunc.txt", " 3 4\n 1 2 3 1\n 2 1", "line 3"},
+      {"neg.txt", " -3 4\n", "line 1"},
+      {"range.txt", " 2 2\n 1 1\n 1 3\n 1 1\n", "line 3"},
+      {"text.txt", " 2 2\n 1 x\n", "line 2"},
+      {"dup.txt", " 1 2\n 1 1\n 2 1 1\n", "twice"},
+      {"empty.txt", "", "end of file"},
+      {"bad.vpi", "vpbench-instance 7\n", "version"},
+      {"counts.vpi", "vpbench-instance 1\nname x\ncounts 99999999 1 1 0 0\n", "cannot fit"},
+  };
+  for (const auto& c : cases) {
+    auto path = (dir / c.name).string();
+    test::write_text(dir / c.name, c.text);
+    std::string err = error_of([&] { read_instance(path); });
+    EXPECT_NE(err.find(path), std::string::npos) << c.name << ": " << err;
+    EXPECT_NE(err.find(c.expect), std::string::npos) << c.name << ": " << err;
+  }
+  EXPECT_NE(error_of([&] { read_instance(dir.string()); }).find("directory"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_instance((dir / "nope").string()); }).find("no such file"), std::string::npos);
+}
+
+TEST(Formats, NativeParserRejectsEveryTruncation) {
+  // Every prefix of a valid file is an error with a line number, never a crash.
+  Instance a = small_extracted();
+  a.mesh = {};  // keep the text small
+  std::string text = vpi_text(a);
+  for (std::size_t cut = 0; cut + 1 < text.size(); cut += std::max<std::size_t>(1, text.size() / 300)) {
+    std::string err = error_of([&] { parse_vpi(text.substr(0, cut), "t.vpi"); });
+    EXPECT_NE(err.find("t.vpi"), std::string::npos) << "cut at " << cut;
+  }
+}
+
+TEST(Formats, WritesAreAtomic) {
+  auto dir = test::temp_dir();
+  Instance a = small_extracted();
+  EXPECT_THROW(write_vpi(a, (dir / "no-such-dir" / "x.vpi").string()), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "no-such-dir"));
+  a.view_cost[0] = 0.5;
+  EXPECT_THROW(write_orlib_scp(a, (dir / "x.scp").string()), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.scp"));
+  for (const auto& e : std::filesystem::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << e.path();
+}
+
+}  // namespace
+}  // namespace vp

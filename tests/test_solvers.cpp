@@ -1,0 +1,253 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "instance/formats.hpp"
+#include "mesh/scenes.hpp"
+#include "solution/verify.hpp"
+#include "solvers/boundary.hpp"
+#include "solvers/solvers.hpp"
+#include "test_util.hpp"
+#include "visibility/extract.hpp"
+
+namespace vp {
+namespace {
+
+// A random instance with n views over m faces; every face in >= 1 view.
+Instance random_instance(std::mt19937& rng, int n, int m, bool unit) {
+  Instance inst;
+  std::vector<std::vector<FaceId>> sets(n);
+  for (int i = 0; i < m; ++i) {
+    int k = 1 + static_cast<int>(rng() % 3);
+    for (int q = 0; q < k; ++q) sets[rng() % n].push_back(FaceId(i));
+  }
+  for (int j = 0; j < n; ++j) {
+    std::sort(sets[j].begin(), sets[j].end());
+    sets[j].erase(std::unique(sets[j].begin(), sets[j].end()), sets[j].end());
+    inst.view_cost.push_back(unit ? 1.0 : 1.0 + static_cast<double>(rng() % 5));
+    inst.set_faces.insert(inst.set_faces.end(), sets[j].begin(), sets[j].end());
+    inst.set_offsets.push_back(static_cast<std::int64_t>(inst.set_faces.size()));
+  }
+  for (int i = 0; i < m; ++i) inst.face_weight.push_back(0.5 + static_cast<double>(rng() % 10));
+  inst.finalize("random");
+  return inst;
+}
+
+double brute_force(const Instance& inst, double rcc) {
+  const int n = static_cast<int>(inst.num_views());
+  double best = std::numeric_limits<double>::infinity();
+  const double need = rcc * inst.coverable_weight() * (1 - kCoverageTolerance);
+  for (std::uint32_t mask = 1; mask < (1u << n); ++mask) {
+    double cost = 0, cov = 0;
+    std::vector<char> c(inst.num_faces(), 0);
+    for (int j = 0; j < n; ++j)
+      if (mask >> j & 1) {
+        cost += inst.view_cost[j];
+        for (FaceId f : inst.faces_of(ViewId(j)))
+          if (!c[f.index()]++) cov += inst.face_weight[f.index()];
+      }
+    if (cov >= need) best = std::min(best, cost);
+  }
+  return best;
+}
+
+Solution run(const Instance& inst, const std::string& solver, double rcc, double time_limit = 10,
+             std::vector<std::string> params = {}, std::uint64_t seed = 1) {
+  RunOptions o;
+  o.solver = solver;
+  o.rcc = rcc;
+  o.time_limit = time_limit;
+  o.params = std::move(params);
+  o.seed = seed;
+  return run_solver(inst, "test", o);
+}
+
+TEST(Solvers, AgainstBruteForceOnRandomSmallInstances) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 12; ++trial) {
+    bool unit = trial % 2 == 0;
+    Instance inst = random_instance(rng, 8 + trial % 9, 25, unit);
+    for (double rcc : {1.0, 0.8}) {
+      double opt = brute_force(inst, rcc);
+      for (const auto& e : solver_registry()) {
+        Solution s = run(inst, e.info.name, rcc);
+        Verdict v = verify(inst, s);
+        ASSERT_TRUE(v.ok) << e.info.name << " trial " << trial << ": " << (v.problems.empty() ? "" : v.problems[0]);
+        EXPECT_GE(s.objective, opt - 1e-9) << e.info.name;
+        if (s.lower_bound) EXPECT_LE(*s.lower_bound, opt + 1e-9) << e.info.name;
+        if (e.info.caps.proves_optimality) {
+          EXPECT_EQ(s.status, SolveStatus::Optimal) << e.info.name;
+          EXPECT_NEAR(s.objective, opt, 1e-9) << e.info.name << " trial " << trial << " rcc " << rcc;
+        }
+      }
+    }
+  }
+}
+
+Instance knot_instance() {
+  TriMesh knot = make_scene("knot", {0.4, 1});
+  auto views = generate_views("sphere:60", knot);
+  Camera c;
+  c.near = -1;
+  resolve_camera_limits(c, knot.bounds());
+  return extract_instance(knot, views, c, {});
+}
+
+TEST(LambdaGreedy, IncrementalBoundaryEqualsRecomputationAfterEveryStep) {
+  Instance inst = knot_instance();
+  std::mt19937 rng(3);
+  for (int seq = 0; seq < 4; ++seq) {
+    BoundaryCover bc(inst);
+    for (int step = 0; step < 12; ++step) {
+      ViewId v(static_cast<std::int32_t>(rng() % inst.num_views()));
+      double predicted = bc.boundary() + bc.delta_boundary(v);
+      bc.select(v);
+      EXPECT_NEAR(bc.boundary(), bc.boundary_from_scratch(), 1e-9 * (1 + bc.boundary()));
+      EXPECT_NEAR(bc.boundary(), predicted, 1e-9 * (1 + bc.boundary()));
+    }
+  }
+}
+
+TEST(LambdaGreedy, LambdaZeroEqualsGreedy) {
+  Instance inst = knot_instance();
+  for (double rcc : {1.0, 0.99, 0.9}) {
+    Solution g = run(inst, "greedy", rcc), l = run(inst, "lambda-greedy", rcc, 10, {"lambda=0"});
+    EXPECT_EQ(g.selected, l.selected) << "rcc " << rcc;
+  }
+}
+
+TEST(LambdaGreedy, LambdaOnePicksTheCompactView) {
+  // A strip of 4 unit squares (8 triangles) in a row. After the first view
+  // covers square 0, two candidates add the same area: one covers squares
+  // 1 and 3 (two pieces, long boundary), the other squares 1 and 2 (compact).
+  TriMesh strip;
+  for (int k = 0; k <= 4; ++k) {
+    strip.vertices.push_back(Vec3(k, 0, 0));
+    strip.vertices.push_back(Vec3(k, 1, 0));
+  }
+  for (int k = 0; k < 4; ++k) {
+    int a = 2 * k, b = 2 * k + 1, c = 2 * k + 2, d = 2 * k + 3;
+    strip.triangles.push_back({a, c, d});
+    strip.triangles.push_back({a, d, b});
+  }
+  MeshEdges e = build_edges(strip);
+  Instance inst;
+  auto sq = [](std::initializer_list<int> s) {
+    std::vector<FaceId> f;
+    for (int q : s) {
+      f.push_back(FaceId(2 * q));
+      f.push_back(FaceId(2 * q + 1));
+    }
+    return f;
+  };
+  std::vector<std::vector<FaceId>> sets = {sq({0}), sq({1, 3}), sq({1, 2}), sq({3})};
+  for (auto& s : sets) {
+    inst.view_cost.push_back(1);
+    inst.set_faces.insert(inst.set_faces.end(), s.begin(), s.end());
+    inst.set_offsets.push_back(static_cast<std::int64_t>(inst.set_faces.size()));
+  }
+  inst.face_weight.assign(8, 0.5);
+  inst.edge_length = e.length;
+  inst.edge_offsets = e.offsets;
+  inst.edge_faces = e.faces;
+  inst.finalize("strip");
+  BoundaryCover bc(inst);
+  bc.select(ViewId(0));
+  EXPECT_EQ(bc.nbv(1.0), ViewId(2)) << "lambda = 1 prefers the shorter boundary";
+  EXPECT_EQ(bc.nbv(0.0), ViewId(1)) << "lambda = 0 is greedy: equal area, lowest id";
+  EXPECT_NEAR(bc.boundary(), 4.0, 1e-12);
+}
+
+TEST(Solvers, OrlibKnownOptimaProvedByCbc) {
+  const std::pair<const char*, double> rows[] = {{"scp41", 429}, {"scp42", 512}, {"scp43", 516},
+                                                 {"scp44", 494}, {"scp45", 512}, {"scp51", 253}};
+  for (auto [name, opt] : rows) {
+    std::string path = test::shared_data() + "/orlib/" + name + ".txt";
+    VP_REQUIRE_SHARED(path);
+    Instance inst = read_instance(path);
+    Solution s = run(inst, "ilp-cbc", 1.0, 120);
+    EXPECT_EQ(s.status, SolveStatus::Optimal) << name;
+    EXPECT_DOUBLE_EQ(s.objective, opt) << name;
+    EXPECT_TRUE(verify(inst, s).ok) << name;
+  }
+}
+
+TEST(Solvers, ShippedInstancesKeepTheirProvenOptima) {
+  // instances/cube-sphere12.vpi: the cube scene with 12 sphere views, optimum
+  // proven by ilp-cbc and recorded in instances/OPTIMA.tsv.
+  std::string dir = std::string(VPBENCH_SOURCE_DIR) + "/instances";
+  std::ifstream tsv(dir + "/OPTIMA.tsv");
+  ASSERT_TRUE(tsv.good()) << "instances/OPTIMA.tsv missing";
+  std::string line;
+  std::getline(tsv, line);
+  int rows = 0;
+  while (std::getline(tsv, line)) {
+    std::istringstream in(line);
+    std::string file;
+    double rcc, opt;
+    in >> file >> rcc >> opt;
+    Instance inst = read_instance(dir + "/" + file);
+    Solution s = run(inst, "ilp-cbc", rcc, 60);
+    EXPECT_EQ(s.status, SolveStatus::Optimal) << file;
+    EXPECT_DOUBLE_EQ(s.objective, opt) << file << " rcc " << rcc;
+    Solution g = run(inst, "greedy", rcc);
+    EXPECT_GE(g.objective, opt) << file;
+    ++rows;
+  }
+  EXPECT_GT(rows, 0);
+}
+
+TEST(Verify, RejectsMissingCoverageUnknownViewsAndForeignInstances) {
+  std::mt19937 rng(11);
+  Instance inst = random_instance(rng, 10, 30, true);
+  Solution s = run(inst, "greedy", 1.0);
+  ASSERT_TRUE(verify(inst, s).ok);
+  Solution miss = s;
+  miss.selected.pop_back();
+  EXPECT_FALSE(verify(inst, miss).ok);
+  Solution unknown = s;
+  unknown.selected.push_back(ViewId(999));
+  EXPECT_FALSE(verify(inst, unknown).ok);
+  Solution twice = s;
+  twice.selected.push_back(s.selected[0]);
+  EXPECT_FALSE(verify(inst, twice).ok);
+  Solution foreign = s;
+  foreign.instance_fingerprint = "0123456789abcdef";
+  EXPECT_FALSE(verify(inst, foreign).ok);
+  Solution lied = s;
+  lied.objective -= 1;
+  EXPECT_FALSE(verify(inst, lied).ok);
+}
+
+TEST(Solvers, SameSeedSameAnswerAndParamsValidated) {
+  Instance inst = knot_instance();
+  for (const auto& e : solver_registry()) {
+    Solution a = run(inst, e.info.name, 0.99, 5), b = run(inst, e.info.name, 0.99, 5);
+    EXPECT_EQ(a.selected, b.selected) << e.info.name;
+  }
+  EXPECT_THROW(run(inst, "greedy", 1.0, 10, {"nope=1"}), InputError);
+  EXPECT_THROW(run(inst, "lambda-greedy", 1.0, 10, {"lambda=abc"}), InputError);
+  EXPECT_THROW(run(inst, "lambda-greedy", 1.0, 10, {"lambda=-1"}), InputError);
+  EXPECT_THROW(run(inst, "greedy", 1.5), InputError);
+  EXPECT_THROW(run(inst, "greedy", 0.0), InputError);
+  EXPECT_THROW(run(inst, "no-such-solver", 1.0), InputError);
+}
+
+TEST(Solvers, TimeLimitIsHonouredByCbc) {
+  std::string path = test::shared_data() + "/orlib/scp41.txt";
+  VP_REQUIRE_SHARED(path);
+  Instance inst = read_instance(path);
+  std::fill(inst.view_cost.begin(), inst.view_cost.end(), 1.0);  // unicost scp41: CBC cannot close it quickly
+  inst.finalize("scp41-unicost");
+  Solution s = run(inst, "ilp-cbc", 1.0, 1.0);
+  EXPECT_LE(s.time_s, 1.5);
+  EXPECT_TRUE(verify(inst, s).ok);
+  ASSERT_TRUE(s.lower_bound.has_value());
+  EXPECT_LE(*s.lower_bound, 38.0);  // best known unicost value
+}
+
+}  // namespace
+}  // namespace vp

@@ -1,0 +1,57 @@
+#pragma once
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "mesh/mesh.hpp"
+
+namespace vp::test {
+
+inline std::filesystem::path temp_dir() {
+  auto base = std::filesystem::temp_directory_path() /
+              ("vpbench-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::filesystem::create_directories(base);
+  return base;
+}
+
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+inline std::string shared_data() {
+  if (const char* env = std::getenv("VPBENCH_SHARED_DATA")) return env;
+  return VPBENCH_SHARED_DATA;
+}
+
+// Skips the test, saying why, when a file of ../shared/data is absent.
+#define VP_REQUIRE_SHARED(path)                                                                   \
+  do {                                                                                            \
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << (path) << " (skipped)"; \
+  } while (0)
+
+// An axis-aligned square in the plane `axis` = offset, normal along +axis
+// (or -axis with flip), as two triangles appended to `m`.
+inline void add_square(TriMesh& m, int axis, double offset, double half, bool flip, const Vec3& centre = Vec3::Zero()) {
+  int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  auto base = static_cast<std::int32_t>(m.vertices.size());
+  for (int k = 0; k < 4; ++k) {
+    Vec3 p = centre;
+    p[axis] = offset;
+    p[u] += (k == 1 || k == 2) ? half : -half;
+    p[v] += (k >= 2) ? half : -half;
+    m.vertices.push_back(p);
+  }
+  if (!flip) {
+    m.triangles.push_back({base, base + 1, base + 2});
+    m.triangles.push_back({base, base + 2, base + 3});
+  } else {
+    m.triangles.push_back({base, base + 2, base + 1});
+    m.triangles.push_back({base, base + 3, base + 2});
+  }
+}
+
+}  // namespace vp::test

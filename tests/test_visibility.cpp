@@ -1,0 +1,217 @@
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "core/error.hpp"
+#include "instance/formats.hpp"
+#include "mesh/scenes.hpp"
+#include "test_util.hpp"
+#include "visibility/extract.hpp"
+
+namespace vp {
+namespace {
+
+View axis_view(int axis, double sign, double dist) {
+  View v;
+  v.position = Vec3::Zero();
+  v.position[axis] = sign * dist;
+  v.direction = -v.position.normalized();
+  v.up = axis == 2 ? Vec3::UnitY() : Vec3::UnitZ();
+  return v;
+}
+
+std::vector<View> six_views(double dist) {
+  std::vector<View> vs;
+  for (int a = 0; a < 3; ++a)
+    for (double s : {1.0, -1.0}) vs.push_back(axis_view(a, s, dist));
+  return vs;
+}
+
+Camera camera(double near, double far, double incidence = 70) {
+  Camera c;
+  c.hfov_deg = 60;
+  c.vfov_deg = 60;
+  c.near = near;
+  c.far = far;
+  c.incidence_deg = incidence;
+  c.width = 64;
+  c.height = 64;
+  return c;
+}
+
+TEST(Visibility, CubeFacesAreSeenExactlyByTheViewTheyFace) {
+  TriMesh cube = make_scene("cube", {0.0625, 1});
+  ASSERT_EQ(cube.num_faces(), 12u);
+  RayScene scene(cube);
+  auto seen = visible_faces(scene, six_views(5), camera(0.1, 20), {});
+  const auto& g = scene.faces();
+  std::size_t total = 0;
+  for (std::size_t v = 0; v < 6; ++v) {
+    ASSERT_EQ(seen[v].size(), 2u) << "view " << v;
+    Vec3 towards_camera = -six_views(5)[v].direction;
+    for (FaceId f : seen[v]) EXPECT_GT(g.normal[f.index()].dot(towards_camera), 0.999);
+    total += seen[v].size();
+  }
+  EXPECT_EQ(total, 12u);
+}
+
+TEST(Visibility, IncidenceLimitDecidesObliqueFaces) {
+  TriMesh cube = make_scene("cube", {0.0625, 1});
+  RayScene scene(cube);
+  View v;
+  v.position = Vec3(4, 0, 4);  // 45 degrees from the +x and +z faces
+  v.direction = -v.position.normalized();
+  auto wide = visible_faces(scene, {v}, camera(0.1, 20, 60), {});
+  auto narrow = visible_faces(scene, {v}, camera(0.1, 20, 30), {});
+  EXPECT_EQ(wide[0].size(), 4u);  // both faces, two triangles each
+  EXPECT_TRUE(narrow[0].empty());
+}
+
+TEST(Visibility, APlateHiddenBehindAnotherIsNotSeen) {
+  TriMesh m;
+  test::add_square(m, 2, 0.0, 1.0, false);  // lower plate, facing up
+  test::add_square(m, 2, 1.0, 1.5, false);  // upper plate, larger, facing up
+  RayScene scene(m);
+  View v = axis_view(2, 1.0, 5);
+  auto seen = visible_faces(scene, {v}, camera(0.1, 20), {});
+  ASSERT_EQ(seen[0].size(), 2u);
+  for (FaceId f : seen[0]) EXPECT_GE(f.value(), 2) << "the lower plate is occluded";
+  // Without the upper plate the lower one is visible.
+  TriMesh alone;
+  test::add_square(alone, 2, 0.0, 1.0, false);
+  RayScene s2(alone);
+  EXPECT_EQ(visible_faces(s2, {v}, camera(0.1, 20), {})[0].size(), 2u);
+}
+
+TEST(Visibility, NearAndFarLimits) {
+  TriMesh cube = make_scene("cube", {0.0625, 1});
+  RayScene scene(cube);
+  View v = axis_view(0, 1.0, 5);  // the +x face is 4 away
+  EXPECT_EQ(visible_faces(scene, {v}, camera(0.1, 10), {})[0].size(), 2u);
+  EXPECT_TRUE(visible_faces(scene, {v}, camera(0.1, 3.5), {})[0].empty()) << "beyond far (resolution, eq. 2)";
+  EXPECT_TRUE(visible_faces(scene, {v}, camera(4.5, 10), {})[0].empty()) << "inside near (focus, eq. 3)";
+}
+
+TEST(Visibility, FacesAndPixelsModesAgreeOnSimpleScenes) {
+  TriMesh cube = make_scene("cube", {0.25, 1});  // 4 x 4 cells a side
+  RayScene scene(cube);
+  ExtractOptions faces, pixels;
+  pixels.mode = SamplingMode::Pixels;
+  auto a = visible_faces(scene, six_views(6), camera(0.1, 20), faces);
+  auto b = visible_faces(scene, six_views(6), camera(0.1, 20), pixels);
+  for (std::size_t v = 0; v < 6; ++v) {
+    EXPECT_EQ(a[v].size(), 32u);
+    EXPECT_EQ(a[v], b[v]) << "view " << v;
+  }
+}
+
+TEST(Visibility, TiltedCameraFrustum) {
+  // Small plates on a circle of radius 10 around the camera, each facing it,
+  // at bearings -55, -45, ..., 55 degrees; the camera looks at bearing 20 with
+  // a 60-degree horizontal field of view: it sees bearings -5 .. 45.
+  TriMesh m;
+  std::vector<double> bearings;
+  for (int b = -55; b <= 55; b += 10) bearings.push_back(b);
+  for (double b : bearings) {
+    double a = b * std::numbers::pi / 180;
+    Vec3 c(10 * std::cos(a), 10 * std::sin(a), 0);
+    Vec3 n = -c.normalized(), u = Vec3::UnitZ().cross(n).normalized(), w = n.cross(u);
+    auto base = static_cast<std::int32_t>(m.vertices.size());
+    for (auto [x, y] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) m.vertices.push_back(c + 0.3 * (x * u + y * w));
+    m.triangles.push_back({base, base + 1, base + 2});
+    m.triangles.push_back({base, base + 2, base + 3});
+  }
+  RayScene scene(m);
+  View v;
+  v.position = Vec3::Zero();
+  double yaw = 20 * std::numbers::pi / 180;
+  v.direction = Vec3(std::cos(yaw), std::sin(yaw), 0);
+  Camera c = camera(0.1, 50);
+  c.vfov_deg = 45;
+  auto seen = visible_faces(scene, {v}, c, {});
+  std::vector<FaceId> expect;
+  for (std::size_t k = 0; k < bearings.size(); ++k)
+    if (bearings[k] > -10 && bearings[k] < 50) {
+      expect.push_back(FaceId(static_cast<std::int32_t>(2 * k)));
+      expect.push_back(FaceId(static_cast<std::int32_t>(2 * k + 1)));
+    }
+  EXPECT_EQ(seen[0], expect);
+  // Pitched up by 40 degrees the 45-degree vertical field misses them all.
+  double pitch = 40 * std::numbers::pi / 180;
+  v.direction = Vec3(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+  EXPECT_TRUE(visible_faces(scene, {v}, c, {})[0].empty());
+}
+
+TEST(Visibility, ViewsInsideTheSolidOrTooCloseAreDropped) {
+  TriMesh cube = make_scene("cube", {0.0625, 1});
+  std::vector<View> views = six_views(5);
+  View inside = axis_view(0, 1.0, 0.5);
+  View close = axis_view(1, 1.0, 1.05);
+  views.push_back(inside);
+  views.push_back(close);
+  ExtractStats st;
+  Instance inst = extract_instance(cube, views, camera(0.2, 20), {}, &st);
+  EXPECT_EQ(inst.num_views(), 6u);
+  EXPECT_EQ(st.dropped_inside, 1u);
+  EXPECT_EQ(st.dropped_close, 1u);
+}
+
+TEST(Visibility, ExtractionIsIdenticalForOneAndTwoThreads) {
+  TriMesh knot = make_scene("knot", {0.5, 1});
+  auto views = generate_views("sphere:60", knot);
+  Camera c;
+  c.near = -1;
+  resolve_camera_limits(c, knot.bounds());
+  ExtractOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  one.samples = two.samples = 3;
+  std::string a = vpi_text(extract_instance(knot, views, c, one));
+  std::string b = vpi_text(extract_instance(knot, views, c, two));
+  EXPECT_EQ(a, b);
+  EXPECT_GT(a.size(), 1000u);
+}
+
+TEST(Views, GeneratorsAndViewFiles) {
+  TriMesh knot = make_scene("knot", {0.5, 1});
+  EXPECT_EQ(generate_views("sphere:50", knot).size(), 50u);
+  auto hemi = generate_views("hemisphere:40", knot);
+  ASSERT_EQ(hemi.size(), 40u);
+  for (const auto& v : hemi) EXPECT_GE(v.position.z(), knot.bounds().centre().z());
+  auto normals = generate_views("normals:30,standoff=0.5", knot);
+  ASSERT_EQ(normals.size(), 30u);
+  EXPECT_FALSE(generate_views("grid:spacing=2,height=0.5,yaw=4,pitch=0;20", knot).empty());
+  auto dir = test::temp_dir();
+  test::write_text(dir / "v.csv", "px,py,pz,dx,dy,dz\n0,0,5,0,0,-1\n1,0,5,0,0,-2,0,1,0,2\n");
+  auto f = generate_views("file:" + (dir / "v.csv").string(), knot);
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_DOUBLE_EQ(f[1].cost, 2.0);
+  EXPECT_NEAR(f[1].direction.norm(), 1.0, 1e-12);
+  test::write_text(dir / "v.json", R"({"views": [{"position": [0,0,5], "direction": [0,0,-1], "cost": 3}]})");
+  EXPECT_DOUBLE_EQ(read_view_file((dir / "v.json").string())[0].cost, 3.0);
+  test::write_text(dir / "zero.csv", "0,0,5,0,0,0\n");
+  try {
+    read_view_file((dir / "zero.csv").string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 1"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("zero"), std::string::npos);
+  }
+  EXPECT_THROW(generate_views("cylinder:10", knot), InputError);
+  EXPECT_THROW(generate_views("sphere:0", knot), InputError);
+}
+
+TEST(Camera, InvalidCamerasAreRejected) {
+  EXPECT_THROW(camera(1, 0.5).validate("t"), InputError);
+  Camera c = camera(0.1, 10);
+  c.hfov_deg = 0;
+  EXPECT_THROW(c.validate("t"), InputError);
+  EXPECT_THROW(parse_camera("hfov=abc"), InputError);
+  EXPECT_THROW(parse_camera("zoom=2"), InputError);
+  Camera p = parse_camera("hfov=50,far=12");
+  EXPECT_DOUBLE_EQ(p.hfov_deg, 50);
+  EXPECT_DOUBLE_EQ(p.far, 12);
+}
+
+}  // namespace
+}  // namespace vp
