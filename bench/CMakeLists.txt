@@ -1,1 +1,8 @@
-
+# Google Benchmark microbenchmarks: speed targets are measured here, never
+# asserted in unit tests. docs/performance.md records the figures.
+add_executable(bench_extract bench_extract.cpp)
+target_link_libraries(bench_extract PRIVATE vpcore benchmark::benchmark embree TBB::tbb)
+target_compile_definitions(bench_extract PRIVATE VPBENCH_SHARED_DATA="${VPBENCH_SHARED_DATA}")
+add_executable(bench_solvers bench_solvers.cpp)
+target_link_libraries(bench_solvers PRIVATE vpsolvers vpcore benchmark::benchmark)
+target_compile_definitions(bench_solvers PRIVATE VPBENCH_SHARED_DATA="${VPBENCH_SHARED_DATA}")
