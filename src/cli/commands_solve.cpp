@@ -125,10 +125,6 @@ int demo(const DemoArgs& a) {
              "verified");
   for (double rcc : {0.99, 1.0})
     for (const auto& e : solver_registry()) {
-      // CBC does not honour its time limit inside the root node of the large
-      // partial-cover model (docs/performance.md): the demo proves bounds at
-      // full cover only, where the model is small.
-      if (e.info.caps.proves_optimality && rcc < 1.0) continue;
       RunOptions opt;
       opt.solver = e.info.name;
       opt.rcc = rcc;
