@@ -11,11 +11,13 @@ BoundaryCover::BoundaryCover(const Instance& inst)
       edge_count_(inst.num_edges(), 0),
       degree_(inst.num_edges(), 0),
       overlap_(inst.num_views(), 0),
-      d_area_(inst.num_views(), 0),
+      gain_(inst.num_views(), 0),
       d_bnd_(inst.num_views(), 0),
       fresh_(inst.num_views(), 0),
       scratch_(inst.num_edges(), 0),
+      uncovered_(inst.num_views(), 0),
       dirty_mark_(inst.num_views(), -1) {
+  reset();
   for (std::size_t e = 0; e < inst.num_edges(); ++e)
     degree_[e] = static_cast<std::int32_t>(inst.faces_of_edge(EdgeId(static_cast<std::int32_t>(e))).size());
 }
@@ -26,16 +28,24 @@ void BoundaryCover::reset() {
   std::fill(edge_count_.begin(), edge_count_.end(), 0);
   std::fill(overlap_.begin(), overlap_.end(), 0);
   std::fill(fresh_.begin(), fresh_.end(), 0);
+  // Area gains in face order, the same arithmetic as greedy_order (so that
+  // NBV(0) reproduces Chvatal's greedy bit for bit).
+  for (std::size_t j = 0; j < inst_.num_views(); ++j) {
+    double g = 0;
+    auto fs = inst_.faces_of(ViewId(static_cast<std::int32_t>(j)));
+    for (FaceId f : fs) g += inst_.face_weight[f.index()];
+    gain_[j] = g;
+    uncovered_[j] = static_cast<std::int32_t>(fs.size());
+  }
   order_.clear();
   area_ = boundary_ = 0;
 }
 
 void BoundaryCover::refresh(std::size_t j) {
-  double da = 0, dl = 0;
+  double dl = 0;
   touched_.clear();
   for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j)))) {
     if (covered_[f.index()]) continue;
-    da += inst_.face_weight[f.index()];
     for (EdgeId e : inst_.edges_of(f)) {
       if (scratch_[e.index()]++ == 0) touched_.push_back(e.value());
     }
@@ -45,15 +55,11 @@ void BoundaryCover::refresh(std::size_t j) {
     dl += inst_.edge_length[e] * (static_cast<int>(on_boundary(e, c + scratch_[e])) - static_cast<int>(on_boundary(e, c)));
     scratch_[e] = 0;
   }
-  d_area_[j] = da;
   d_bnd_[j] = dl;
   fresh_[j] = 1;
 }
 
-double BoundaryCover::delta_area(ViewId v) {
-  if (!fresh_[v.index()]) refresh(v.index());
-  return d_area_[v.index()];
-}
+double BoundaryCover::delta_area(ViewId v) { return uncovered_[v.index()] > 0 ? gain_[v.index()] : 0.0; }
 
 double BoundaryCover::delta_boundary(ViewId v) {
   if (!fresh_[v.index()]) refresh(v.index());
@@ -63,7 +69,7 @@ double BoundaryCover::delta_boundary(ViewId v) {
 void BoundaryCover::select(ViewId v) {
   if (selected_[v.index()]) return;
   if (!fresh_[v.index()]) refresh(v.index());
-  area_ += d_area_[v.index()];
+  area_ += delta_area(v);
   boundary_ += d_bnd_[v.index()];
   selected_[v.index()] = 1;
   order_.push_back(v);
@@ -80,7 +86,11 @@ void BoundaryCover::select(ViewId v) {
   for (FaceId f : inst_.faces_of(v)) {
     if (covered_[f.index()]) continue;
     covered_[f.index()] = 1;
-    for (ViewId w : inst_.views_of(f)) ++overlap_[w.index()];
+    for (ViewId w : inst_.views_of(f)) {
+      ++overlap_[w.index()];
+      gain_[w.index()] -= inst_.face_weight[f.index()];
+      --uncovered_[w.index()];
+    }
     mark(f);
     for (EdgeId e : inst_.edges_of(f)) {
       ++edge_count_[e.index()];

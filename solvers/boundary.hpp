@@ -58,7 +58,8 @@ class BoundaryCover {
   std::vector<int> edge_count_;
   std::vector<std::int32_t> degree_;
   std::vector<int> overlap_;          // |S_j intersect F|
-  std::vector<double> d_area_, d_bnd_;
+  std::vector<double> gain_, d_bnd_;    // gain_: exact area gain, maintained by decrement
+  std::vector<std::int32_t> uncovered_;  // uncovered faces per view (exact zero test)
   std::vector<char> fresh_;
   std::vector<int> scratch_;          // per-edge increments while evaluating
   std::vector<std::int32_t> touched_, dirty_mark_;

@@ -2,7 +2,7 @@
 // the set-covering problem", Math. Oper. Res. 4(3), 1979): repeatedly take the
 // view with the most uncovered weight per unit cost, until the rcc target is
 // met; then drop redundant views. Gains only shrink as coverage grows
-// (submodularity), so a lazy priority queue re-evaluates only the top entry.
+// (submodularity), so a lazy priority queue re-queues only stale top entries.
 // Ties go to the lowest view id, so runs are deterministic. This is the
 // "Purely Greedy" baseline of Kaba et al. 2017, Table 1.
 #include <queue>
@@ -13,6 +13,25 @@
 namespace vp {
 
 std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverState& s) {
+  // Exact gains maintained by decrement: when a face becomes covered, every
+  // view containing it loses its weight. Each face-view pair is touched once
+  // per run, so the whole construction costs about two passes over the
+  // nonzeros. The priority queue is lazy only in that entries whose stored
+  // score no longer equals the current one are re-queued.
+  const std::size_t n = inst.num_views();
+  std::vector<double> gain(n, 0.0);
+  std::vector<std::int32_t> uncovered(n, 0);  // exact zero test, immune to rounding
+  for (std::size_t j = 0; j < n; ++j) {
+    double g = 0;  // locals: no store-to-load chain through gain[j]
+    std::int32_t u = 0;
+    for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j))))
+      if (s.count(f) == 0) {
+        g += inst.face_weight[f.index()];
+        ++u;
+      }
+    gain[j] = g;
+    uncovered[j] = u;
+  }
   struct Entry {
     double score;
     std::int32_t view;
@@ -21,23 +40,28 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
       return view > o.view;
     }
   };
-  std::priority_queue<Entry> pq;
-  for (std::size_t j = 0; j < inst.num_views(); ++j) {
-    ViewId v(static_cast<std::int32_t>(j));
-    if (s.selected(v)) continue;
-    double g = s.gain(v);
-    if (g > 0) pq.push({g / inst.view_cost[j], v.value()});
-  }
+  std::vector<Entry> heap;
+  for (std::size_t j = 0; j < n; ++j)
+    if (!s.selected(ViewId(static_cast<std::int32_t>(j))) && uncovered[j] > 0 && gain[j] > 0)
+      heap.push_back({gain[j] / inst.view_cost[j], static_cast<std::int32_t>(j)});
+  std::priority_queue<Entry> pq(std::less<Entry>(), std::move(heap));
   while (s.covered() < required && !pq.empty()) {
     Entry top = pq.top();
     pq.pop();
-    ViewId v(top.view);
-    double score = s.gain(v) / inst.view_cost[v.index()];
-    if (score <= 0) continue;
-    if (score < top.score && !pq.empty() && Entry{score, top.view} < pq.top()) {
+    const auto j = static_cast<std::size_t>(top.view);
+    if (s.selected(ViewId(top.view)) || uncovered[j] == 0 || !(gain[j] > 0)) continue;
+    double score = gain[j] / inst.view_cost[j];
+    if (score != top.score) {
       pq.push({score, top.view});  // stale: re-queue with its current score
       continue;
     }
+    ViewId v(top.view);
+    for (FaceId f : inst.faces_of(v))
+      if (s.count(f) == 0)
+        for (ViewId w : inst.views_of(f)) {
+          gain[w.index()] -= inst.face_weight[f.index()];
+          --uncovered[w.index()];
+        }
     s.select(v);
   }
   return s.order();
