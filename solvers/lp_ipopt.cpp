@@ -1,0 +1,241 @@
+// LP relaxation solved by Ipopt (interior point, sparse Jacobian, zero Hessian)
+// plus randomized rounding (Raghavan & Thompson 1987; for set cover see
+// Vazirani, "Approximation Algorithms", ch. 14):
+//   rcc = 1:  min c^T x  s.t.  sum_{j ∋ i} x_j >= 1,  0 <= x <= 1
+//   rcc < 1:  min c^T x  s.t.  y_i - sum_{j ∋ i} x_j <= 0,  sum_i a_i y_i >= R,  0 <= x, y <= 1
+// The lower bound is not Ipopt's objective (interior points are approximate)
+// but the value of a dual-feasible point built from Ipopt's multipliers, valid
+// by weak duality for any multipliers >= 0:
+//   rcc = 1:  LB = sum_i u_i - sum_j max(0, sum_{i in S_j} u_i - c_j)
+//   rcc < 1:  LB = q R - sum_i max(0, q a_i - p_i) - sum_j max(0, sum_{i in S_j} p_i - c_j)
+// (the max terms are the duals of the upper bounds x <= 1, y <= 1), rounded up
+// for integral costs. Rounding: select view j with probability min(1, alpha x_j),
+// complete greedily, remove redundant views; repeated, best kept.
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <random>
+
+#include "solvers/coverage.hpp"
+#include "solvers/solvers.hpp"
+
+namespace vp {
+
+namespace {
+using Ipopt::Index;
+using Ipopt::Number;
+
+class CoverLp final : public Ipopt::TNLP {
+ public:
+  CoverLp(const Problem& p, const Termination& term) : p_(p), term_(term) {
+    const Instance& inst = p.inst;
+    for (std::size_t i = 0; i < inst.num_faces(); ++i)
+      if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) rows_.push_back(static_cast<Index>(i));
+    partial_ = p.rcc < 1.0;
+    n_ = static_cast<Index>(inst.num_views());
+    nvars_ = n_ + (partial_ ? static_cast<Index>(rows_.size()) : 0);
+    ncons_ = static_cast<Index>(rows_.size()) + (partial_ ? 1 : 0);
+    for (std::size_t k = 0; k < rows_.size(); ++k) {
+      for (ViewId v : inst.views_of(FaceId(rows_[k]))) {
+        jr_.push_back(static_cast<Index>(k));
+        jc_.push_back(v.value());
+        jv_.push_back(partial_ ? -1.0 : 1.0);
+      }
+      if (partial_) {
+        jr_.push_back(static_cast<Index>(k));
+        jc_.push_back(n_ + static_cast<Index>(k));
+        jv_.push_back(1.0);
+      }
+    }
+    if (partial_)
+      for (std::size_t k = 0; k < rows_.size(); ++k) {
+        jr_.push_back(static_cast<Index>(rows_.size()));
+        jc_.push_back(n_ + static_cast<Index>(k));
+        jv_.push_back(inst.face_weight[rows_[k]]);
+      }
+  }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+    n = nvars_;
+    m = ncons_;
+    nnz_jac = static_cast<Index>(jv_.size());
+    nnz_h = 0;  // linear program: the Hessian of the Lagrangian is zero
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    for (Index j = 0; j < n; ++j) xl[j] = 0, xu[j] = 1;
+    for (Index i = 0; i < m; ++i) {
+      if (!partial_) gl[i] = 1, gu[i] = 2e19;
+      else if (i < static_cast<Index>(rows_.size())) gl[i] = -2e19, gu[i] = 0;
+      else gl[i] = p_.required, gu[i] = 2e19;
+    }
+    return true;
+  }
+  bool get_starting_point(Index n, bool, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+    for (Index j = 0; j < n; ++j) x[j] = 0.5;
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    f = 0;
+    for (Index j = 0; j < n_; ++j) f += p_.inst.view_cost[j] * x[j];
+    return true;
+  }
+  bool eval_grad_f(Index n, const Number*, bool, Number* g) override {
+    for (Index j = 0; j < n; ++j) g[j] = j < n_ ? p_.inst.view_cost[j] : 0.0;
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    for (Index i = 0; i < m; ++i) g[i] = 0;
+    for (std::size_t k = 0; k < jv_.size(); ++k) g[jr_[k]] += jv_[k] * x[jc_[k]];
+    return true;
+  }
+  bool eval_jac_g(Index, const Number*, bool, Index, Index nele, Index* ir, Index* jc, Number* v) override {
+    if (!v) {
+      for (Index k = 0; k < nele; ++k) ir[k] = jr_[k], jc[k] = jc_[k];
+    } else {
+      for (Index k = 0; k < nele; ++k) v[k] = jv_[k];
+    }
+    return true;
+  }
+  bool eval_h(Index, const Number*, bool, Number, Index, const Number*, bool, Index, Index*, Index*, Number*) override {
+    return true;
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number, Number,
+                             Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    return !term_.stop();
+  }
+  void finalize_solution(Ipopt::SolverReturn status, Index, const Number* x, const Number*, const Number*, Index m,
+                         const Number*, const Number* lambda, Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    status_ = status;
+    x_.assign(x, x + n_);
+    lambda_.assign(lambda, lambda + m);
+    obj_ = obj;
+  }
+
+  // The weak-duality bound of the header comment from the multipliers.
+  double dual_bound() const {
+    const Instance& inst = p_.inst;
+    if (lambda_.empty()) return 0;
+    std::vector<double> u(inst.num_faces(), 0.0);
+    for (std::size_t k = 0; k < rows_.size(); ++k) u[rows_[k]] = std::abs(lambda_[k]);
+    double lb = 0;
+    if (!partial_) {
+      for (std::size_t k = 0; k < rows_.size(); ++k) lb += u[rows_[k]];
+    } else {
+      double q = std::abs(lambda_.back());
+      lb = q * p_.required;
+      for (std::size_t k = 0; k < rows_.size(); ++k)
+        lb -= std::max(0.0, q * inst.face_weight[rows_[k]] - u[rows_[k]]);
+    }
+    for (std::size_t j = 0; j < inst.num_views(); ++j) {
+      double s = 0;
+      for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) s += u[f.index()];
+      lb -= std::max(0.0, s - inst.view_cost[j]);
+    }
+    return std::max(0.0, lb);
+  }
+
+  const std::vector<double>& x() const { return x_; }
+  double objective() const { return obj_; }
+  Ipopt::SolverReturn status() const { return status_; }
+
+ private:
+  const Problem& p_;
+  const Termination& term_;
+  std::vector<Index> rows_;
+  bool partial_ = false;
+  Index n_ = 0, nvars_ = 0, ncons_ = 0;
+  std::vector<Index> jr_, jc_;
+  std::vector<Number> jv_;
+  std::vector<double> x_, lambda_;
+  double obj_ = 0;
+  Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
+};
+
+class LpIpopt final : public Solver {
+ public:
+  SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
+    const Instance& inst = p.inst;
+    SolverResult r;
+    Ipopt::SmartPtr<CoverLp> lp = new CoverLp(p, term);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    app->Options()->SetStringValue("sb", "yes");
+    app->Options()->SetNumericValue("tol", params.get_real("tol"));
+    app->Options()->SetIntegerValue("print_level", static_cast<int>(params.get_int("log")));
+    app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, term.remaining()));
+    app->Options()->SetStringValue("mehrotra_algorithm", "yes");  // Ipopt's advice for LPs
+    app->Options()->SetStringValue("jac_c_constant", "yes");
+    app->Options()->SetStringValue("jac_d_constant", "yes");
+    app->Options()->SetStringValue("hessian_constant", "yes");
+    if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt initialisation failed");
+    Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(lp);
+    double bound = lp->dual_bound();
+    if (p.unit_costs || std::all_of(inst.view_cost.begin(), inst.view_cost.end(),
+                                    [](double c) { return c == std::floor(c); }))
+      bound = std::ceil(bound - 1e-6);
+    progress.bound(bound, fmt::format("LP (Ipopt {}, objective {:.6g})", static_cast<int>(st), lp->objective()));
+    r.extra["lp_objective"] = lp->objective();
+    r.extra["ipopt_status"] = static_cast<int>(st);
+
+    std::vector<double> x = lp->x();
+    x.resize(inst.num_views(), 0.0);  // no LP point (stopped early): rounding is plain greedy
+    const double alpha = params.get_real("alpha");
+    const std::int64_t rounds = params.get_int("rounds");
+    std::mt19937_64 rng(p.seed);
+    auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+    std::vector<ViewId> best;
+    double best_cost = std::numeric_limits<double>::infinity();
+    CoverState s(inst);
+    // Round 0 always runs, so a stopped solve still returns an answer.
+    for (std::int64_t round = 0; round < rounds && (round == 0 || !term.stop()); ++round) {
+      s.clear();
+      for (std::size_t j = 0; j < x.size(); ++j) {
+        // Round 0 is deterministic: the views the LP takes (x_j >= 1/2).
+        bool take = round == 0 ? x[j] >= 0.5 : uniform() < std::min(1.0, alpha * x[j]);
+        if (take) s.select(ViewId(static_cast<std::int32_t>(j)));
+      }
+      greedy_order(inst, p.required, s);
+      if (s.covered() < p.required) {
+        r.status = SolveStatus::Infeasible;
+        return r;
+      }
+      remove_redundant(s, p.required);
+      if (s.cost() < best_cost) {
+        best_cost = s.cost();
+        best = s.order();
+        progress.improved(best_cost, fmt::format("rounding {}", round));
+      }
+      if (best_cost <= bound + 1e-9 || term.target_reached(best_cost)) break;
+    }
+    if (best.empty()) {
+      r.status = SolveStatus::Error;
+      return r;
+    }
+    r.selected = best;
+    r.lower_bound = std::min(bound, best_cost);
+    r.status = best_cost <= bound + 1e-9 ? SolveStatus::Optimal
+               : term.timed_out()        ? SolveStatus::TimeLimit
+                                         : SolveStatus::Feasible;
+    return r;
+  }
+};
+}  // namespace
+
+SolverEntry lp_ipopt_entry() {
+  SolverInfo info{"lp-ipopt",
+                  "LP relaxation by Ipopt (partial-cover form for rcc < 1), a weak-duality lower bound from its "
+                  "multipliers, randomized rounding with greedy completion and redundancy removal",
+                  "Raghavan & Thompson 1987 (randomized rounding); Waechter & Biegler 2006 (Ipopt)",
+                  {{"rounds", ParamType::Int, "200", 1, 1e9, "rounding repetitions"},
+                   {"alpha", ParamType::Real, "1", 0.01, 100, "scale of the selection probabilities alpha * x_j"},
+                   {"tol", ParamType::Real, "1e-8", 1e-12, 1e-2, "Ipopt convergence tolerance"},
+                   {"log", ParamType::Int, "0", 0, 12, "Ipopt print level (0 = silent)"}},
+                  {false, true, false, true, true}};
+  return {info, [] { return std::make_unique<LpIpopt>(); }};
+}
+
+}  // namespace vp
