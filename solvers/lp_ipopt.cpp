@@ -103,10 +103,17 @@ class CoverLp final : public Ipopt::TNLP {
   bool eval_h(Index, const Number*, bool, Number, Index, const Number*, bool, Index, Index*, Index*, Number*) override {
     return true;
   }
+  // Stops Ipopt when the next iteration would likely overrun the time limit
+  // (an iteration on a large LP can take a good part of a second), keeping
+  // `reserve_` seconds for the rounding.
   bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number, Number,
                              Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    return !term_.stop();
+    double now = term_.elapsed();
+    if (last_ >= 0) slowest_ = std::max(slowest_, now - last_);
+    last_ = now;
+    return !term_.stop() && term_.remaining() > 1.5 * slowest_ + reserve_;
   }
+  void set_reserve(double seconds) { reserve_ = seconds; }
   void finalize_solution(Ipopt::SolverReturn status, Index, const Number* x, const Number*, const Number*, Index m,
                          const Number*, const Number* lambda, Number obj, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
@@ -152,7 +159,7 @@ class CoverLp final : public Ipopt::TNLP {
   std::vector<Index> jr_, jc_;
   std::vector<Number> jv_;
   std::vector<double> x_, lambda_;
-  double obj_ = 0;
+  double obj_ = 0, last_ = -1, slowest_ = 0, reserve_ = 0;
   Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
 };
 
@@ -161,12 +168,25 @@ class LpIpopt final : public Solver {
   SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
     const Instance& inst = p.inst;
     SolverResult r;
+    // One greedy run first: the fallback answer, and the measure of what a
+    // rounding round costs (reserved from Ipopt's time).
+    double t_start = term.elapsed();
+    {
+      CoverState g(inst);
+      greedy_order(inst, p.required, g);
+      if (g.covered() < p.required) {
+        r.status = SolveStatus::Infeasible;
+        return r;
+      }
+    }
+    const double round_cost = term.elapsed() - t_start;
     Ipopt::SmartPtr<CoverLp> lp = new CoverLp(p, term);
+    lp->set_reserve(2 * round_cost + 0.02);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->Options()->SetStringValue("sb", "yes");
     app->Options()->SetNumericValue("tol", params.get_real("tol"));
     app->Options()->SetIntegerValue("print_level", static_cast<int>(params.get_int("log")));
-    app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, term.remaining()));
+    app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, term.remaining() - 2 * round_cost));
     app->Options()->SetStringValue("mehrotra_algorithm", "yes");  // Ipopt's advice for LPs
     app->Options()->SetStringValue("jac_c_constant", "yes");
     app->Options()->SetStringValue("jac_d_constant", "yes");

@@ -10,6 +10,9 @@ const std::vector<SolverEntry>& solver_registry() {
       alternating_lambda_entry(),
       ilp_cbc_entry(),
       lp_ipopt_entry(),
+      lagrangian_entry(),
+      local_search_entry(),
+      annealing_entry(),
   };
   return registry;
 }

@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <random>
+#include <thread>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -54,12 +55,15 @@ double brute_force(const Instance& inst, double rcc) {
   return best;
 }
 
+// Anytime solvers stop at the iteration limit, so results do not depend on
+// the machine's speed.
 Solution run(const Instance& inst, const std::string& solver, double rcc, double time_limit = 10,
-             std::vector<std::string> params = {}, std::uint64_t seed = 1) {
+             std::vector<std::string> params = {}, std::uint64_t seed = 1, std::int64_t iterations = 20000) {
   RunOptions o;
   o.solver = solver;
   o.rcc = rcc;
   o.time_limit = time_limit;
+  o.iteration_limit = iterations;
   o.params = std::move(params);
   o.seed = seed;
   return run_solver(inst, "test", o);
@@ -224,16 +228,77 @@ TEST(Verify, RejectsMissingCoverageUnknownViewsAndForeignInstances) {
 
 TEST(Solvers, SameSeedSameAnswerAndParamsValidated) {
   Instance inst = knot_instance();
-  for (const auto& e : solver_registry()) {
-    Solution a = run(inst, e.info.name, 0.99, 5), b = run(inst, e.info.name, 0.99, 5);
-    EXPECT_EQ(a.selected, b.selected) << e.info.name;
-  }
+  std::mt19937 rng(5);
+  Instance small = random_instance(rng, 15, 40, true);
+  for (const auto& e : solver_registry())
+    for (std::uint64_t seed : {1, 2}) {
+      // CBC's answer may depend on where its clock stops it: it gets an
+      // instance it proves; the others the knot instance with an iteration limit.
+      const Instance& in = e.info.caps.proves_optimality ? small : inst;
+      Solution a = run(in, e.info.name, 0.99, 60, {}, seed, 3000), b = run(in, e.info.name, 0.99, 60, {}, seed, 3000);
+      EXPECT_EQ(a.selected, b.selected) << e.info.name << " seed " << seed;
+      EXPECT_TRUE(verify(in, a).ok) << e.info.name;
+    }
   EXPECT_THROW(run(inst, "greedy", 1.0, 10, {"nope=1"}), InputError);
   EXPECT_THROW(run(inst, "lambda-greedy", 1.0, 10, {"lambda=abc"}), InputError);
   EXPECT_THROW(run(inst, "lambda-greedy", 1.0, 10, {"lambda=-1"}), InputError);
   EXPECT_THROW(run(inst, "greedy", 1.5), InputError);
   EXPECT_THROW(run(inst, "greedy", 0.0), InputError);
   EXPECT_THROW(run(inst, "no-such-solver", 1.0), InputError);
+}
+
+TEST(Solvers, LagrangianWithinOnePercentOfOrlibOptimaIn10s) {
+  const std::pair<const char*, double> rows[] = {{"scp41", 429}, {"scp42", 512}, {"scp43", 516},
+                                                 {"scp44", 494}, {"scp45", 512}, {"scp51", 253}};
+  for (auto [name, opt] : rows) {
+    std::string path = test::shared_data() + "/orlib/" + name + ".txt";
+    VP_REQUIRE_SHARED(path);
+    Instance inst = read_instance(path);
+    RunOptions o;
+    o.solver = "lagrangian";
+    o.time_limit = 10;
+    o.target = opt * 1.01;  // stop once within 1 %
+    Solution s = run_solver(inst, name, o);
+    EXPECT_LE(s.objective, opt * 1.01) << name;
+    ASSERT_TRUE(s.lower_bound.has_value());
+    EXPECT_LE(*s.lower_bound, opt) << name;
+    EXPECT_TRUE(verify(inst, s).ok) << name;
+  }
+}
+
+TEST(Solvers, EverySolverHonoursAOneSecondLimitOnAHardInstance) {
+  std::string path = test::shared_data() + "/orlib/rail507.txt";
+  VP_REQUIRE_SHARED(path);
+  Instance inst = read_instance(path);
+  for (const auto& e : solver_registry()) {
+    RunOptions o;
+    o.solver = e.info.name;
+    o.time_limit = 1.0;
+    Solution s = run_solver(inst, "rail507", o);
+    EXPECT_LE(s.time_s, 1.5) << e.info.name;
+    EXPECT_TRUE(verify(inst, s).ok) << e.info.name << " " << to_string(s.status);
+  }
+}
+
+TEST(Solvers, ExternalStopReturnsTheBestSoFar) {
+  std::string path = test::shared_data() + "/orlib/scp41.txt";
+  VP_REQUIRE_SHARED(path);
+  Instance inst = read_instance(path);
+  for (const char* name : {"local-search", "annealing", "lagrangian"}) {
+    std::atomic<bool> stop{false};
+    std::thread stopper([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      stop = true;
+    });
+    RunOptions o;
+    o.solver = name;
+    o.time_limit = 60;
+    o.stop = &stop;
+    Solution s = run_solver(inst, "scp41", o);
+    stopper.join();
+    EXPECT_LT(s.time_s, 2.0) << name;
+    EXPECT_TRUE(verify(inst, s).ok) << name;
+  }
 }
 
 TEST(Solvers, TimeLimitIsHonouredByCbc) {

@@ -70,7 +70,7 @@ int verify(const VerifyArgs& a);
 struct DemoArgs {
   std::string scene = "knot";
   std::string output_dir = "vpbench-demo";
-  double time_limit = 10.0;
+  double time_limit = 5.0;
 };
 int demo(const DemoArgs& a);
 
