@@ -13,13 +13,17 @@ BoundaryCover::BoundaryCover(const Instance& inst)
       overlap_(inst.num_views(), 0),
       gain_(inst.num_views(), 0),
       d_bnd_(inst.num_views(), 0),
-      fresh_(inst.num_views(), 0),
-      scratch_(inst.num_edges(), 0),
       uncovered_(inst.num_views(), 0),
-      dirty_mark_(inst.num_views(), -1) {
-  reset();
+      scratch_(inst.num_edges(), 0),
+      edge_mark_(inst.num_edges(), 0),
+      inc_old_(inst.num_views(), 0),
+      inc_new_(inst.num_views(), 0) {
   for (std::size_t e = 0; e < inst.num_edges(); ++e)
     degree_[e] = static_cast<std::int32_t>(inst.faces_of_edge(EdgeId(static_cast<std::int32_t>(e))).size());
+  // The empty state's boundary gains are instance constants: computed once.
+  empty_d_bnd_.resize(inst.num_views());
+  for (std::size_t j = 0; j < inst.num_views(); ++j) empty_d_bnd_[j] = compute_delta_boundary(j);
+  reset();
 }
 
 void BoundaryCover::reset() {
@@ -27,7 +31,8 @@ void BoundaryCover::reset() {
   std::fill(covered_.begin(), covered_.end(), 0);
   std::fill(edge_count_.begin(), edge_count_.end(), 0);
   std::fill(overlap_.begin(), overlap_.end(), 0);
-  std::fill(fresh_.begin(), fresh_.end(), 0);
+  d_bnd_ = empty_d_bnd_;
+  stale_ = false;
   // Area gains in face order, the same arithmetic as greedy_order (so that
   // NBV(0) reproduces Chvatal's greedy bit for bit).
   for (std::size_t j = 0; j < inst_.num_views(); ++j) {
@@ -41,65 +46,150 @@ void BoundaryCover::reset() {
   area_ = boundary_ = 0;
 }
 
-void BoundaryCover::refresh(std::size_t j) {
+double BoundaryCover::compute_delta_boundary(std::size_t j) {
   double dl = 0;
   touched_.clear();
   for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j)))) {
     if (covered_[f.index()]) continue;
-    for (EdgeId e : inst_.edges_of(f)) {
+    for (EdgeId e : inst_.edges_of(f))
       if (scratch_[e.index()]++ == 0) touched_.push_back(e.value());
-    }
   }
   for (auto e : touched_) {
     int c = edge_count_[e];
     dl += inst_.edge_length[e] * (static_cast<int>(on_boundary(e, c + scratch_[e])) - static_cast<int>(on_boundary(e, c)));
     scratch_[e] = 0;
   }
-  d_bnd_[j] = dl;
-  fresh_[j] = 1;
+  return dl;
 }
+
+double BoundaryCover::delta_boundary_from_scratch(ViewId v) { return compute_delta_boundary(v.index()); }
 
 double BoundaryCover::delta_area(ViewId v) { return uncovered_[v.index()] > 0 ? gain_[v.index()] : 0.0; }
 
 double BoundaryCover::delta_boundary(ViewId v) {
-  if (!fresh_[v.index()]) refresh(v.index());
+  ensure_fresh();
   return d_bnd_[v.index()];
+}
+
+void BoundaryCover::ensure_fresh() {
+  if (!stale_) return;
+  stale_ = false;
+  for (std::size_t j = 0; j < inst_.num_views(); ++j)
+    if (!selected_[j]) d_bnd_[j] = compute_delta_boundary(j);
+}
+
+void BoundaryCover::select_lazy(ViewId v) {
+  if (selected_[v.index()]) return;
+  if (!stale_) boundary_ += d_bnd_[v.index()];
+  else boundary_ += compute_delta_boundary(v.index());
+  area_ += delta_area(v);
+  selected_[v.index()] = 1;
+  order_.push_back(v);
+  for (FaceId f : inst_.faces_of(v)) {
+    if (covered_[f.index()]) continue;
+    covered_[f.index()] = 1;
+    for (EdgeId e : inst_.edges_of(f)) ++edge_count_[e.index()];
+    for (ViewId w : inst_.views_of(f)) {
+      ++overlap_[w.index()];
+      gain_[w.index()] -= inst_.face_weight[f.index()];
+      --uncovered_[w.index()];
+    }
+  }
+  stale_ = true;
 }
 
 void BoundaryCover::select(ViewId v) {
   if (selected_[v.index()]) return;
-  if (!fresh_[v.index()]) refresh(v.index());
+  ensure_fresh();
   area_ += delta_area(v);
   boundary_ += d_bnd_[v.index()];
   selected_[v.index()] = 1;
   order_.push_back(v);
-  // Newly covered faces change the gains of every view that sees them or a
-  // face sharing an edge with them: only those are marked stale.
-  const auto stamp = static_cast<std::int32_t>(order_.size());
-  auto mark = [&](FaceId f) {
-    for (ViewId w : inst_.views_of(f))
-      if (dirty_mark_[w.index()] != stamp) {
-        dirty_mark_[w.index()] = stamp;
-        fresh_[w.index()] = 0;
-      }
-  };
+  const std::int32_t stamp = ++stamp_;
+  // 1. Edges of the newly covered faces: for each, the views that see one of
+  //    its still-uncovered faces lose their old contribution of that edge.
+  //    Faces are marked covered afterwards, so "uncovered before" is the
+  //    current flag and "uncovered after" excludes v's faces.
+  touched_.clear();
   for (FaceId f : inst_.faces_of(v)) {
     if (covered_[f.index()]) continue;
+    for (EdgeId e : inst_.edges_of(f))
+      if (edge_mark_[e.index()] != stamp) {
+        edge_mark_[e.index()] = stamp;
+        touched_.push_back(e.value());
+      }
+  }
+  // Mark v's faces with a temporary covered flag 2 ("covered by this step").
+  for (FaceId f : inst_.faces_of(v))
+    if (!covered_[f.index()]) covered_[f.index()] = 2;
+  for (auto e : touched_) {
+    const int c_old = edge_count_[e];
+    const auto faces = inst_.faces_of_edge(EdgeId(e));
+    int newly = 0;
+    for (FaceId g : faces) newly += covered_[g.index()] == 2;
+    const int c_new = c_old + newly;
+    const double len = inst_.edge_length[e];
+    // Contribution of edge e to a view's boundary gain, given how many of the
+    // edge's faces the view would newly cover before (io) and after (in).
+    auto contrib = [&](int io, int in) {
+      double before = static_cast<int>(on_boundary(e, c_old + io)) - static_cast<int>(on_boundary(e, c_old));
+      double after = static_cast<int>(on_boundary(e, c_new + in)) - static_cast<int>(on_boundary(e, c_new));
+      return len * (after - before);
+    };
+    if (faces.size() <= 2) {
+      // The common case: one or two faces. Views of each face fall in three
+      // classes (this face only, the other only, both) with one change each;
+      // a merge of the two sorted view lists applies them.
+      const char c1 = covered_[faces[0].index()];
+      const char c2 = faces.size() == 2 ? covered_[faces[1].index()] : 1;
+      const int o1 = c1 != 1, n1 = c1 == 0, o2 = c2 != 1, n2 = c2 == 0;
+      const double d1 = o1 ? contrib(o1, n1) : 0, d2 = o2 ? contrib(o2, n2) : 0;
+      const double d12 = (o1 || o2) ? contrib(o1 + o2, n1 + n2) : 0;
+      auto v1 = o1 ? inst_.views_of(faces[0]) : std::span<const ViewId>{};
+      auto v2 = o2 ? inst_.views_of(faces[1]) : std::span<const ViewId>{};
+      std::size_t a = 0, b = 0;
+      while (a < v1.size() && b < v2.size()) {
+        if (v1[a] < v2[b]) d_bnd_[v1[a++].index()] += d1;
+        else if (v2[b] < v1[a]) d_bnd_[v2[b++].index()] += d2;
+        else {
+          d_bnd_[v1[a].index()] += d12;
+          ++a, ++b;
+        }
+      }
+      for (; a < v1.size(); ++a) d_bnd_[v1[a].index()] += d1;
+      for (; b < v2.size(); ++b) d_bnd_[v2[b].index()] += d2;
+    } else {  // non-manifold edge: count per view
+      touched_views_.clear();
+      for (FaceId g : faces) {
+        char cg = covered_[g.index()];
+        if (cg == 1) continue;  // covered before: contributes to no view's increment
+        for (ViewId w : inst_.views_of(g)) {
+          if (inc_old_[w.index()] == 0 && inc_new_[w.index()] == 0) touched_views_.push_back(w.value());
+          ++inc_old_[w.index()];
+          if (cg == 0) ++inc_new_[w.index()];
+        }
+      }
+      for (auto w : touched_views_) {
+        d_bnd_[w] += contrib(inc_old_[w], inc_new_[w]);
+        inc_old_[w] = inc_new_[w] = 0;
+      }
+    }
+    edge_count_[e] = c_new;
+  }
+  // 2. Cover the faces; area gains and overlap counts by decrement.
+  for (FaceId f : inst_.faces_of(v)) {
+    if (covered_[f.index()] != 2) continue;
     covered_[f.index()] = 1;
     for (ViewId w : inst_.views_of(f)) {
       ++overlap_[w.index()];
       gain_[w.index()] -= inst_.face_weight[f.index()];
       --uncovered_[w.index()];
     }
-    mark(f);
-    for (EdgeId e : inst_.edges_of(f)) {
-      ++edge_count_[e.index()];
-      for (FaceId g : inst_.faces_of_edge(e)) mark(g);
-    }
   }
 }
 
 double BoundaryCover::score(ViewId v, double lambda) {
+  ensure_fresh();
   double a = area_ + delta_area(v);
   double l = boundary_ + delta_boundary(v);
   double s = (lambda == 0 || l <= 0) ? a : a / std::pow(l, lambda);

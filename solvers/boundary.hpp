@@ -23,13 +23,19 @@ class BoundaryCover {
 
   void reset();
   void select(ViewId v);
+  // Like select, but leaves the boundary gains stale; they are recomputed for
+  // all views on the next use. Cheaper when several views are replayed at once
+  // (the RL environment rebuilding a state).
+  void select_lazy(ViewId v);
   bool selected(ViewId v) const { return selected_[v.index()]; }
   double area() const { return area_; }
   double boundary() const { return boundary_; }
   const std::vector<ViewId>& order() const { return order_; }
 
-  // Area and boundary change if v were added now (cached; only views near the
-  // last selection are re-evaluated).
+  // Area and boundary change if v were added now. Both are kept exact for every
+  // view after each selection: the area gain by decrement, the boundary change
+  // by re-evaluating only the edges of newly covered faces for the views that
+  // see a face on them (about two passes over the face-view pairs per run).
   double delta_area(ViewId v);
   double delta_boundary(ViewId v);
 
@@ -44,11 +50,13 @@ class BoundaryCover {
   // Returns ViewId(-1) when no view adds area.
   ViewId nbv(double lambda);
 
-  // L(X) recomputed from scratch (tests compare it with the incremental value).
+  // L(X) and the boundary change of v recomputed from scratch (tests compare
+  // them with the incremental values).
   double boundary_from_scratch() const;
+  double delta_boundary_from_scratch(ViewId v);
 
  private:
-  void refresh(std::size_t j);
+  double compute_delta_boundary(std::size_t j);
   bool on_boundary(std::size_t e, int covered) const {
     int d = static_cast<int>(degree_[e]);
     return covered >= 1 && (covered < d || d == 1);
@@ -60,11 +68,16 @@ class BoundaryCover {
   std::vector<int> overlap_;          // |S_j intersect F|
   std::vector<double> gain_, d_bnd_;    // gain_: exact area gain, maintained by decrement
   std::vector<std::int32_t> uncovered_;  // uncovered faces per view (exact zero test)
-  std::vector<char> fresh_;
+  std::vector<double> empty_d_bnd_;  // L(S_j): the boundary gains of the empty state
   std::vector<int> scratch_;          // per-edge increments while evaluating
-  std::vector<std::int32_t> touched_, dirty_mark_;
+  std::vector<std::int32_t> touched_, edge_mark_;
+  std::vector<int> inc_old_, inc_new_;  // per-view scratch while updating an edge
+  std::vector<std::int32_t> touched_views_;
   std::vector<ViewId> order_;
+  void ensure_fresh();
   double area_ = 0, boundary_ = 0;
+  std::int32_t stamp_ = 0;
+  bool stale_ = false;
 };
 
 }  // namespace vp

@@ -204,7 +204,7 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   Reduction red = reduce ? reduce_instance(inst, opt.rcc) : identity_reduction(inst);
   const Instance& work = red.reduced ? *red.reduced : inst;
 
-  Problem p{work, opt.rcc, 0, opt.seed, true, opt.verbose};
+  Problem p{work, opt.rcc, 0, opt.seed, true, opt.verbose, opt.load_model, opt.save_model};
   p.required = opt.rcc * work.coverable_weight() * (1.0 - kCoverageTolerance);
   p.unit_costs = std::all_of(work.view_cost.begin(), work.view_cost.end(), [](double c) { return c == 1.0; });
   Progress progress(term, opt.verbose);

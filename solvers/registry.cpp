@@ -13,6 +13,9 @@ const std::vector<SolverEntry>& solver_registry() {
       lagrangian_entry(),
       local_search_entry(),
       annealing_entry(),
+      rl_sarsa_entry(),
+      rl_watkins_q_entry(),
+      rl_td_entry(),
   };
   return registry;
 }

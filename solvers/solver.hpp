@@ -101,6 +101,8 @@ struct Problem {
   std::uint64_t seed = 1;
   bool unit_costs = true;
   bool verbose = false;     // progress lines on stderr
+  std::string load_model;   // RL agents: trained weights to start from
+  std::string save_model;   // RL agents: where to save the trained weights
 };
 
 // Anytime progress: the (time, best objective, bound) trace and a progress table
@@ -158,6 +160,7 @@ struct RunOptions {
   bool verbose = false;
   bool reduce = true;
   const std::atomic<bool>* stop = nullptr;
+  std::string load_model, save_model;
 };
 Solution run_solver(const Instance& inst, const std::string& instance_label, const RunOptions& opt);
 

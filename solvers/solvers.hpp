@@ -15,6 +15,9 @@ SolverEntry lp_ipopt_entry();
 SolverEntry annealing_entry();
 SolverEntry lagrangian_entry();
 SolverEntry local_search_entry();
+SolverEntry rl_sarsa_entry();
+SolverEntry rl_watkins_q_entry();
+SolverEntry rl_td_entry();
 
 // Greedy completion of a partial state `s` until `required` weight is covered
 // (no pruning); returns the selection order.

@@ -111,6 +111,12 @@ TEST(LambdaGreedy, IncrementalBoundaryEqualsRecomputationAfterEveryStep) {
       bc.select(v);
       EXPECT_NEAR(bc.boundary(), bc.boundary_from_scratch(), 1e-9 * (1 + bc.boundary()));
       EXPECT_NEAR(bc.boundary(), predicted, 1e-9 * (1 + bc.boundary()));
+      // The maintained gains of every view equal a from-scratch evaluation.
+      for (std::size_t j = 0; j < inst.num_views(); j += 7) {
+        ViewId w(static_cast<std::int32_t>(j));
+        if (bc.selected(w)) continue;
+        EXPECT_NEAR(bc.delta_boundary(w), bc.delta_boundary_from_scratch(w), 1e-9 * (1 + bc.boundary()));
+      }
     }
   }
 }

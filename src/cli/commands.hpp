@@ -57,6 +57,7 @@ struct SolveArgs {
   std::uint64_t seed = 1;
   bool quiet = false;
   bool no_reduce = false;
+  std::string load_model, save_model;
 };
 int solve(const SolveArgs& a);
 int solvers(bool json);

@@ -1,0 +1,414 @@
+// Reinforcement-learning lambda-agents (Kaba, Uzunbas & Lim 2017, §5.1, Alg. 2-3,
+// §6): an agent learns which lambda of Lambda to use at each step of the
+// lambda-greedy NBV (Alg. 1), with a sigmoid value network (eq. 5-6) and
+// accumulating eligibility traces.
+//   rl-watkins-q  Alg. 2: Q(s, lambda), epsilon-exploration during the first
+//                 `explore_episodes` episodes, traces cut on exploratory actions
+//   rl-sarsa      on-policy SARSA(mu) with the same conventions (no exploration
+//                 by default, as in §6)
+//   rl-td         Alg. 3: V(s), the successor of highest value is taken
+// Reward -1 per step, no discount; an episode starts from a random single view
+// and ends when the rcc target holds. As in Alg. 2-3 the terminal state itself
+// is trained towards r = -1, so a state's value estimates -(views still to add + 1).
+// Episode 0 is a demonstration: it starts at greedy's first view and takes the
+// smallest lambda (0 = greedy) at every step, and is learned from like any other
+// episode; so the best answer met during training is never worse than greedy.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include "core/error.hpp"
+#include "core/io.hpp"
+#include "solvers/coverage.hpp"
+#include "solvers/rl/environment.hpp"
+#include "solvers/rl/network.hpp"
+#include "solvers/rl/rl.hpp"
+#include "solvers/solvers.hpp"
+
+namespace vp {
+namespace rl {
+
+std::string to_string(AgentKind k) {
+  switch (k) {
+    case AgentKind::Sarsa: return "rl-sarsa";
+    case AgentKind::WatkinsQ: return "rl-watkins-q";
+    case AgentKind::Td: return "rl-td";
+  }
+  return "?";
+}
+
+Agent::Agent(AgentKind kind, Environment& env, const AgentConfig& cfg)
+    : kind_(kind), env_(env), cfg_(cfg), n_(env.num_inputs()), actions_(env.num_actions()) {
+  net_ = ValueNetwork(kind == AgentKind::Td ? n_ : n_ + actions_, cfg.hidden, cfg.seed);
+}
+
+double Agent::q(const Eigen::VectorXd& z, int a) const { return net_.value(z, n_ + a); }
+
+int Agent::greedy_action(const Eigen::VectorXd& z) const {
+  int best = 0;
+  double bv = q(z, 0);
+  for (int a = 1; a < actions_; ++a) {
+    double v = q(z, a);
+    if (v > bv) bv = v, best = a;
+  }
+  return best;
+}
+
+// TD: the action whose successor state the network values highest (Alg. 3,
+// lines 13-14); -1 when no action adds a view.
+int Agent::best_successor(const Eigen::VectorXd& z, double* value) {
+  int best = -1;
+  double bv = -1e300;
+  for (int a = 0; a < actions_; ++a) {
+    std::int32_t c = env_.peek(a);
+    if (c < 0) continue;
+    double v = net_.value(z, c);
+    if (v > bv) bv = v, best = a;
+  }
+  if (value) *value = bv;
+  return best;
+}
+
+std::size_t Agent::episode(std::int32_t start, double epsilon, std::mt19937_64& rng, int forced_action) {
+  auto t0 = std::chrono::steady_clock::now();
+  auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  const double alpha = cfg_.alpha, mu = cfg_.trace;
+  env_.reset(start);
+  net_.clear_traces();
+  Eigen::VectorXd z = net_.preactivation(env_.active());
+  auto choose = [&](bool& explored) {
+    explored = false;
+    if (forced_action >= 0) {
+      explored = kind_ == AgentKind::WatkinsQ && forced_action != greedy_action(z);
+      return forced_action;
+    }
+    if (epsilon > 0 && uniform() < epsilon) {
+      explored = true;
+      return static_cast<int>(rng() % static_cast<std::uint64_t>(actions_));
+    }
+    return greedy_action(z);
+  };
+  std::size_t guard = 0;
+  if (kind_ == AgentKind::Td) {
+    for (;;) {
+      net_.accumulate(z, env_.active(), -1);                 // e <- e + grad v(s)
+      double delta = -1.0 - net_.value(z);                   // delta <- r - v(s)
+      if (env_.terminal() || ++guard > static_cast<std::size_t>(n_)) {
+        net_.apply(alpha * delta);
+        break;
+      }
+      double v_next = 0;
+      int a = forced_action >= 0 ? forced_action : best_successor(z, &v_next);
+      if (a < 0 || env_.peek(a) < 0) {  // no view adds area: the target cannot be met
+        net_.apply(alpha * delta);
+        break;
+      }
+      env_.step(a);
+      z = net_.preactivation(env_.active());
+      delta += net_.value(z);                                // delta <- delta + v(s')
+      net_.apply(alpha * delta);
+      net_.decay_traces(mu);
+      z = net_.preactivation(env_.active());                 // weights changed
+    }
+  } else {
+    bool explored;
+    int a = choose(explored);
+    for (;;) {
+      net_.accumulate(z, env_.active(), n_ + a);             // e <- e + grad q(s, a)
+      double delta = -1.0 - q(z, a);
+      if (env_.terminal() || ++guard > static_cast<std::size_t>(n_)) {
+        net_.apply(alpha * delta);
+        break;
+      }
+      if (env_.peek(a) < 0) {
+        net_.apply(alpha * delta);
+        break;
+      }
+      env_.step(a);
+      z = net_.preactivation(env_.active());
+      int next;
+      if (kind_ == AgentKind::WatkinsQ) {
+        delta += q(z, greedy_action(z));                     // Alg. 2 line 20: max_a q(s', a)
+        net_.apply(alpha * delta);
+        z = net_.preactivation(env_.active());
+        next = choose(explored);
+        if (explored) net_.clear_traces();                   // line 25: e <- 0
+        else net_.decay_traces(mu);                          // line 23: e <- mu e
+      } else {                                               // SARSA: q(s', a') of the action taken
+        next = choose(explored);
+        delta += q(z, next);
+        net_.apply(alpha * delta);
+        net_.decay_traces(mu);
+        z = net_.preactivation(env_.active());
+      }
+      a = next;
+    }
+  }
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return env_.active().size();
+}
+
+double Agent::state_value(const std::vector<std::int32_t>& active) const {
+  Eigen::VectorXd z = net_.preactivation(active);
+  if (kind_ == AgentKind::Td) return net_.value(z);
+  return q(z, greedy_action(z));
+}
+
+std::vector<std::int32_t> Agent::rollout(std::int32_t start, std::vector<std::pair<double, double>>* analysis) {
+  env_.reset(start);
+  std::vector<double> estimates;
+  std::size_t guard = 0;
+  while (true) {
+    estimates.push_back(state_value(env_.active()));
+    if (env_.terminal() || ++guard > static_cast<std::size_t>(n_)) break;
+    Eigen::VectorXd z = net_.preactivation(env_.active());
+    int a = kind_ == AgentKind::Td ? best_successor(z, nullptr) : greedy_action(z);
+    if (a < 0 || env_.peek(a) < 0) break;
+    env_.step(a);
+  }
+  if (analysis) {
+    // Actual return of the k-th state: -(states from it to the end, itself included).
+    const auto len = estimates.size();
+    for (std::size_t k = 0; k < len; ++k) analysis->push_back({estimates[k], -static_cast<double>(len - k)});
+  }
+  return env_.active();
+}
+
+std::int32_t Agent::best_start() const {
+  std::int32_t best = 0;
+  double bv = -1e300;
+  for (std::int32_t c = 0; c < env_.num_starts(); ++c) {
+    double v = state_value({c});
+    if (v > bv) bv = v, best = c;
+  }
+  return best;
+}
+
+nlohmann::json Agent::save(const std::string& fingerprint, const std::vector<double>& lambdas) const {
+  return {{"format", "vpbench-rl-model/1"}, {"agent", to_string(kind_)}, {"instance_fingerprint", fingerprint},
+          {"lambdas", lambdas}, {"episodes_trained", episodes_trained_}, {"seed", cfg_.seed},
+          {"network", net_.to_json()}};
+}
+
+void Agent::load(const nlohmann::json& j, const std::string& src, const std::string& fingerprint,
+                 const std::vector<double>& lambdas) {
+  auto bad = [&](const std::string& f, const std::string& why) { throw InputError(src, "field \"" + f + "\"", why); };
+  if (!j.is_object() || j.value("format", "") != "vpbench-rl-model/1") bad("format", "expected \"vpbench-rl-model/1\"");
+  if (j.value("agent", "") != to_string(kind_)) bad("agent", "model of another agent (" + j.value("agent", "?") + ")");
+  if (j.value("instance_fingerprint", "") != fingerprint) bad("instance_fingerprint", "model trained on another instance");
+  if (!j.contains("lambdas") || j["lambdas"] != nlohmann::json(lambdas)) bad("lambdas", "trained with another Lambda");
+  if (!j.contains("episodes_trained") || !j["episodes_trained"].is_number_unsigned()) bad("episodes_trained", "missing");
+  ValueNetwork net = ValueNetwork::from_json(j["network"], src);
+  if (net.inputs() != net_.inputs()) bad("network", "input size does not match the instance");
+  net_ = std::move(net);
+  episodes_trained_ = j["episodes_trained"].get<std::int64_t>();
+}
+
+}  // namespace rl
+
+namespace {
+
+using rl::AgentKind;
+
+std::uint64_t episode_seed(std::uint64_t seed, std::int64_t episode) {
+  std::uint64_t x = seed * 0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(episode) + 1;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+nlohmann::json answer_json(const Instance& inst, const std::vector<ViewId>& sel) {
+  CoverState s(inst);
+  for (ViewId v : sel) s.select(v);
+  nlohmann::json ids = nlohmann::json::array();
+  for (ViewId v : sel) ids.push_back(v.value());
+  return {{"selected", ids}, {"objective", s.cost()},
+          {"coverage", inst.coverable_weight() > 0 ? s.covered() / inst.coverable_weight() : 1.0}};
+}
+
+class RlSolver final : public Solver {
+ public:
+  explicit RlSolver(AgentKind k) : kind_(k) {}
+  SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
+    const Instance& inst = p.inst;
+    SolverResult r;
+    std::vector<double> lambdas = params.get_list("lambdas");
+    rl::AgentConfig cfg;
+    cfg.hidden = static_cast<int>(params.get_int("hidden"));
+    cfg.alpha = params.get_real("alpha");
+    cfg.trace = params.get_real("trace");
+    cfg.seed = p.seed;
+    const double epsilon = params.get_real("epsilon");
+    const std::int64_t episodes = params.get_int("episodes");
+    std::int64_t explore = params.get_int("explore_episodes");
+    if (explore < 0) explore = episodes / 2;
+    const bool prune = params.get_bool("prune");
+
+    rl::ViewPlanningEnv env(inst, lambdas, p.required, p.seed);
+    rl::Agent agent(kind_, env, cfg);
+    if (!p.load_model.empty()) {
+      nlohmann::json j;
+      std::string text = read_file(p.load_model);
+      try {
+        j = nlohmann::json::parse(text);
+      } catch (const nlohmann::json::parse_error& e) {
+        throw InputError(p.load_model, fmt::format("byte {}", e.byte), "invalid JSON");
+      }
+      agent.load(j, p.load_model, inst.fingerprint(), lambdas);
+    }
+    // Greedy's first view (most area per cost) for the demonstration episode.
+    std::int32_t greedy_first = 0;
+    for (std::size_t j = 1; j < inst.num_views(); ++j) {
+      double a = 0, b = 0;
+      for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) a += inst.face_weight[f.index()];
+      for (FaceId f : inst.faces_of(ViewId(greedy_first))) b += inst.face_weight[f.index()];
+      if (a / inst.view_cost[j] > b / inst.view_cost[greedy_first]) greedy_first = static_cast<std::int32_t>(j);
+    }
+    int smallest = 0;
+    for (int a = 1; a < static_cast<int>(lambdas.size()); ++a)
+      if (lambdas[a] < lambdas[smallest]) smallest = a;
+    std::vector<std::int32_t> starts;
+    for (std::size_t j = 0; j < inst.num_views(); ++j)
+      if (!inst.faces_of(ViewId(static_cast<std::int32_t>(j))).empty()) starts.push_back(static_cast<std::int32_t>(j));
+    if (starts.empty()) {
+      r.status = SolveStatus::Infeasible;
+      return r;
+    }
+
+    auto pruned = [&](const std::vector<std::int32_t>& seq) {
+      CoverState s(inst);
+      for (auto v : seq) s.select(ViewId(v));
+      if (prune) remove_redundant(s, p.required);
+      return std::make_pair(s.order(), s.covered() >= p.required);
+    };
+    std::vector<ViewId> best_train;
+    double best_train_cost = std::numeric_limits<double>::infinity();
+    const std::int64_t first = agent.episodes_trained();
+    const std::int64_t block = std::max<std::int64_t>(1, episodes / 200);
+    nlohmann::json curve = nlohmann::json::array();
+    double block_sum = 0;
+    std::int64_t block_n = 0, done = 0;
+    const bool tty = p.verbose && ::isatty(2);
+    auto last_print = std::chrono::steady_clock::now();
+    double moving = 0;
+    for (std::int64_t e = first; e < first + episodes; ++e) {
+      if (term.stop()) break;
+      std::mt19937_64 rng(episode_seed(p.seed, e));
+      bool demo = e == 0;
+      std::int32_t start = demo ? greedy_first : starts[rng() % starts.size()];
+      double eps = kind_ == AgentKind::WatkinsQ ? (e < explore ? epsilon : 0.0) : epsilon;
+      std::size_t views = agent.episode(start, eps, rng, demo ? smallest : -1);
+      agent.count_episode();
+      ++done;
+      auto [sel, ok] = pruned(env.active());
+      double cost = 0;
+      for (ViewId v : sel) cost += inst.view_cost[v.index()];
+      if (ok && cost < best_train_cost) {
+        best_train_cost = cost;
+        best_train = sel;
+        progress.improved(cost, fmt::format("training episode {}", e));
+      }
+      block_sum += static_cast<double>(views);
+      moving = done == 1 ? static_cast<double>(views) : 0.99 * moving + 0.01 * static_cast<double>(views);
+      if (++block_n == block) {
+        curve.push_back({e + 1, block_sum / static_cast<double>(block_n)});
+        block_sum = 0;
+        block_n = 0;
+      }
+      if (tty && std::chrono::steady_clock::now() - last_print > std::chrono::seconds(2)) {
+        last_print = std::chrono::steady_clock::now();
+        fmt::print(stderr, "\r{}: episode {}/{}  {:.0f} episodes/s  moving average {:.2f} views  best {}   ",
+                   to_string(kind_), e + 1, first + episodes, done / std::max(term.elapsed(), 1e-9), moving,
+                   best_train_cost);
+      }
+    }
+    if (tty) fmt::print(stderr, "\n");
+    if (block_n > 0) curve.push_back({first + done, block_sum / static_cast<double>(block_n)});
+
+    // Planning (§5.1): act greedily on the learned values from the initial view
+    // the network values highest.
+    std::int32_t start = agent.best_start();
+    std::vector<std::int32_t> plan_seq = agent.rollout(start, nullptr);
+    auto [plan, plan_ok] = pruned(plan_seq);
+    if (params.get_bool("value_analysis")) {
+      nlohmann::json pts = nlohmann::json::array();
+      for (auto c : starts) {
+        std::vector<std::pair<double, double>> a;
+        agent.rollout(c, &a);
+        for (std::size_t k = 0; k < a.size(); ++k) pts.push_back({a[k].first, a[k].second, k == 0 ? c : -1});
+      }
+      r.extra["value_analysis"] = {{"columns", {"estimated_return", "actual_return", "initial_view_or_-1"}},
+                                   {"points", pts}};
+    }
+    if (!p.save_model.empty()) {
+      std::string text = agent.save(inst.fingerprint(), lambdas).dump() + "\n";
+      write_file_atomic(p.save_model, [&](std::ostream& out) { out << text; });
+    }
+    r.extra["learning_curve"] = {{"columns", {"episode", "mean_views"}}, {"points", curve}};
+    r.extra["best_during_training"] = best_train.empty() ? nlohmann::json(nullptr) : answer_json(inst, best_train);
+    r.extra["training"] = {{"episodes", done},
+                           {"episodes_total", agent.episodes_trained()},
+                           {"seconds", agent.seconds()},
+                           {"seconds_per_episode", done ? agent.seconds() / static_cast<double>(done) : 0.0},
+                           {"nbv_seconds", env.nbv_seconds()},
+                           {"nbv_cache_states", env.cache_size()},
+                           {"nbv_cache_misses", env.misses()},
+                           {"plan_initial_view", start}};
+    if (!plan_ok) {
+      r.status = SolveStatus::Infeasible;
+      return r;
+    }
+    r.selected = plan;
+    double plan_cost = 0;
+    for (ViewId v : plan) plan_cost += inst.view_cost[v.index()];
+    progress.improved(plan_cost, "policy plan");
+    r.status = done < episodes ? SolveStatus::TimeLimit : SolveStatus::Feasible;
+    return r;
+  }
+
+ private:
+  AgentKind kind_;
+};
+
+SolverInfo rl_info(AgentKind k) {
+  std::string eps = k == AgentKind::WatkinsQ ? "0.1" : "0";
+  std::vector<ParamSpec> ps = {
+      {"episodes", ParamType::Int, "100000", 0, 1e9, "learning episodes (Kaba §6: 100K); 0 = plan with a loaded model"},
+      {"hidden", ParamType::Int, "200", 1, 10000, "sigmoid units in the hidden layer (§6: 200)"},
+      {"alpha", ParamType::Real, "0.01", 1e-9, 10, "learning rate (§6: 0.01)"},
+      {"trace", ParamType::Real, "0.5", 0, 1, "eligibility factor mu_e (§6: 0.5)"},
+      {"epsilon", ParamType::Real, eps, 0, 1,
+       k == AgentKind::WatkinsQ ? "exploration probability during the exploration episodes"
+                                : "exploration probability (§6: none for SARSA and TD)"},
+      {"explore_episodes", ParamType::Int, "-1", -1, 1e9, "episodes with exploration (-1 = the first half, §6)"},
+      {"lambdas", ParamType::RealList, "0,1", 0, 10, "the action set Lambda (§6: {0, 1})"},
+      {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views from the answers"},
+      {"value_analysis", ParamType::Bool, "false", 0, 1, "record estimated vs actual returns from every initial view (Fig. 8)"},
+  };
+  const char* cite = k == AgentKind::WatkinsQ ? "Kaba et al. 2017, Alg. 2 (Watkins-Q)"
+                     : k == AgentKind::Td     ? "Kaba et al. 2017, Alg. 3 (TD)"
+                                              : "Kaba et al. 2017, §5.1 (SARSA); Sutton & Barto, SARSA(lambda)";
+  return {rl::to_string(k),
+          "RL lambda-agent: learns which lambda to use at each NBV step (value network with sigmoid hidden layer, "
+          "eligibility traces); answer = the greedy policy's plan, plus best_during_training",
+          cite, ps, {false, false, true, true, false}};
+}
+
+}  // namespace
+
+SolverEntry rl_sarsa_entry() {
+  return {rl_info(AgentKind::Sarsa), [] { return std::make_unique<RlSolver>(AgentKind::Sarsa); }};
+}
+SolverEntry rl_watkins_q_entry() {
+  return {rl_info(AgentKind::WatkinsQ), [] { return std::make_unique<RlSolver>(AgentKind::WatkinsQ); }};
+}
+SolverEntry rl_td_entry() {
+  return {rl_info(AgentKind::Td), [] { return std::make_unique<RlSolver>(AgentKind::Td); }};
+}
+
+}  // namespace vp
