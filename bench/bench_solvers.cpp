@@ -55,7 +55,7 @@ void BM_LambdaGreedy(benchmark::State& state) {
   std::size_t views = 0;
   for (auto _ : state) {
     BoundaryCover bc(inst);
-    while (bc.area() < required) {
+    while (!bc.meets(required)) {
       ViewId v = bc.nbv(1.0);
       if (v.value() < 0) break;
       bc.select(v);

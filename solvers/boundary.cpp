@@ -6,6 +6,7 @@ namespace vp {
 
 BoundaryCover::BoundaryCover(const Instance& inst)
     : inst_(inst),
+      q_(inst),
       selected_(inst.num_views(), 0),
       covered_(inst.num_faces(), 0),
       edge_count_(inst.num_edges(), 0),
@@ -20,6 +21,8 @@ BoundaryCover::BoundaryCover(const Instance& inst)
       inc_new_(inst.num_views(), 0) {
   for (std::size_t e = 0; e < inst.num_edges(); ++e)
     degree_[e] = static_cast<std::int32_t>(inst.faces_of_edge(EdgeId(static_cast<std::int32_t>(e))).size());
+  for (std::size_t i = 0; i < inst.num_faces(); ++i)
+    if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) coverable_q_ += q_.weight[i];
   // The empty state's boundary gains are instance constants: computed once.
   empty_d_bnd_.resize(inst.num_views());
   for (std::size_t j = 0; j < inst.num_views(); ++j) empty_d_bnd_[j] = compute_delta_boundary(j);
@@ -38,7 +41,7 @@ void BoundaryCover::reset() {
   for (std::size_t j = 0; j < inst_.num_views(); ++j) {
     double g = 0;
     auto fs = inst_.faces_of(ViewId(static_cast<std::int32_t>(j)));
-    for (FaceId f : fs) g += inst_.face_weight[f.index()];
+    for (FaceId f : fs) g += q_.weight[f.index()];
     gain_[j] = g;
     uncovered_[j] = static_cast<std::int32_t>(fs.size());
   }
@@ -56,19 +59,27 @@ double BoundaryCover::compute_delta_boundary(std::size_t j) {
   }
   for (auto e : touched_) {
     int c = edge_count_[e];
-    dl += inst_.edge_length[e] * (static_cast<int>(on_boundary(e, c + scratch_[e])) - static_cast<int>(on_boundary(e, c)));
+    dl += q_.length[e] * (static_cast<int>(on_boundary(e, c + scratch_[e])) - static_cast<int>(on_boundary(e, c)));
     scratch_[e] = 0;
   }
   return dl;
 }
 
-double BoundaryCover::delta_boundary_from_scratch(ViewId v) { return compute_delta_boundary(v.index()); }
+double BoundaryCover::delta_boundary_from_scratch(ViewId v) {
+  return compute_delta_boundary(v.index()) * q_.length_quantum;
+}
 
-double BoundaryCover::delta_area(ViewId v) { return uncovered_[v.index()] > 0 ? gain_[v.index()] : 0.0; }
+double BoundaryCover::gain_q(ViewId v) const { return uncovered_[v.index()] > 0 ? gain_[v.index()] : 0.0; }
+
+double BoundaryCover::delta_area(ViewId v) { return gain_q(v) * q_.area_quantum; }
+
+bool BoundaryCover::meets(double required) const {
+  return area_ >= std::min(q_.required(required, inst_.num_faces()), coverable_q_);
+}
 
 double BoundaryCover::delta_boundary(ViewId v) {
   ensure_fresh();
-  return d_bnd_[v.index()];
+  return d_bnd_[v.index()] * q_.length_quantum;
 }
 
 void BoundaryCover::ensure_fresh() {
@@ -82,7 +93,7 @@ void BoundaryCover::select_lazy(ViewId v) {
   if (selected_[v.index()]) return;
   if (!stale_) boundary_ += d_bnd_[v.index()];
   else boundary_ += compute_delta_boundary(v.index());
-  area_ += delta_area(v);
+  area_ += gain_q(v);
   selected_[v.index()] = 1;
   order_.push_back(v);
   for (FaceId f : inst_.faces_of(v)) {
@@ -91,7 +102,7 @@ void BoundaryCover::select_lazy(ViewId v) {
     for (EdgeId e : inst_.edges_of(f)) ++edge_count_[e.index()];
     for (ViewId w : inst_.views_of(f)) {
       ++overlap_[w.index()];
-      gain_[w.index()] -= inst_.face_weight[f.index()];
+      gain_[w.index()] -= q_.weight[f.index()];
       --uncovered_[w.index()];
     }
   }
@@ -101,7 +112,7 @@ void BoundaryCover::select_lazy(ViewId v) {
 void BoundaryCover::select(ViewId v) {
   if (selected_[v.index()]) return;
   ensure_fresh();
-  area_ += delta_area(v);
+  area_ += gain_q(v);
   boundary_ += d_bnd_[v.index()];
   selected_[v.index()] = 1;
   order_.push_back(v);
@@ -128,7 +139,7 @@ void BoundaryCover::select(ViewId v) {
     int newly = 0;
     for (FaceId g : faces) newly += covered_[g.index()] == 2;
     const int c_new = c_old + newly;
-    const double len = inst_.edge_length[e];
+    const double len = q_.length[e];
     // Contribution of edge e to a view's boundary gain, given how many of the
     // edge's faces the view would newly cover before (io) and after (in).
     auto contrib = [&](int io, int in) {
@@ -182,7 +193,7 @@ void BoundaryCover::select(ViewId v) {
     covered_[f.index()] = 1;
     for (ViewId w : inst_.views_of(f)) {
       ++overlap_[w.index()];
-      gain_[w.index()] -= inst_.face_weight[f.index()];
+      gain_[w.index()] -= q_.weight[f.index()];
       --uncovered_[w.index()];
     }
   }
@@ -190,8 +201,8 @@ void BoundaryCover::select(ViewId v) {
 
 double BoundaryCover::score(ViewId v, double lambda) {
   ensure_fresh();
-  double a = area_ + delta_area(v);
-  double l = boundary_ + delta_boundary(v);
+  double a = area_ + gain_q(v);  // quanta: the constant scale does not change the argmax
+  double l = boundary_ + d_bnd_[v.index()];
   double s = (lambda == 0 || l <= 0) ? a : a / std::pow(l, lambda);
   return s / inst_.view_cost[v.index()];
 }
@@ -205,7 +216,7 @@ ViewId BoundaryCover::nbv(double lambda) {
     for (std::size_t j = 0; j < n; ++j) {
       if (selected_[j] || (pass == 0 && overlap_[j] == 0)) continue;
       ViewId v(static_cast<std::int32_t>(j));
-      double da = delta_area(v);
+      double da = gain_q(v);
       if (!(da > 0)) continue;
       // lambda = 0: the greedy score (gain per cost), compared without the
       // constant A so that ties and rounding match Chvatal's greedy exactly.
@@ -225,9 +236,9 @@ double BoundaryCover::boundary_from_scratch() const {
   for (std::size_t e = 0; e < inst_.num_edges(); ++e) {
     int c = 0;
     for (FaceId f : inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)))) c += covered_[f.index()];
-    if (on_boundary(e, c)) l += inst_.edge_length[e];
+    if (on_boundary(e, c)) l += q_.length[e];
   }
-  return l;
+  return l * q_.length_quantum;
 }
 
 }  // namespace vp

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "instance/instance.hpp"
+#include "solvers/quantize.hpp"
 
 namespace vp {
 
@@ -22,14 +23,18 @@ class BoundaryCover {
   const Instance& instance() const { return inst_; }
 
   void reset();
+  // True when the covered area meets `required` (true weight units), decided
+  // exactly on the quantized weights (solvers/quantize.hpp).
+  bool meets(double required) const;
   void select(ViewId v);
   // Like select, but leaves the boundary gains stale; they are recomputed for
   // all views on the next use. Cheaper when several views are replayed at once
   // (the RL environment rebuilding a state).
   void select_lazy(ViewId v);
   bool selected(ViewId v) const { return selected_[v.index()]; }
-  double area() const { return area_; }
-  double boundary() const { return boundary_; }
+  // A(X) and L(X) in true units (the quantized values times their quantum).
+  double area() const { return area_ * q_.area_quantum; }
+  double boundary() const { return boundary_ * q_.length_quantum; }
   const std::vector<ViewId>& order() const { return order_; }
 
   // Area and boundary change if v were added now. Both are kept exact for every
@@ -57,11 +62,14 @@ class BoundaryCover {
 
  private:
   double compute_delta_boundary(std::size_t j);
+  double gain_q(ViewId v) const;
   bool on_boundary(std::size_t e, int covered) const {
     int d = static_cast<int>(degree_[e]);
     return covered >= 1 && (covered < d || d == 1);
   }
   const Instance& inst_;
+  Quantized q_;
+  double coverable_q_ = 0;
   std::vector<char> selected_, covered_;
   std::vector<int> edge_count_;
   std::vector<std::int32_t> degree_;

@@ -7,6 +7,8 @@
 // "Purely Greedy" baseline of Kaba et al. 2017, Table 1.
 #include <queue>
 
+#include "solvers/quantize.hpp"
+
 #include "solvers/coverage.hpp"
 #include "solvers/solvers.hpp"
 
@@ -19,6 +21,18 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // nonzeros. The priority queue is lazy only in that entries whose stored
   // score no longer equals the current one are re-queued.
   const std::size_t n = inst.num_views();
+  // Quantized weights (solvers/quantize.hpp): exact sums, so ties and the
+  // stopping test do not depend on the order of the decrements.
+  const Quantized q(inst);
+  double covered = 0;
+  for (std::size_t i = 0; i < inst.num_faces(); ++i)
+    if (s.count(FaceId(static_cast<std::int32_t>(i))) > 0) covered += q.weight[i];
+  const double target = std::min(q.required(required, inst.num_faces()), [&] {
+    double all = 0;  // never ask for more than all coverable faces
+    for (std::size_t i = 0; i < inst.num_faces(); ++i)
+      if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) all += q.weight[i];
+    return all;
+  }());
   std::vector<double> gain(n, 0.0);
   std::vector<std::int32_t> uncovered(n, 0);  // exact zero test, immune to rounding
   for (std::size_t j = 0; j < n; ++j) {
@@ -26,7 +40,7 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     std::int32_t u = 0;
     for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j))))
       if (s.count(f) == 0) {
-        g += inst.face_weight[f.index()];
+        g += q.weight[f.index()];
         ++u;
       }
     gain[j] = g;
@@ -45,7 +59,7 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     if (!s.selected(ViewId(static_cast<std::int32_t>(j))) && uncovered[j] > 0 && gain[j] > 0)
       heap.push_back({gain[j] / inst.view_cost[j], static_cast<std::int32_t>(j)});
   std::priority_queue<Entry> pq(std::less<Entry>(), std::move(heap));
-  while (s.covered() < required && !pq.empty()) {
+  while (covered < target && !pq.empty()) {
     Entry top = pq.top();
     pq.pop();
     const auto j = static_cast<std::size_t>(top.view);
@@ -56,10 +70,11 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
       continue;
     }
     ViewId v(top.view);
+    covered += gain[j];  // exact: quantized sums
     for (FaceId f : inst.faces_of(v))
       if (s.count(f) == 0)
         for (ViewId w : inst.views_of(f)) {
-          gain[w.index()] -= inst.face_weight[f.index()];
+          gain[w.index()] -= q.weight[f.index()];
           --uncovered[w.index()];
         }
     s.select(v);

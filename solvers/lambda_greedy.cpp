@@ -14,13 +14,13 @@ namespace {
 SolverResult run_sequence(const Problem& p, const ParamSet& params, Progress& progress,
                           const std::function<double(std::size_t)>& lambda_at, const std::string& name) {
   BoundaryCover bc(p.inst);
-  while (bc.area() < p.required) {
+  while (!bc.meets(p.required)) {
     ViewId v = bc.nbv(lambda_at(bc.order().size()));
     if (v.value() < 0) break;
     bc.select(v);
   }
   SolverResult r;
-  if (bc.area() < p.required) {
+  if (!bc.meets(p.required)) {
     r.status = SolveStatus::Infeasible;
     return r;
   }

@@ -77,7 +77,7 @@ TEST(Solvers, AgainstBruteForceOnRandomSmallInstances) {
     for (double rcc : {1.0, 0.8}) {
       double opt = brute_force(inst, rcc);
       for (const auto& e : solver_registry()) {
-        Solution s = run(inst, e.info.name, rcc);
+        Solution s = run(inst, e.info.name, rcc, 10, {}, 1, 2000);
         Verdict v = verify(inst, s);
         ASSERT_TRUE(v.ok) << e.info.name << " trial " << trial << ": " << (v.problems.empty() ? "" : v.problems[0]);
         EXPECT_GE(s.objective, opt - 1e-9) << e.info.name;
@@ -168,7 +168,7 @@ TEST(LambdaGreedy, LambdaOnePicksTheCompactView) {
   bc.select(ViewId(0));
   EXPECT_EQ(bc.nbv(1.0), ViewId(2)) << "lambda = 1 prefers the shorter boundary";
   EXPECT_EQ(bc.nbv(0.0), ViewId(1)) << "lambda = 0 is greedy: equal area, lowest id";
-  EXPECT_NEAR(bc.boundary(), 4.0, 1e-12);
+  EXPECT_NEAR(bc.boundary(), 4.0, 1e-8);  // lengths are quantized to 2^-30 of the longest
 }
 
 TEST(Solvers, OrlibKnownOptimaProvedByCbc) {

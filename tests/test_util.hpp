@@ -22,6 +22,11 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
   std::ofstream(p, std::ios::binary) << text;
 }
 
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 inline std::string shared_data() {
   if (const char* env = std::getenv("VPBENCH_SHARED_DATA")) return env;
   return VPBENCH_SHARED_DATA;

@@ -297,7 +297,7 @@ class RlSolver final : public Solver {
     auto last_print = std::chrono::steady_clock::now();
     double moving = 0;
     for (std::int64_t e = first; e < first + episodes; ++e) {
-      if (term.stop()) break;
+      if (term.stop() || term.iteration_exhausted(done)) break;  // an iteration is an episode
       std::mt19937_64 rng(episode_seed(p.seed, e));
       bool demo = e == 0;
       std::int32_t start = demo ? greedy_first : starts[rng() % starts.size()];
@@ -358,7 +358,8 @@ class RlSolver final : public Solver {
                            {"nbv_seconds", env.nbv_seconds()},
                            {"nbv_cache_states", env.cache_size()},
                            {"nbv_cache_misses", env.misses()},
-                           {"plan_initial_view", start}};
+                           {"plan_initial_view", start},
+                           {"plan_length", plan_seq.size()}};
     if (!plan_ok) {
       r.status = SolveStatus::Infeasible;
       return r;
@@ -385,7 +386,7 @@ SolverInfo rl_info(AgentKind k) {
       {"epsilon", ParamType::Real, eps, 0, 1,
        k == AgentKind::WatkinsQ ? "exploration probability during the exploration episodes"
                                 : "exploration probability (§6: none for SARSA and TD)"},
-      {"explore_episodes", ParamType::Int, "-1", -1, 1e9, "episodes with exploration (-1 = the first half, §6)"},
+      {"explore_episodes", ParamType::Int, "-1", -1, 1e9, "episodes with exploration, counted from the first episode ever trained (-1 = half of `episodes`, §6)"},
       {"lambdas", ParamType::RealList, "0,1", 0, 10, "the action set Lambda (§6: {0, 1})"},
       {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views from the answers"},
       {"value_analysis", ParamType::Bool, "false", 0, 1, "record estimated vs actual returns from every initial view (Fig. 8)"},

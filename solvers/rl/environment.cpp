@@ -50,7 +50,7 @@ bool ViewPlanningEnv::terminal() {
   if (e.terminal < 0) {
     auto t0 = std::chrono::steady_clock::now();
     materialise();
-    e.terminal = bc_.area() >= required_ ? 1 : 0;
+    e.terminal = bc_.meets(required_) ? 1 : 0;
     nbv_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   return e.terminal == 1;

@@ -1,0 +1,193 @@
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <random>
+
+#include "core/error.hpp"
+#include "instance/formats.hpp"
+#include "solution/verify.hpp"
+#include "solvers/boundary.hpp"
+#include "solvers/rl/rl.hpp"
+#include "solvers/solvers.hpp"
+#include "test_util.hpp"
+
+namespace vp {
+namespace {
+
+using rl::ValueNetwork;
+
+TEST(ValueNetwork, GradientsEqualFiniteDifferences) {
+  ValueNetwork net(7, 5, 3);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(7);
+  x[1] = x[4] = x[6] = 1;
+  Eigen::VectorXd g = net.gradient_dense(x), theta = net.parameters();
+  for (Eigen::Index k = 0; k < theta.size(); ++k) {
+    const double h = 1e-6;
+    Eigen::VectorXd tp = theta, tm = theta;
+    tp[k] += h;
+    tm[k] -= h;
+    ValueNetwork a = net, b = net;
+    a.set_parameters(tp);
+    b.set_parameters(tm);
+    double fd = (a.value_dense(x) - b.value_dense(x)) / (2 * h);
+    EXPECT_NEAR(g[k], fd, 1e-7) << "parameter " << k;
+  }
+}
+
+TEST(ValueNetwork, SparseIncrementalPassEqualsDenseForwardPass) {
+  ValueNetwork net(50, 20, 9);
+  std::vector<std::int32_t> active = {3, 17, 41};
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(50);
+  for (auto j : active) x[j] = 1;
+  Eigen::VectorXd z = net.preactivation(active);
+  EXPECT_NEAR(net.value(z), net.value_dense(x), 1e-12);
+  // Adding one input is one column added to the pre-activation.
+  x[8] = 1;
+  EXPECT_NEAR(net.value(z, 8), net.value_dense(x), 1e-12);
+  // The traces hold exactly the dense gradient.
+  net.clear_traces();
+  net.accumulate(z, active, 8);
+  ValueNetwork stepped = net;
+  stepped.apply(1.0);
+  Eigen::VectorXd expect = net.parameters() + net.gradient_dense(x);
+  EXPECT_LT((stepped.parameters() - expect).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// A chain of K + 1 states: every action adds the next input; the last state is
+// terminal. With reward -1 per step and the terminal state trained towards -1,
+// v(k) = q(k, a) = -(K - k + 1).
+class ChainEnv final : public rl::Environment {
+ public:
+  explicit ChainEnv(int k) : k_(k) {}
+  int num_inputs() const override { return k_ + 1; }
+  int num_actions() const override { return 2; }
+  int num_starts() const override { return 1; }
+  void reset(std::int32_t) override { active_.assign(1, 0); }
+  bool terminal() override { return static_cast<int>(active_.size()) == k_ + 1; }
+  const std::vector<std::int32_t>& active() const override { return active_; }
+  std::int32_t peek(int) override { return terminal() ? -1 : static_cast<std::int32_t>(active_.size()); }
+  void step(int a) override {
+    if (peek(a) >= 0) active_.push_back(peek(a));
+  }
+
+ private:
+  int k_;
+  std::vector<std::int32_t> active_;
+};
+
+TEST(RlAgents, TracesLearnTheExactValuesOfAChain) {
+  const int K = 5;
+  for (auto kind : {rl::AgentKind::Td, rl::AgentKind::Sarsa, rl::AgentKind::WatkinsQ}) {
+    ChainEnv env(K);
+    rl::AgentConfig cfg;
+    cfg.hidden = 16;
+    cfg.alpha = 0.05;
+    cfg.trace = 0.5;
+    rl::Agent agent(kind, env, cfg);
+    std::mt19937_64 rng(1);
+    for (int e = 0; e < 4000; ++e) EXPECT_EQ(agent.episode(0, 0.0, rng), static_cast<std::size_t>(K + 1));
+    std::vector<std::int32_t> state = {0};
+    for (int k = 0; k <= K; ++k) {
+      EXPECT_NEAR(agent.state_value(state), -(K - k + 1.0), 0.15) << rl::to_string(kind) << " state " << k;
+      state.push_back(k + 1);
+    }
+  }
+}
+
+Instance shipped(const char* name) { return read_instance(std::string(VPBENCH_SOURCE_DIR) + "/instances/" + name); }
+
+Solution run(const Instance& inst, const std::string& solver, std::vector<std::string> params, double rcc = 1.0,
+             std::uint64_t seed = 1, std::string load = "", std::string save = "") {
+  RunOptions o;
+  o.solver = solver;
+  o.rcc = rcc;
+  o.time_limit = 120;
+  o.params = std::move(params);
+  o.seed = seed;
+  o.load_model = std::move(load);
+  o.save_model = std::move(save);
+  return run_solver(inst, "test", o);
+}
+
+// Exhaustive search over Lambda^depth from every initial view: the fewest views
+// any lambda-sequence of Kaba's MDP reaches.
+std::size_t best_sequence_length(const Instance& inst, const std::vector<double>& lambdas, double rcc) {
+  const double required = rcc * inst.coverable_weight() * (1 - kCoverageTolerance);
+  std::size_t best = SIZE_MAX;
+  std::function<void(BoundaryCover&, std::size_t)> dfs = [&](BoundaryCover& bc, std::size_t depth) {
+    if (bc.meets(required)) {
+      best = std::min(best, depth);
+      return;
+    }
+    if (depth + 1 >= best) return;
+    for (double l : lambdas) {
+      BoundaryCover next = bc;
+      ViewId v = next.nbv(l);
+      if (v.value() < 0) continue;
+      next.select(v);
+      dfs(next, depth + 1);
+    }
+  };
+  for (std::size_t j = 0; j < inst.num_views(); ++j) {
+    BoundaryCover bc(inst);
+    bc.select(ViewId(static_cast<std::int32_t>(j)));
+    dfs(bc, 1);
+  }
+  return best;
+}
+
+TEST(RlAgents, PlansReachTheBestLambdaSequenceAndNeverLoseToGreedy) {
+  Instance inst = shipped("cube-sphere12.vpi");
+  std::size_t best = best_sequence_length(inst, {0, 1}, 1.0);
+  Solution greedy = run(inst, "greedy", {});
+  for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
+    Solution s = run(inst, agent, {"episodes=3000"});
+    ASSERT_TRUE(verify(inst, s).ok) << agent;
+    EXPECT_EQ(s.extra["training"]["plan_length"].get<std::size_t>(), best) << agent;
+    const auto& b = s.extra["best_during_training"];
+    ASSERT_TRUE(b.is_object()) << agent;
+    EXPECT_LE(b["objective"].get<double>(), greedy.objective) << agent;
+    EXPECT_EQ(s.extra["learning_curve"]["points"].size(), 200u) << agent;
+  }
+}
+
+TEST(RlAgents, BestDuringTrainingNeverWorseThanGreedyOnTheKnot) {
+  Instance inst = shipped("knot-small-sphere40.vpi");
+  for (double rcc : {1.0, 0.99}) {
+    Solution greedy = run(inst, "greedy", {}, rcc);
+    for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
+      Solution s = run(inst, agent, {"episodes=500"}, rcc);
+      EXPECT_TRUE(verify(inst, s).ok) << agent;
+      EXPECT_LE(s.extra["best_during_training"]["objective"].get<double>(), greedy.objective) << agent << " rcc " << rcc;
+    }
+  }
+}
+
+TEST(RlAgents, SameSeedSameWeightsAndPlanAndSaveLoadReplans) {
+  Instance inst = shipped("knot-small-sphere40.vpi");
+  auto dir = test::temp_dir();
+  for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
+    std::string m1 = (dir / (std::string(agent) + "-1.json")).string(), m2 = (dir / (std::string(agent) + "-2.json")).string();
+    Solution a = run(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, "", m1);
+    Solution b = run(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, "", m2);
+    EXPECT_EQ(a.selected, b.selected) << agent;
+    EXPECT_EQ(test::read_text(m1), test::read_text(m2)) << agent << ": weights differ";
+    // Planning from the saved model without training gives the same plan.
+    Solution c = run(inst, agent, {"episodes=0"}, 1.0, 7, m1, "");
+    EXPECT_EQ(c.selected, a.selected) << agent;
+    // Resuming: 300 + 300 episodes from the model equal 600 at once.
+    std::string m3 = (dir / (std::string(agent) + "-3.json")).string(), m4 = (dir / (std::string(agent) + "-4.json")).string();
+    // (explore_episodes counts from the first episode ever trained.)
+    run(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, m1, m3);
+    run(inst, agent, {"episodes=600", "explore_episodes=100"}, 1.0, 7, "", m4);
+    EXPECT_EQ(test::read_text(m3), test::read_text(m4)) << agent << ": resumed training differs";
+  }
+  // A model for another instance or agent is refused.
+  Instance other = shipped("cube-sphere12.vpi");
+  std::string m = (dir / "rl-td-1.json").string();
+  EXPECT_THROW(run(other, "rl-td", {"episodes=0"}, 1.0, 7, m, ""), InputError);
+  EXPECT_THROW(run(inst, "rl-sarsa", {"episodes=0"}, 1.0, 7, m, ""), InputError);
+}
+
+}  // namespace
+}  // namespace vp
