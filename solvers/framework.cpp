@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "solution/verify.hpp"
+#include "solvers/coverage.hpp"
 #include "solvers/reduce.hpp"
 #include "solvers/solver.hpp"
 
@@ -235,6 +236,22 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   sol.trace = progress.trace();
   sol.extra = r.extra;
   if (red.reduced) sol.extra["reduction"] = red.summary;
+  if (opt.improve && !sol.selected.empty() && sol.status != SolveStatus::Error &&
+      sol.status != SolveStatus::Infeasible) {
+    CoverState cs(inst);
+    for (ViewId v : sol.selected) cs.select(v);
+    const double before = cs.cost();
+    const double required = opt.rcc * inst.coverable_weight() * (1.0 - kCoverageTolerance);
+    if (cs.covered() >= required) {
+      Termination t2(opt.improve_time, -1, -1, opt.stop);
+      remove_redundant(cs, required);
+      improve_swaps(cs, required, [&] { return t2.stop(); });
+      if (cs.cost() < before) {
+        sol.extra["improved_from"] = before;
+        sol.selected = cs.order();
+      }
+    }
+  }
   // Objective and coverage from the original instance, never from the solver.
   std::vector<char> covered(inst.num_faces(), 0);
   double cw = 0;

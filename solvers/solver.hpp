@@ -161,6 +161,10 @@ struct RunOptions {
   bool reduce = true;
   const std::atomic<bool>* stop = nullptr;
   std::string load_model, save_model;
+  // The shared local-improvement pass after any solver: redundant views
+  // removed, then 2-for-1 swaps (solvers/coverage.hpp), within `improve_time` s.
+  bool improve = false;
+  double improve_time = 5.0;
 };
 Solution run_solver(const Instance& inst, const std::string& instance_label, const RunOptions& opt);
 

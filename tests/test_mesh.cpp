@@ -24,6 +24,45 @@ TEST(Mesh, EveryWrittenFormatLoadsBackThroughAssimp) {
   }
 }
 
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8 | (unsigned char)in[i + 2];
+    for (int k = 3; k >= 0; --k) out += t[(v >> (6 * k)) & 63];
+  }
+  if (i < in.size()) {
+    unsigned v = (unsigned char)in[i] << 16 | (i + 1 < in.size() ? (unsigned char)in[i + 1] << 8 : 0);
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+TEST(Mesh, GltfLoadsThroughAssimp) {
+  // Two triangles (a unit square) in a glTF 2.0 file with an embedded buffer.
+  auto dir = test::temp_dir();
+  float pos[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  std::uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
+  std::string buf(reinterpret_cast<const char*>(pos), sizeof pos);
+  buf.append(reinterpret_cast<const char*>(idx), sizeof idx);
+  std::string gltf = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+    "buffers": [{"byteLength": 60, "uri": "data:application/octet-stream;base64,)" + base64(buf) + R"("}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 12}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
+                  {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
+  test::write_text(dir / "square.gltf", gltf);
+  MeshReport r;
+  TriMesh m = load_mesh((dir / "square.gltf").string(), &r);
+  EXPECT_EQ(m.num_faces(), 2u);
+  EXPECT_EQ(r.boundary_edges, 4u);
+  EXPECT_EQ(r.interior_edges, 1u);
+}
+
 TEST(Mesh, DegenerateFacesAreDroppedAndCounted) {
   auto dir = test::temp_dir();
   test::write_text(dir / "d.obj",

@@ -210,6 +210,20 @@ TEST(Solvers, ShippedInstancesKeepTheirProvenOptima) {
   EXPECT_GT(rows, 0);
 }
 
+TEST(Solvers, SharedImprovementPassNeverHurts) {
+  Instance inst = knot_instance();
+  for (const char* name : {"greedy", "alternating-lambda", "annealing"}) {
+    RunOptions o;
+    o.solver = name;
+    o.iteration_limit = 2000;
+    Solution plain = run_solver(inst, "knot", o);
+    o.improve = true;
+    Solution better = run_solver(inst, "knot", o);
+    EXPECT_TRUE(verify(inst, better).ok) << name;
+    EXPECT_LE(better.objective, plain.objective) << name;
+  }
+}
+
 TEST(Verify, RejectsMissingCoverageUnknownViewsAndForeignInstances) {
   std::mt19937 rng(11);
   Instance inst = random_instance(rng, 10, 30, true);

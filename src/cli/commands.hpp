@@ -58,6 +58,7 @@ struct SolveArgs {
   bool quiet = false;
   bool no_reduce = false;
   std::string load_model, save_model;
+  bool improve = false;
 };
 int solve(const SolveArgs& a);
 int solvers(bool json);
@@ -71,7 +72,7 @@ int verify(const VerifyArgs& a);
 struct DemoArgs {
   std::string scene = "knot";
   std::string output_dir = "vpbench-demo";
-  double time_limit = 5.0;
+  double time_limit = 3.0;
 };
 int demo(const DemoArgs& a);
 

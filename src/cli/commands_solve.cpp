@@ -82,6 +82,7 @@ int solve(const SolveArgs& a) {
   opt.reduce = !a.no_reduce;
   opt.stop = &g_stop;
   opt.load_model = a.load_model;
+  opt.improve = a.improve;
   opt.save_model = a.save_model;
   // Ctrl-C stops the run; the best solution so far is still verified and written.
   auto previous = std::signal(SIGINT, on_sigint);

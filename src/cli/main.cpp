@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
   solve_c->add_option("--seed", sv.seed, "Random seed")->capture_default_str();
   solve_c->add_option("--format", sv.format, "auto, vpi, orlib, rail")->capture_default_str();
   solve_c->add_flag("--no-reduce", sv.no_reduce, "Skip the exact instance reductions");
+  solve_c->add_flag("--improve", sv.improve, "Afterwards: remove redundant views, then 2-for-1 swaps (any solver)");
   solve_c->add_option("--load-model", sv.load_model, "RL agents: start from these trained weights (resumes training)");
   solve_c->add_option("--save-model", sv.save_model, "RL agents: save the trained weights here");
   solve_c->add_option("-o,--output", sv.output, "Solution file (JSON)")->required();

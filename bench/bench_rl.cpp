@@ -1,0 +1,63 @@
+// RL training speed on the ~300-view knot instance (25 600 faces): seconds per
+// learning episode for each agent, split into the NBV/environment part and the
+// rest (network forward passes, traces, updates), over a fixed number of
+// episodes (Kaba §6 settings: 200 hidden units, alpha 0.01, traces 0.5,
+// Lambda = {0, 1}, rcc 1). The paper reports 0.51 / 0.50 / 1.12 s per episode.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <random>
+
+#include "mesh/scenes.hpp"
+#include "solution/verify.hpp"
+#include "solvers/rl/rl.hpp"
+#include "visibility/extract.hpp"
+
+namespace {
+using namespace vp;
+
+const Instance& knot() {
+  static std::unique_ptr<Instance> inst;
+  if (!inst) {
+    TriMesh m = make_scene("knot");
+    Camera c;
+    c.near = -1;
+    resolve_camera_limits(c, m.bounds());
+    inst = std::make_unique<Instance>(extract_instance(m, generate_views("sphere:300", m), c, {}));
+  }
+  return *inst;
+}
+
+void BM_RlEpisodes(benchmark::State& state) {
+  const Instance& inst = knot();
+  const auto kind = static_cast<rl::AgentKind>(state.range(0));
+  const std::int64_t episodes = state.range(1);
+  double per_episode = 0, nbv_per_episode = 0, misses = 0;
+  for (auto _ : state) {
+    rl::ViewPlanningEnv env(inst, {0.0, 1.0}, inst.coverable_weight() * (1 - kCoverageTolerance), 1);
+    rl::AgentConfig cfg;
+    rl::Agent agent(kind, env, cfg);
+    std::mt19937_64 rng(1);
+    for (std::int64_t e = 0; e < episodes; ++e) {
+      double eps = kind == rl::AgentKind::WatkinsQ && e < episodes / 2 ? 0.1 : 0.0;
+      agent.episode(static_cast<std::int32_t>(rng() % inst.num_views()), eps, rng);
+    }
+    per_episode = agent.seconds() / static_cast<double>(episodes);
+    nbv_per_episode = env.nbv_seconds() / static_cast<double>(episodes);
+    misses = static_cast<double>(env.misses());
+  }
+  state.SetLabel(rl::to_string(kind));
+  state.counters["ms/episode"] = per_episode * 1e3;
+  state.counters["nbv ms/episode"] = nbv_per_episode * 1e3;
+  state.counters["network ms/episode"] = (per_episode - nbv_per_episode) * 1e3;
+  state.counters["nbv misses"] = misses;
+}
+
+BENCHMARK(BM_RlEpisodes)
+    ->ArgsProduct({{0, 1, 2}, {2000, 20000}})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+}  // namespace
+
+BENCHMARK_MAIN();
