@@ -5,25 +5,14 @@
 
 #include <memory>
 
-#include "mesh/scenes.hpp"
+#include "bench_common.hpp"
 #include "solvers/boundary.hpp"
 #include "solvers/solvers.hpp"
-#include "visibility/extract.hpp"
 
 namespace {
 using namespace vp;
 
-const Instance& knot() {
-  static std::unique_ptr<Instance> inst;
-  if (!inst) {
-    TriMesh m = make_scene("knot");
-    Camera c;
-    c.near = -1;
-    resolve_camera_limits(c, m.bounds());
-    inst = std::make_unique<Instance>(extract_instance(m, generate_views("sphere:300", m), c, {}));
-  }
-  return *inst;
-}
+const Instance& knot() { return bench::knot_instance(); }
 
 void BM_NonzeroPass(benchmark::State& state) {
   const Instance& inst = knot();

@@ -2,7 +2,7 @@
 # solution and verification only (never on mesh/visibility/Embree).
 add_library(vpsolvers STATIC
   framework.cpp registry.cpp coverage.cpp reduce.cpp boundary.cpp
-  greedy.cpp lambda_greedy.cpp ilp_cbc.cpp lp_ipopt.cpp lagrangian.cpp local_search.cpp annealing.cpp
+  child.cpp greedy.cpp lambda_greedy.cpp ilp_cbc.cpp lp_ipopt.cpp lagrangian.cpp local_search.cpp annealing.cpp
   rl/network.cpp rl/environment.cpp rl/agents.cpp
 )
 target_include_directories(vpsolvers PUBLIC ${CMAKE_SOURCE_DIR})

@@ -23,15 +23,12 @@ class Annealing final : public Solver {
     const std::size_t n = inst.num_views();
     SolverResult r;
     CoverState s(inst);
-    greedy_order(inst, p.required, s);
-    if (s.covered() < p.required) {
+    if (!pruned_greedy(p, s, progress)) {
       r.status = SolveStatus::Infeasible;
       return r;
     }
-    remove_redundant(s, p.required);
     std::vector<ViewId> best = s.order();
     double best_cost = s.cost();
-    progress.improved(best_cost, "greedy");
 
     // rho: covering all of the target with the cheapest cost per weight must
     // never look worse than leaving it uncovered.

@@ -5,6 +5,8 @@
 // (submodularity), so a lazy priority queue re-queues only stale top entries.
 // Ties go to the lowest view id, so runs are deterministic. This is the
 // "Purely Greedy" baseline of Kaba et al. 2017, Table 1.
+#include <algorithm>
+#include <cmath>
 #include <queue>
 
 #include "solvers/quantize.hpp"
@@ -80,6 +82,33 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     s.select(v);
   }
   return s.order();
+}
+
+bool pruned_greedy(const Problem& p, CoverState& s, Progress& progress) {
+  greedy_order(p.inst, p.required, s);
+  if (s.covered() < p.required) return false;
+  remove_redundant(s, p.required);
+  progress.improved(s.cost(), "greedy");
+  return true;
+}
+
+std::vector<ViewId> greedy_ordering(const Instance& inst, std::vector<ViewId> left) {
+  CoverState s(inst);
+  std::vector<ViewId> out;
+  while (!left.empty()) {
+    auto it = std::max_element(left.begin(), left.end(), [&](ViewId a, ViewId b) {
+      double ga = s.gain(a) / inst.view_cost[a.index()], gb = s.gain(b) / inst.view_cost[b.index()];
+      return ga < gb || (ga == gb && a > b);
+    });
+    s.select(*it);
+    out.push_back(*it);
+    left.erase(it);
+  }
+  return out;
+}
+
+bool integral_costs(const Instance& inst) {
+  return std::all_of(inst.view_cost.begin(), inst.view_cost.end(), [](double c) { return c == std::floor(c); });
 }
 
 namespace {

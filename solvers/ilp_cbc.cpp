@@ -222,8 +222,7 @@ class IlpCbc final : public Solver {
     ::kill(pid, SIGKILL);
     ::waitpid(pid, nullptr, 0);
     if (bound < 0) bound = 0;
-    if (p.unit_costs || std::all_of(inst.view_cost.begin(), inst.view_cost.end(),
-                                    [](double c) { return c == std::floor(c); }))
+    if (integral_costs(inst))
       bound = std::ceil(bound - 1e-6);  // integral objective
     if (bound <= 0) bound = 0.0;          // no bound reported before the deadline
     // Keep the better of CBC's incumbent and the warm start (CBC may return
@@ -233,19 +232,7 @@ class IlpCbc final : public Solver {
     if (chosen.empty() || check.covered() < p.required || check.cost() > s.cost()) {
       chosen = s.order();
     } else {
-      // Selection order: the order greedy would pick them (for tours and plots).
-      CoverState ord(inst);
-      std::vector<ViewId> left = chosen, out;
-      while (!left.empty()) {
-        auto it = std::max_element(left.begin(), left.end(), [&](ViewId a, ViewId b) {
-          double ga = ord.gain(a) / inst.view_cost[a.index()], gb = ord.gain(b) / inst.view_cost[b.index()];
-          return ga < gb || (ga == gb && a > b);
-        });
-        ord.select(*it);
-        out.push_back(*it);
-        left.erase(it);
-      }
-      chosen = out;
+      chosen = greedy_ordering(inst, chosen);  // selection order for tours and plots
     }
     double cost = 0;
     for (ViewId v : chosen) cost += inst.view_cost[v.index()];

@@ -120,16 +120,13 @@ class Lagrangian final : public Solver {
       st.u[i] = v;
     }
     CoverState s(inst);
-    greedy_order(inst, p.required, s);
-    if (s.covered() < p.required) {
+    if (!pruned_greedy(p, s, progress)) {
       r.status = SolveStatus::Infeasible;
       return r;
     }
-    remove_redundant(s, p.required);
     std::vector<ViewId> best = s.order();
     double ub = s.cost();
-    progress.improved(ub, "greedy");
-    const bool integral = std::all_of(inst.view_cost.begin(), inst.view_cost.end(), [](double c) { return c == std::floor(c); });
+    const bool integral = integral_costs(inst);
     auto tighten = [&](double b) { return integral ? std::ceil(b - 1e-6) : b; };
 
     std::vector<double> sub(m), best_u = st.u;

@@ -145,15 +145,12 @@ class LocalSearch final : public Solver {
     const Instance& inst = p.inst;
     SolverResult r;
     CoverState init(inst);
-    greedy_order(inst, p.required, init);
-    if (init.covered() < p.required) {
+    if (!pruned_greedy(p, init, progress)) {
       r.status = SolveStatus::Infeasible;
       return r;
     }
-    remove_redundant(init, p.required);
     std::vector<ViewId> best = init.order();
     double best_cost = init.cost();
-    progress.improved(best_cost, "greedy");
     Rwls ls(inst, p.seed);
     std::int64_t now = 0;
     for (ViewId v : best) ls.add(v.value(), ++now);
@@ -186,18 +183,8 @@ class LocalSearch final : public Solver {
       ls.raise_weights();
       ++it;
     }
-    // Selection order for the record: the order greedy would take them.
     CoverState s(inst);
-    std::vector<ViewId> left = best, ordered;
-    while (!left.empty()) {
-      auto itb = std::max_element(left.begin(), left.end(), [&](ViewId a, ViewId b) {
-        double ga = s.gain(a) / inst.view_cost[a.index()], gb = s.gain(b) / inst.view_cost[b.index()];
-        return ga < gb || (ga == gb && a > b);
-      });
-      s.select(*itb);
-      ordered.push_back(*itb);
-      left.erase(itb);
-    }
+    for (ViewId v : greedy_ordering(inst, best)) s.select(v);
     remove_redundant(s, p.required);
     r.selected = s.order();
     r.status = term.timed_out() ? SolveStatus::TimeLimit : SolveStatus::Feasible;

@@ -16,7 +16,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
+
+#include "solvers/child.hpp"
 
 #include "solvers/coverage.hpp"
 #include "solvers/solvers.hpp"
@@ -180,28 +183,44 @@ class LpIpopt final : public Solver {
       }
     }
     const double round_cost = term.elapsed() - t_start;
-    Ipopt::SmartPtr<CoverLp> lp = new CoverLp(p, term);
-    lp->set_reserve(2 * round_cost + 0.02);
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    app->Options()->SetStringValue("sb", "yes");
-    app->Options()->SetNumericValue("tol", params.get_real("tol"));
-    app->Options()->SetIntegerValue("print_level", static_cast<int>(params.get_int("log")));
-    app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, term.remaining() - 2 * round_cost));
-    app->Options()->SetStringValue("mehrotra_algorithm", "yes");  // Ipopt's advice for LPs
-    app->Options()->SetStringValue("jac_c_constant", "yes");
-    app->Options()->SetStringValue("jac_d_constant", "yes");
-    app->Options()->SetStringValue("hessian_constant", "yes");
-    if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt initialisation failed");
-    Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(lp);
-    double bound = lp->dual_bound();
-    if (p.unit_costs || std::all_of(inst.view_cost.begin(), inst.view_cost.end(),
-                                    [](double c) { return c == std::floor(c); }))
-      bound = std::ceil(bound - 1e-6);
-    progress.bound(bound, fmt::format("LP (Ipopt {}, objective {:.6g})", static_cast<int>(st), lp->objective()));
-    r.extra["lp_objective"] = lp->objective();
-    r.extra["ipopt_status"] = static_cast<int>(st);
-
-    std::vector<double> x = lp->x();
+    // Ipopt runs in a child process (solvers/child.hpp): its first
+    // factorisation on a large LP cannot be interrupted from a callback.
+    const double deadline = term.time_limit() - 2 * round_cost - 0.02;
+    auto blob = run_in_child(term, deadline, [&]() -> std::string {
+      Ipopt::SmartPtr<CoverLp> lp = new CoverLp(p, term);
+      lp->set_reserve(2 * round_cost + 0.02);
+      Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+      app->Options()->SetStringValue("sb", "yes");
+      app->Options()->SetNumericValue("tol", params.get_real("tol"));
+      app->Options()->SetIntegerValue("print_level", static_cast<int>(params.get_int("log")));
+      app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, deadline - term.elapsed()));
+      app->Options()->SetStringValue("mehrotra_algorithm", "yes");  // Ipopt's advice for LPs
+      app->Options()->SetStringValue("jac_c_constant", "yes");
+      app->Options()->SetStringValue("jac_d_constant", "yes");
+      app->Options()->SetStringValue("hessian_constant", "yes");
+      if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt initialisation failed");
+      Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(lp);
+      // Back to the parent: status, objective, dual bound, then x.
+      std::vector<double> out = {static_cast<double>(st), lp->objective(), lp->dual_bound()};
+      out.insert(out.end(), lp->x().begin(), lp->x().end());
+      return std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double));
+    });
+    std::vector<double> x;
+    double bound = 0, lp_objective = std::nan("");
+    int ipopt_status = -100;  // not finished in time
+    if (blob && blob->size() >= 3 * sizeof(double)) {
+      std::vector<double> in(blob->size() / sizeof(double));
+      std::memcpy(in.data(), blob->data(), in.size() * sizeof(double));
+      ipopt_status = static_cast<int>(in[0]);
+      lp_objective = in[1];
+      bound = in[2];
+      x.assign(in.begin() + 3, in.end());
+    }
+    if (integral_costs(inst)) bound = std::ceil(bound - 1e-6);
+    if (bound <= 0) bound = 0.0;
+    progress.bound(bound, fmt::format("LP (Ipopt status {}, objective {:.6g})", ipopt_status, lp_objective));
+    r.extra["lp_objective"] = std::isfinite(lp_objective) ? nlohmann::json(lp_objective) : nlohmann::json(nullptr);
+    r.extra["ipopt_status"] = ipopt_status;
     x.resize(inst.num_views(), 0.0);  // no LP point (stopped early): rounding is plain greedy
     const double alpha = params.get_real("alpha");
     const std::int64_t rounds = params.get_int("rounds");

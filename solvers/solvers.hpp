@@ -23,4 +23,15 @@ SolverEntry rl_td_entry();
 // (no pruning); returns the selection order.
 std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverState& s);
 
+// The start of every improvement heuristic: greedy, pruned, reported to
+// `progress`. Returns false (and leaves `s` partial) when the target cannot be met.
+bool pruned_greedy(const Problem& p, CoverState& s, Progress& progress);
+
+// `views` in the order greedy would pick them (most new weight per cost first,
+// ties by id): the selection order recorded for solvers that find a set.
+std::vector<ViewId> greedy_ordering(const Instance& inst, std::vector<ViewId> views);
+
+// All costs integral: then any lower bound may be rounded up.
+bool integral_costs(const Instance& inst);
+
 }  // namespace vp

@@ -296,8 +296,14 @@ class RlSolver final : public Solver {
     const bool tty = p.verbose && ::isatty(2);
     auto last_print = std::chrono::steady_clock::now();
     double moving = 0;
+    // Training stops early enough for planning to fit in the time limit:
+    // planning costs about one episode plus one value per initial view.
+    double slowest_episode = 0;
+    const double plan_reserve = 2e-8 * static_cast<double>(inst.num_views()) * cfg.hidden + 0.02;
     for (std::int64_t e = first; e < first + episodes; ++e) {
       if (term.stop() || term.iteration_exhausted(done)) break;  // an iteration is an episode
+      if (term.remaining() < 2 * slowest_episode + plan_reserve) break;
+      const double episode_start = term.elapsed();
       std::mt19937_64 rng(episode_seed(p.seed, e));
       bool demo = e == 0;
       std::int32_t start = demo ? greedy_first : starts[rng() % starts.size()];
@@ -305,6 +311,7 @@ class RlSolver final : public Solver {
       std::size_t views = agent.episode(start, eps, rng, demo ? smallest : -1);
       agent.count_episode();
       ++done;
+      slowest_episode = std::max(slowest_episode, term.elapsed() - episode_start);
       auto [sel, ok] = pruned(env.active());
       double cost = 0;
       for (ViewId v : sel) cost += inst.view_cost[v.index()];

@@ -36,9 +36,10 @@ void ViewPlanningEnv::materialise() {
     bc_.reset();
     synced_ = 0;
   }
-  // Several views at once: cover them and recompute the boundary gains once
-  // (select_lazy); a single step: the exact incremental update.
-  const bool many = state_.size() - synced_ > 1;
+  // Many views at once: cover them and recompute the boundary gains once
+  // (select_lazy, ~2 passes over the nonzeros); a few: the exact incremental
+  // update, whose cost shrinks with each view (measured crossover ~4 views).
+  const bool many = state_.size() - synced_ > 4;
   for (; synced_ < state_.size(); ++synced_) {
     if (many) bc_.select_lazy(ViewId(state_[synced_]));
     else bc_.select(ViewId(state_[synced_]));
