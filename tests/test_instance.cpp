@@ -3,6 +3,7 @@
 
 #include "core/error.hpp"
 #include "instance/formats.hpp"
+#include "solution/solution.hpp"
 #include "mesh/scenes.hpp"
 #include "test_util.hpp"
 #include "visibility/extract.hpp"
@@ -129,6 +130,16 @@ TEST(Formats, NativeParserRejectsEveryTruncation) {
     std::string err = error_of([&] { parse_vpi(text.substr(0, cut), "t.vpi"); });
     EXPECT_NE(err.find("t.vpi"), std::string::npos) << "cut at " << cut;
   }
+}
+
+TEST(Formats, FuzzFindingsAreRegressionTests) {
+  // tests/fuzz: a JSON number out of double range made nlohmann throw
+  // out_of_range, which escaped the view, solution and model readers.
+  auto dir = test::temp_dir();
+  test::write_text(dir / "v.json", "[{\"position\": [-888E888, 0, 0], \"direction\": [0, 0, 1]}]");
+  EXPECT_NE(error_of([&] { read_view_file((dir / "v.json").string()); }).find("v.json"), std::string::npos);
+  test::write_text(dir / "s.json", "{\"format\": 1e999}");
+  EXPECT_NE(error_of([&] { read_solution((dir / "s.json").string()); }).find("s.json"), std::string::npos);
 }
 
 TEST(Formats, WritesAreAtomic) {

@@ -24,6 +24,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/json.hpp"
 #include "solvers/coverage.hpp"
 #include "solvers/rl/environment.hpp"
 #include "solvers/rl/network.hpp"
@@ -252,14 +253,7 @@ class RlSolver final : public Solver {
     rl::ViewPlanningEnv env(inst, lambdas, p.required, p.seed);
     rl::Agent agent(kind_, env, cfg);
     if (!p.load_model.empty()) {
-      nlohmann::json j;
-      std::string text = read_file(p.load_model);
-      try {
-        j = nlohmann::json::parse(text);
-      } catch (const nlohmann::json::parse_error& e) {
-        throw InputError(p.load_model, fmt::format("byte {}", e.byte), "invalid JSON");
-      }
-      agent.load(j, p.load_model, inst.fingerprint(), lambdas);
+      agent.load(parse_json(read_file(p.load_model), p.load_model), p.load_model, inst.fingerprint(), lambdas);
     }
     // Greedy's first view (most area per cost) for the demonstration episode.
     std::int32_t greedy_first = 0;

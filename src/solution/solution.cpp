@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/json.hpp"
 
 namespace vp {
 
@@ -130,13 +131,7 @@ void write_solution(const Solution& s, const std::string& path) {
 
 Solution read_solution(const std::string& path) {
   std::string text = read_file(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, fmt::format("byte {}", e.byte), "invalid JSON");
-  }
-  return solution_from_json(j, path);
+  return solution_from_json(parse_json(text, path), path);
 }
 
 }  // namespace vp

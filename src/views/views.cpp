@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/json.hpp"
 
 namespace vp {
 
@@ -163,8 +164,10 @@ CameraFrame camera_frame(const View& v) {
 }
 
 std::vector<View> read_view_file(const std::string& path) {
-  std::string text = read_file(path);
-  std::string ext = std::filesystem::path(path).extension().string();
+  return parse_views(read_file(path), std::filesystem::path(path).extension().string() == ".json", path);
+}
+
+std::vector<View> parse_views(const std::string& text, bool json, const std::string& path) {
   std::vector<View> views;
   auto check = [&](View& v, const std::string& pos) {
     if (!v.position.allFinite() || !v.direction.allFinite() || !v.up.allFinite() || !std::isfinite(v.cost))
@@ -174,13 +177,8 @@ std::vector<View> read_view_file(const std::string& path) {
     v.direction.normalize();
     views.push_back(v);
   };
-  if (ext == ".json") {
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(path, fmt::format("byte {}", e.byte), "invalid JSON");
-    }
+  if (json) {
+    nlohmann::json j = parse_json(text, path);
     const nlohmann::json& arr = j.is_object() && j.contains("views") ? j["views"] : j;
     if (!arr.is_array()) throw InputError(path, "", "expected an array of views or {\"views\": [...]}");
     for (std::size_t i = 0; i < arr.size(); ++i) {

@@ -56,5 +56,7 @@ std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh);
 
 // Reads a view file (CSV or JSON by extension), throwing InputError with line.
 std::vector<View> read_view_file(const std::string& path);
+// The same from text already read (`json` selects the format); `source` names it in errors.
+std::vector<View> parse_views(const std::string& text, bool json, const std::string& source);
 
 }  // namespace vp
