@@ -178,7 +178,7 @@ TEST(Solvers, OrlibKnownOptimaProvedByCbc) {
     std::string path = test::shared_data() + "/orlib/" + name + ".txt";
     VP_REQUIRE_SHARED(path);
     Instance inst = read_instance(path);
-    Solution s = run(inst, "ilp-cbc", 1.0, 120);
+    Solution s = run(inst, "ilp-cbc", 1.0, 120 * test::time_scale());
     EXPECT_EQ(s.status, SolveStatus::Optimal) << name;
     EXPECT_DOUBLE_EQ(s.objective, opt) << name;
     EXPECT_TRUE(verify(inst, s).ok) << name;
@@ -200,7 +200,7 @@ TEST(Solvers, ShippedInstancesKeepTheirProvenOptima) {
     double rcc, opt;
     in >> file >> rcc >> opt;
     Instance inst = read_instance(dir + "/" + file);
-    Solution s = run(inst, "ilp-cbc", rcc, 60);
+    Solution s = run(inst, "ilp-cbc", rcc, 60 * test::time_scale());
     EXPECT_EQ(s.status, SolveStatus::Optimal) << file;
     EXPECT_DOUBLE_EQ(s.objective, opt) << file << " rcc " << rcc;
     Solution g = run(inst, "greedy", rcc);
@@ -295,7 +295,7 @@ TEST(Solvers, EverySolverHonoursAOneSecondLimitOnAHardInstance) {
     o.solver = e.info.name;
     o.time_limit = 1.0;
     Solution s = run_solver(inst, "rail507", o);
-    EXPECT_LE(s.time_s, 1.5) << e.info.name;
+    EXPECT_LE(s.time_s, 1.0 + 0.5 * test::time_scale()) << e.info.name;
     EXPECT_TRUE(verify(inst, s).ok) << e.info.name << " " << to_string(s.status);
   }
 }
@@ -316,7 +316,7 @@ TEST(Solvers, ExternalStopReturnsTheBestSoFar) {
     o.stop = &stop;
     Solution s = run_solver(inst, "scp41", o);
     stopper.join();
-    EXPECT_LT(s.time_s, 2.0) << name;
+    EXPECT_LT(s.time_s, 2.0 * test::time_scale()) << name;
     EXPECT_TRUE(verify(inst, s).ok) << name;
   }
 }
@@ -328,7 +328,7 @@ TEST(Solvers, TimeLimitIsHonouredByCbc) {
   std::fill(inst.view_cost.begin(), inst.view_cost.end(), 1.0);  // unicost scp41: CBC cannot close it quickly
   inst.finalize("scp41-unicost");
   Solution s = run(inst, "ilp-cbc", 1.0, 1.0);
-  EXPECT_LE(s.time_s, 1.5);
+  EXPECT_LE(s.time_s, 1.0 + 0.5 * test::time_scale());
   EXPECT_TRUE(verify(inst, s).ok);
   ASSERT_TRUE(s.lower_bound.has_value());
   EXPECT_LE(*s.lower_bound, 38.0);  // best known unicost value

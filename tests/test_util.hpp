@@ -27,6 +27,14 @@ inline std::string read_text(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// Sanitizer builds run several times slower: CI sets VPBENCH_TEST_TIME_SCALE
+// for them, and wall-clock expectations are multiplied by it.
+inline double time_scale() {
+  const char* env = std::getenv("VPBENCH_TEST_TIME_SCALE");
+  double s = env ? std::atof(env) : 1.0;
+  return s >= 1.0 ? s : 1.0;
+}
+
 inline std::string shared_data() {
   if (const char* env = std::getenv("VPBENCH_SHARED_DATA")) return env;
   return VPBENCH_SHARED_DATA;

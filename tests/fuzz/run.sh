@@ -10,7 +10,7 @@ TARGETS=("$@"); ((${#TARGETS[@]})) || TARGETS=(vpi orlib_scp orlib_rail solution
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVPBENCH_FUZZ=ON \
   -DVPBENCH_BUILD_BENCH=OFF > /dev/null
 cmake --build build-fuzz -j"$(nproc)" --target $(printf 'fuzz_%s ' "${TARGETS[@]}")
-mkdir -p build-fuzz/findings
+rm -rf build-fuzz/findings && mkdir -p build-fuzz/findings
 for t in "${TARGETS[@]}"; do
   corpus=tests/fuzz/corpus/$t
   work=build-fuzz/corpus-$t
