@@ -8,9 +8,11 @@ add_library(vpcore STATIC
   visibility/ray_scene.cpp visibility/extract.cpp
   instance/instance.cpp instance/formats.cpp
   solution/solution.cpp solution/verify.cpp
+  report/render.cpp
 )
 target_include_directories(vpcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vpcore
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE embree assimp::assimp TBB::tbb ZLIB::ZLIB)
+target_include_directories(vpcore SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_compile_options(vpcore PRIVATE -Wall -Wextra)

@@ -180,10 +180,11 @@ std::vector<std::int32_t> Agent::rollout(std::int32_t start, std::vector<std::pa
   return env_.active();
 }
 
-std::int32_t Agent::best_start() const {
+std::int32_t Agent::best_start(const std::function<bool()>& stop) const {
   std::int32_t best = 0;
   double bv = -1e300;
   for (std::int32_t c = 0; c < env_.num_starts(); ++c) {
+    if (stop && (c & 255) == 255 && stop()) break;
     double v = state_value({c});
     if (v > bv) bv = v, best = c;
   }
@@ -293,7 +294,12 @@ class RlSolver final : public Solver {
     // Training stops early enough for planning to fit in the time limit:
     // planning costs about one episode plus one value per initial view.
     double slowest_episode = 0;
-    const double plan_reserve = 2e-8 * static_cast<double>(inst.num_views()) * cfg.hidden + 0.02;
+    // Time one state value to estimate planning (one per initial view).
+    const double probe_start = term.elapsed();
+    const int probes = static_cast<int>(std::min<std::size_t>(64, starts.size()));
+    for (int k = 0; k < probes; ++k) (void)agent.state_value({starts[k]});
+    const double plan_reserve =
+        1.5 * (term.elapsed() - probe_start) / probes * static_cast<double>(starts.size()) + 0.02;
     for (std::int64_t e = first; e < first + episodes; ++e) {
       if (term.stop() || term.iteration_exhausted(done)) break;  // an iteration is an episode
       if (term.remaining() < 2 * slowest_episode + plan_reserve) break;
@@ -333,7 +339,8 @@ class RlSolver final : public Solver {
 
     // Planning (§5.1): act greedily on the learned values from the initial view
     // the network values highest.
-    std::int32_t start = agent.best_start();
+    // Planning gets what is left, and at least the start evaluation done so far.
+    std::int32_t start = agent.best_start([&] { return term.timed_out(); });
     std::vector<std::int32_t> plan_seq = agent.rollout(start, nullptr);
     auto [plan, plan_ok] = pruned(plan_seq);
     if (params.get_bool("value_analysis")) {

@@ -1,6 +1,7 @@
 // The learning agents behind rl-sarsa, rl-watkins-q and rl-td (agents.cpp).
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -30,7 +31,9 @@ class Agent {
   std::size_t episode(std::int32_t start, double epsilon, std::mt19937_64& rng, int forced_action = -1);
   // The greedy policy from `start`; with `analysis`, (estimated, actual) returns of each state.
   std::vector<std::int32_t> rollout(std::int32_t start, std::vector<std::pair<double, double>>* analysis);
-  std::int32_t best_start() const;
+  // The initial view whose state the network values highest; stops early
+  // (best so far) when `stop` says so, so planning fits a time limit.
+  std::int32_t best_start(const std::function<bool()>& stop = {}) const;
   double state_value(const std::vector<std::int32_t>& active) const;
 
   nlohmann::json save(const std::string& fingerprint, const std::vector<double>& lambdas) const;

@@ -13,6 +13,7 @@
 #include "core/io.hpp"
 #include "instance/formats.hpp"
 #include "mesh/scenes.hpp"
+#include "report/render.hpp"
 #include "solution/verify.hpp"
 #include "visibility/extract.hpp"
 
@@ -166,6 +167,27 @@ int convert(const ConvertArgs& a) {
   }
   fmt::print(stderr, "convert: {} -> {} ({} views, {} faces, {} nonzeros)\n", a.input, a.output, inst.num_views(),
              inst.num_faces(), inst.nnz());
+  return kExitOk;
+}
+
+int render(const RenderArgs& a) {
+  Instance inst = read_instance(a.instance, parse_instance_format(a.format));
+  Solution sol = read_solution(a.solution);
+  if (sol.instance_fingerprint != inst.fingerprint())
+    throw InputError(a.solution, "field \"instance_fingerprint\"", "solution belongs to another instance");
+  RenderOptions opt;
+  opt.width = a.width;
+  opt.height = a.height;
+  opt.overlap = a.overlap;
+  opt.draw_cameras = !a.no_cameras;
+  if (!a.eye.empty()) {
+    std::vector<View> v = parse_views(a.eye + "\n", false, "--eye");
+    opt.eye = v.at(0);
+  }
+  write_png(render_coverage(inst, sol, opt), a.output);
+  if (!a.ply.empty()) write_coverage_ply(inst, sol, a.ply, a.overlap);
+  fmt::print(stderr, "render: {} views of {} -> {}{}\n", sol.selected.size(), inst.name, a.output,
+             a.ply.empty() ? "" : " and " + a.ply);
   return kExitOk;
 }
 

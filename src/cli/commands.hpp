@@ -69,6 +69,13 @@ struct VerifyArgs {
 };
 int verify(const VerifyArgs& a);
 
+struct RenderArgs {
+  std::string instance, solution, output, ply, eye, format = "auto";
+  int width = 800, height = 600;
+  bool overlap = false, no_cameras = false;
+};
+int render(const RenderArgs& a);
+
 struct DemoArgs {
   std::string scene = "knot";
   std::string output_dir = "vpbench-demo";

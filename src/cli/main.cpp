@@ -109,6 +109,19 @@ int main(int argc, char** argv) {
   verify_c->add_option("--format", vf.format, "auto, vpi, orlib, rail")->capture_default_str();
   verify_c->add_flag("-q,--quiet", vf.quiet, "Only the exit status");
 
+  RenderArgs rn;
+  auto* render_c = app.add_subcommand("render", "Picture of a solution's coverage (faces coloured by their first covering "
+                                                "view, uncovered grey, cameras drawn) as PNG, and optionally a coloured PLY");
+  render_c->add_option("instance", rn.instance, "Instance file with a mesh (from vpbench extract)")->required();
+  render_c->add_option("solution", rn.solution, "Solution file")->required();
+  render_c->add_option("-o,--output", rn.output, "PNG file")->required();
+  render_c->add_option("--width", rn.width, "Image width")->capture_default_str();
+  render_c->add_option("--height", rn.height, "Image height")->capture_default_str();
+  render_c->add_option("--eye", rn.eye, "Viewpoint px,py,pz,dx,dy,dz (default: automatic)");
+  render_c->add_flag("--overlap", rn.overlap, "Green = seen by one chosen view, red = by several (Kaba Fig. 2)");
+  render_c->add_flag("--no-cameras", rn.no_cameras, "Do not draw the chosen cameras");
+  render_c->add_option("--ply", rn.ply, "Also write the mesh with per-face colours and camera frusta as PLY");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -125,6 +138,7 @@ int main(int argc, char** argv) {
     if (*solvers_c) return solvers(solvers_json);
     if (*solve_c) return solve(sv);
     if (*verify_c) return verify(vf);
+    if (*render_c) return render(rn);
   } catch (const vp::InputError& e) {
     fmt::print(stderr, "vpbench: error: {}\n", e.what());
     return vp::kExitBadInput;

@@ -1,0 +1,50 @@
+// Coverage pictures (Kaba Fig. 5 and Fig. 2): the instance's mesh ray-cast with
+// Embree from a chosen or automatic viewpoint, each face coloured by the view
+// that first covers it in the solution's selection order, uncovered faces
+// grey, optionally green / red for faces seen by one / several chosen views,
+// with the chosen cameras drawn. Also a PLY of the mesh with per-face colours
+// and camera frusta (MeshLab and Blender read it).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "instance/instance.hpp"
+#include "solution/solution.hpp"
+#include "views/views.hpp"
+
+namespace vp {
+
+struct RenderOptions {
+  int width = 800, height = 600;
+  std::optional<View> eye;     // automatic when empty: above one side of the bounding box
+  double fov_deg = 45;
+  bool overlap = false;        // Kaba Fig. 2: green = seen by one chosen view, red = by several
+  bool draw_cameras = true;
+};
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  // row-major, 3 bytes a pixel
+  std::array<std::uint8_t, 3> at(int x, int y) const {
+    const auto* p = &rgb[3 * (static_cast<std::size_t>(y) * width + x)];
+    return {p[0], p[1], p[2]};
+  }
+};
+
+// Colour of the k-th selected view (golden-ratio hues, fully saturated).
+std::array<std::uint8_t, 3> view_colour(std::size_t k);
+inline constexpr std::array<std::uint8_t, 3> kUncovered{150, 150, 150};
+inline constexpr std::array<std::uint8_t, 3> kBackground{255, 255, 255};
+
+// Per-face base colour (before shading) for the solution.
+std::vector<std::array<std::uint8_t, 3>> face_colours(const Instance& inst, const Solution& sol, bool overlap);
+
+// Throws InputError when the instance carries no mesh (e.g. OR-Library).
+Image render_coverage(const Instance& inst, const Solution& sol, const RenderOptions& opt);
+void write_png(const Image& img, const std::string& path);
+void write_coverage_ply(const Instance& inst, const Solution& sol, const std::string& path, bool overlap);
+
+}  // namespace vp

@@ -1,0 +1,77 @@
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "instance/formats.hpp"
+#include "mesh/scenes.hpp"
+#include "report/render.hpp"
+#include "solvers/solver.hpp"
+#include "test_util.hpp"
+#include "visibility/extract.hpp"
+
+namespace vp {
+namespace {
+
+TEST(Render, PixelsShowTheColoursOfTheCoveringViews) {
+  // The 12-triangle cube seen by its 6 axis views: each side belongs to one view.
+  TriMesh cube = make_scene("cube", {0.0625, 1});
+  std::vector<View> views;
+  for (int a = 0; a < 3; ++a)
+    for (double s : {1.0, -1.0}) {
+      View v;
+      v.position = Vec3::Zero();
+      v.position[a] = 5 * s;
+      v.direction = -v.position.normalized();
+      v.up = a == 2 ? Vec3::UnitY() : Vec3::UnitZ();
+      views.push_back(v);
+    }
+  Camera cam;
+  cam.near = 0.1;
+  cam.far = 20;
+  Instance inst = extract_instance(cube, views, cam, {});
+  RunOptions o;
+  o.solver = "greedy";
+  Solution sol = run_solver(inst, "cube", o);
+  ASSERT_EQ(sol.selected.size(), 6u);
+  RenderOptions ro;
+  ro.width = 64;
+  ro.height = 48;
+  ro.draw_cameras = false;
+  for (int k = 0; k < 6; ++k) {
+    // Look straight at the side of the k-th selected view, from its position.
+    ro.eye = inst.views[sol.selected[k].index()];
+    Image img = render_coverage(inst, sol, ro);
+    ASSERT_EQ(img.width, 64);
+    ASSERT_EQ(img.height, 48);
+    auto expect = view_colour(static_cast<std::size_t>(k));
+    auto got = img.at(32, 24);  // head-on: shade 1, the exact colour
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], expect[c], 1) << "view " << k << " channel " << c;
+    EXPECT_EQ(img.at(0, 0), kBackground);
+  }
+  // Overlap mode: every face is seen by exactly one chosen view: green.
+  ro.overlap = true;
+  ro.eye = inst.views[sol.selected[0].index()];
+  auto g = render_coverage(inst, sol, ro).at(32, 24);
+  EXPECT_GT(g[1], g[0]);
+  // Uncovered faces are grey: render an empty selection.
+  Solution none = sol;
+  none.selected.clear();
+  ro.overlap = false;
+  auto u = render_coverage(inst, none, ro).at(32, 24);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(u[c], kUncovered[c], 1);
+  // PNG and PLY files are written; an instance without a mesh is refused.
+  auto dir = test::temp_dir();
+  write_png(render_coverage(inst, sol, ro), (dir / "c.png").string());
+  EXPECT_EQ(test::read_text(dir / "c.png").substr(1, 3), "PNG");
+  write_coverage_ply(inst, sol, (dir / "c.ply").string(), false);
+  EXPECT_NE(test::read_text(dir / "c.ply").find("property uchar red"), std::string::npos);
+  Instance bare;
+  bare.view_cost = {1};
+  bare.face_weight = {1};
+  bare.set_faces = {FaceId(0)};
+  bare.set_offsets = {0, 1};
+  bare.finalize("bare");
+  EXPECT_THROW(render_coverage(bare, sol, ro), InputError);
+}
+
+}  // namespace
+}  // namespace vp
