@@ -318,8 +318,8 @@ const std::vector<Entry>& entries() {
   static const std::vector<Entry> e = {
       {{"knot", "(2,3) torus-knot tube, ~25k triangles", "sphere:300"}, knot},
       {{"terrain", "fractal heightfield 100x100 (\"mountains\"), ~33k triangles", "hemisphere:400"}, terrain},
-      {{"city", "blocks of buildings on a 200x200 ground plane, ~60k triangles", "hemisphere:400"}, city},
-      {{"turbine", "wind turbine: tower, nacelle, hub, three blades, ~14k triangles", "sphere:300"}, turbine},
+      {{"city", "blocks of buildings on a 200x200 ground plane, ~14k triangles (detail 2: ~56k)", "hemisphere:400"}, city},
+      {{"turbine", "wind turbine: tower, nacelle, hub, three blades, ~13k triangles", "sphere:300"}, turbine},
       {{"cube", "cube [-1,1]^3 with 16x16 cells a side, 3072 triangles", "sphere:300"}, cube},
       {{"sphere", "unit icosphere, 5120 triangles", "sphere:300"}, sphere},
   };
