@@ -41,10 +41,12 @@ std::vector<std::array<std::uint8_t, 3>> face_colours(const Instance& inst, cons
     for (FaceId f : inst.faces_of(v))
       if (count[f.index()]++ == 0 && !overlap) col[f.index()] = view_colour(k);
   }
-  if (overlap)
-    for (std::size_t i = 0; i < inst.num_faces(); ++i)
+  if (overlap) {
+    for (std::size_t i = 0; i < inst.num_faces(); ++i) {
       if (count[i] == 1) col[i] = {60, 190, 60};
       else if (count[i] > 1) col[i] = {210, 50, 50};
+    }
+  }
   return col;
 }
 
