@@ -36,18 +36,25 @@ for line in open(optima).read().splitlines()[1:]:
     c = line.split("\t")
     best[c[0]] = float(c[4])
 gaps = collections.defaultdict(list)
-rows = []
+lb_gaps = collections.defaultdict(list)
+runs, bound = [], collections.defaultdict(float)
 for f in sorted(glob.glob(os.path.join(out, "*.json"))):
     d = json.load(open(f))
     name, variant, solver = os.path.basename(f)[:-5].split("-", 2)
     key = name if variant == "weighted" else name + "_unicost"
+    runs.append((key, variant, solver, d["objective"]))
+    if d.get("lower_bound") is not None:  # the best bound vpbench computed, over all solvers
+        bound[key] = max(bound[key], d["lower_bound"])
+for key, variant, solver, obj in runs:
     if key in best:
-        gaps[(variant, solver)].append(100 * (d["objective"] - best[key]) / best[key])
-print("| solver | mean gap weighted (%) | mean gap unicost (%) |")
-print("|---|---|---|")
+        gaps[(variant, solver)].append(100 * (obj - best[key]) / best[key])
+    if bound[key] > 0:
+        lb_gaps[(variant, solver)].append(100 * (obj - bound[key]) / bound[key])
+print("| solver | gap to best known, weighted (%) | unicost (%) | gap to vpbench's best bound, weighted (%) | unicost (%) |")
+print("|---|---|---|---|---|")
+fmt = lambda g: f"{sum(g)/len(g):.2f} ({len(g)} files)" if g else "-"
 for s in solvers:
-    w, u = gaps[("weighted", s)], gaps[("unicost", s)]
-    fmt = lambda g: f"{sum(g)/len(g):.2f} ({len(g)} files)" if g else "-"
-    print(f"| {s} | {fmt(w)} | {fmt(u)} |")
+    print(f"| {s} | {fmt(gaps[('weighted', s)])} | {fmt(gaps[('unicost', s)])} | "
+          f"{fmt(lb_gaps[('weighted', s)])} | {fmt(lb_gaps[('unicost', s)])} |")
 PY
 rm -rf "$OUT"
