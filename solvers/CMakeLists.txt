@@ -2,9 +2,9 @@
 # solution and verification only (never on mesh/visibility/Embree).
 add_library(vpsolvers STATIC
   framework.cpp registry.cpp coverage.cpp reduce.cpp boundary.cpp
-  child.cpp greedy.cpp lambda_greedy.cpp ilp_cbc.cpp lp_ipopt.cpp lagrangian.cpp local_search.cpp annealing.cpp
+  child.cpp components.cpp greedy.cpp lambda_greedy.cpp ilp_cbc.cpp lp_ipopt.cpp lagrangian.cpp local_search.cpp annealing.cpp
   rl/network.cpp rl/environment.cpp rl/agents.cpp
 )
 target_include_directories(vpsolvers PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(vpsolvers PUBLIC vpcore PRIVATE PkgConfig::CBC PkgConfig::IPOPT)
+target_link_libraries(vpsolvers PUBLIC vpcore PRIVATE PkgConfig::CBC PkgConfig::IPOPT vpbench_suitesparse)
 target_compile_options(vpsolvers PRIVATE -Wall -Wextra)

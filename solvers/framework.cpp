@@ -10,8 +10,10 @@
 
 #include "core/error.hpp"
 #include "solution/verify.hpp"
+#include "solvers/components.hpp"
 #include "solvers/coverage.hpp"
 #include "solvers/reduce.hpp"
+#include "solvers/solvers.hpp"
 #include "solvers/solver.hpp"
 
 namespace vp {
@@ -191,6 +193,79 @@ const SolverEntry& find_solver(const std::string& name) {
   throw InputError("", "", fmt::format("unknown solver '{}' (known: {})", name, names));
 }
 
+// Full cover splits into the independent components: each is solved as its own
+// instance with a share of the remaining time proportional to its nonzeros,
+// and the answers are merged (statuses: the weakest; bounds: the sum).
+static SolverResult solve_components(const Instance& work, const Components& comps, const Problem& p,
+                                     const SolverEntry& entry, const ParamSet& params, const Termination& term,
+                                     bool verbose) {
+  std::vector<std::vector<std::int32_t>> views(comps.count), faces(comps.count);
+  for (std::size_t j = 0; j < work.num_views(); ++j)
+    if (comps.of_view[j] >= 0) views[comps.of_view[j]].push_back(static_cast<std::int32_t>(j));
+  for (std::size_t i = 0; i < work.num_faces(); ++i)
+    if (comps.of_face[i] >= 0) faces[comps.of_face[i]].push_back(static_cast<std::int32_t>(i));
+  std::vector<std::size_t> nnz(comps.count, 0);
+  std::size_t nnz_left = 0;
+  for (int c = 0; c < comps.count; ++c) {
+    for (auto j : views[c]) nnz[c] += work.faces_of(ViewId(j)).size();
+    nnz_left += nnz[c];
+  }
+  SolverResult merged;
+  merged.status = SolveStatus::Optimal;
+  double bound = 0;
+  bool all_bounds = true;
+  auto rank = [](SolveStatus s) {  // weakest wins
+    switch (s) {
+      case SolveStatus::Optimal: return 0;
+      case SolveStatus::Feasible: return 1;
+      case SolveStatus::TimeLimit: return 2;
+      case SolveStatus::Infeasible: return 3;
+      case SolveStatus::Error: return 4;
+    }
+    return 4;
+  };
+  for (int c = 0; c < comps.count; ++c) {
+    std::vector<std::int32_t> local(work.num_faces(), -1);
+    for (std::size_t k = 0; k < faces[c].size(); ++k) local[faces[c][k]] = static_cast<std::int32_t>(k);
+    Instance sub;
+    sub.name = fmt::format("{} component {}", work.name, c);
+    for (auto i : faces[c]) sub.face_weight.push_back(work.face_weight[i]);
+    for (auto j : views[c]) {
+      sub.view_cost.push_back(work.view_cost[j]);
+      for (FaceId f : work.faces_of(ViewId(j))) sub.set_faces.push_back(FaceId(local[f.index()]));
+      sub.set_offsets.push_back(static_cast<std::int64_t>(sub.set_faces.size()));
+    }
+    sub.finalize("component");
+    const double share = term.remaining() * static_cast<double>(nnz[c]) / static_cast<double>(std::max<std::size_t>(nnz_left, 1));
+    nnz_left -= nnz[c];
+    Problem q{sub, p.rcc, p.rcc * sub.coverable_weight() * (1.0 - kCoverageTolerance), p.seed, p.unit_costs, false,
+              p.load_model, p.save_model};
+    SolverResult r;
+    if (term.stop()) {
+      // Out of time: the remaining components get pruned greedy.
+      CoverState g(sub);
+      greedy_order(sub, q.required, g);
+      remove_redundant(g, q.required);
+      r.selected = g.order();
+      r.status = g.covered() >= q.required ? SolveStatus::TimeLimit : SolveStatus::Infeasible;
+    } else {
+      Termination t(std::max(0.05, share), term.iteration_limit(), -1, term.external());
+      Progress quiet(t, false);
+      r = entry.make()->solve(q, params, t, quiet);
+    }
+    if (verbose)
+      fmt::print(stderr, "component {}/{}: {} views x {} faces -> {} views ({})\n", c + 1, comps.count,
+                 sub.num_views(), sub.num_faces(), r.selected.size(), to_string(r.status));
+    if (rank(r.status) > rank(merged.status)) merged.status = r.status;
+    for (ViewId v : r.selected) merged.selected.push_back(ViewId(views[c][v.index()]));
+    if (r.lower_bound) bound += *r.lower_bound;
+    else all_bounds = false;
+  }
+  if (all_bounds) merged.lower_bound = bound;
+  merged.extra["components"] = comps.count;
+  return merged;
+}
+
 Solution run_solver(const Instance& inst, const std::string& label, const RunOptions& opt) {
   if (!(opt.rcc > 0 && opt.rcc <= 1)) throw InputError("", "", fmt::format("--rcc {} must be in (0, 1]", opt.rcc));
   if (!(opt.time_limit > 0)) throw InputError("", "", fmt::format("--time-limit {} must be > 0", opt.time_limit));
@@ -222,7 +297,19 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   sol.rcc = opt.rcc;
   SolverResult r;
   try {
-    r = entry.make()->solve(p, params, term, progress);
+    Components comps;
+    if (reduce && opt.rcc >= 1.0) comps = independent_components(work);
+    if (comps.count > 1) {
+      r = solve_components(work, comps, p, entry, params, term, opt.verbose);
+      if (r.selected.size() > 0) {
+        double cost = 0;
+        for (ViewId v : r.selected) cost += work.view_cost[v.index()];
+        progress.improved(cost, fmt::format("{} components merged", comps.count));
+        if (r.lower_bound) progress.bound(*r.lower_bound, "sum of component bounds");
+      }
+    } else {
+      r = entry.make()->solve(p, params, term, progress);
+    }
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {

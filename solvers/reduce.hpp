@@ -4,6 +4,8 @@
 //  - rcc = 1 only: dominated rows dropped (row i whose views include all views
 //    of another row k is covered whenever k is), then dominated columns (view j
 //    whose faces are a subset of view k's with c_k <= c_j; ties keep the lower id).
+// At rcc = 1 the reduced instance is then split into independent components
+// (solvers/components.hpp), solved separately by run_solver.
 // The reduced instance has no adjacency or geometry. Results map back to
 // original view ids in one place: Reduction::original_view.
 #pragma once

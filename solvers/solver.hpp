@@ -83,6 +83,7 @@ class Termination {
   double time_limit() const { return time_limit_; }
   bool timed_out() const;                   // stop() because of the clock
   std::int64_t iteration_limit() const { return iteration_limit_; }
+  const std::atomic<bool>* external() const { return external_; }
 
  private:
   std::chrono::steady_clock::time_point start_;

@@ -224,6 +224,37 @@ TEST(Solvers, SharedImprovementPassNeverHurts) {
   }
 }
 
+TEST(Solvers, IndependentComponentsAreSolvedSeparatelyAndMerged) {
+  // Two random instances side by side (disjoint views and faces): at full
+  // cover the optimum is the sum of the two optima.
+  std::mt19937 rng(21);
+  Instance a = random_instance(rng, 9, 20, false), b = random_instance(rng, 8, 20, false);
+  Instance both;
+  both.view_cost = a.view_cost;
+  both.view_cost.insert(both.view_cost.end(), b.view_cost.begin(), b.view_cost.end());
+  both.face_weight = a.face_weight;
+  both.face_weight.insert(both.face_weight.end(), b.face_weight.begin(), b.face_weight.end());
+  both.set_faces = a.set_faces;
+  both.set_offsets = a.set_offsets;
+  for (std::size_t j = 0; j < b.num_views(); ++j) {
+    for (FaceId f : b.faces_of(ViewId(static_cast<std::int32_t>(j)))) both.set_faces.push_back(FaceId(f.value() + 20));
+    both.set_offsets.push_back(static_cast<std::int64_t>(both.set_faces.size()));
+  }
+  both.finalize("both");
+  double opt = brute_force(a, 1.0) + brute_force(b, 1.0);
+  for (const char* name : {"ilp-cbc", "lagrangian", "local-search"}) {
+    Solution s = run(both, name, 1.0, 10, {}, 1, 2000);
+    ASSERT_TRUE(verify(both, s).ok) << name;
+    EXPECT_GE(s.extra.value("components", 0), 2) << name;
+    if (std::string(name) == "ilp-cbc") {
+      EXPECT_EQ(s.status, SolveStatus::Optimal);
+      EXPECT_DOUBLE_EQ(s.objective, opt);
+      ASSERT_TRUE(s.lower_bound.has_value());
+      EXPECT_DOUBLE_EQ(*s.lower_bound, opt);
+    }
+  }
+}
+
 TEST(Verify, RejectsMissingCoverageUnknownViewsAndForeignInstances) {
   std::mt19937 rng(11);
   Instance inst = random_instance(rng, 10, 30, true);
