@@ -21,8 +21,6 @@ BoundaryCover::BoundaryCover(const Instance& inst)
       inc_new_(inst.num_views(), 0) {
   for (std::size_t e = 0; e < inst.num_edges(); ++e)
     degree_[e] = static_cast<std::int32_t>(inst.faces_of_edge(EdgeId(static_cast<std::int32_t>(e))).size());
-  for (std::size_t i = 0; i < inst.num_faces(); ++i)
-    if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) coverable_q_ += q_.weight[i];
   // The empty state's boundary gains are instance constants: computed once.
   empty_d_bnd_.resize(inst.num_views());
   for (std::size_t j = 0; j < inst.num_views(); ++j) empty_d_bnd_[j] = compute_delta_boundary(j);
@@ -74,7 +72,7 @@ double BoundaryCover::gain_q(ViewId v) const { return uncovered_[v.index()] > 0 
 double BoundaryCover::delta_area(ViewId v) { return gain_q(v) * q_.area_quantum; }
 
 bool BoundaryCover::meets(double required) const {
-  return area_ >= std::min(q_.required(required, inst_.num_faces()), coverable_q_);
+  return area_ >= q_.required(required, inst_.num_faces());
 }
 
 double BoundaryCover::delta_boundary(ViewId v) {

@@ -69,7 +69,6 @@ class BoundaryCover {
   }
   const Instance& inst_;
   Quantized q_;
-  double coverable_q_ = 0;
   std::vector<char> selected_, covered_;
   std::vector<int> edge_count_;
   std::vector<std::int32_t> degree_;

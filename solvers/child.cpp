@@ -9,36 +9,37 @@
 
 namespace vp {
 
-std::optional<std::string> run_in_child(const Termination& term, double deadline_s,
-                                        const std::function<std::string()>& work) {
+ChildResult run_in_child(const Termination& term, double deadline_s,
+                         const std::function<void(const std::function<void(const std::string&)>& send)>& work) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
   pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     ::close(fds[0]);
-    std::string out;
+    auto send = [&](const std::string& bytes) {
+      const char* p = bytes.data();
+      std::size_t left = bytes.size();
+      while (left > 0) {
+        ssize_t w = ::write(fds[1], p, left);
+        if (w <= 0) ::_exit(1);
+        p += w;
+        left -= static_cast<std::size_t>(w);
+      }
+    };
     try {
-      out = work();
+      work(send);
     } catch (...) {
       ::_exit(1);
-    }
-    const char* p = out.data();
-    std::size_t left = out.size();
-    while (left > 0) {
-      ssize_t w = ::write(fds[1], p, left);
-      if (w <= 0) ::_exit(1);
-      p += w;
-      left -= static_cast<std::size_t>(w);
     }
     ::_exit(0);
   }
   ::close(fds[1]);
-  std::string buffer;
+  ChildResult result;
   bool eof = false;
   while (!eof) {
     double left = deadline_s - term.elapsed();
-    if (left <= 0 || (term.stop() && !term.timed_out())) break;
+    if (left <= 0 || (term.stop() && !term.timed_out())) break;  // deadline, or Ctrl-C
     pollfd pfd{fds[0], POLLIN, 0};
     int rc = ::poll(&pfd, 1, static_cast<int>(std::min(left, 0.05) * 1000) + 1);
     if (rc < 0) break;
@@ -47,14 +48,14 @@ std::optional<std::string> run_in_child(const Termination& term, double deadline
     ssize_t got = ::read(fds[0], buf, sizeof buf);
     if (got < 0) break;
     if (got == 0) eof = true;
-    else buffer.append(buf, static_cast<std::size_t>(got));
+    else result.output.append(buf, static_cast<std::size_t>(got));
   }
   ::close(fds[0]);
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  if (!eof || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
-  return buffer;
+  result.finished = eof && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return result;
 }
 
 }  // namespace vp

@@ -4,16 +4,21 @@
 // holds whatever the library does, and a crash in it costs only that answer.
 #pragma once
 #include <functional>
-#include <optional>
 #include <string>
 
 #include "solvers/solver.hpp"
 
 namespace vp {
 
-// Calls `work` in a child; its return value comes back when the child finishes
-// before `deadline_s` (Termination time) or an external stop; nullopt otherwise.
-std::optional<std::string> run_in_child(const Termination& term, double deadline_s,
-                                        const std::function<std::string()>& work);
+struct ChildResult {
+  std::string output;     // everything the child sent before it ended or was ended
+  bool finished = false;  // the child returned from `work` and exited cleanly
+};
+
+// Calls work(send) in a child; `send` streams bytes to the parent, which
+// collects them until the child exits, `deadline_s` (Termination time) passes
+// or an external stop. Partial output survives the child being ended.
+ChildResult run_in_child(const Termination& term, double deadline_s,
+                         const std::function<void(const std::function<void(const std::string&)>& send)>& work);
 
 }  // namespace vp

@@ -238,7 +238,7 @@ static SolverResult solve_components(const Instance& work, const Components& com
     sub.finalize("component");
     const double share = term.remaining() * static_cast<double>(nnz[c]) / static_cast<double>(std::max<std::size_t>(nnz_left, 1));
     nnz_left -= nnz[c];
-    Problem q{sub, p.rcc, p.rcc * sub.coverable_weight() * (1.0 - kCoverageTolerance), p.seed, p.unit_costs, false,
+    Problem q{sub, p.rcc, p.rcc * sub.coverable_weight() * (1.0 - kCoverageTolerance), p.seed, false,
               p.load_model, p.save_model};
     SolverResult r;
     if (term.stop()) {
@@ -280,9 +280,8 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   Reduction red = reduce ? reduce_instance(inst, opt.rcc) : identity_reduction(inst);
   const Instance& work = red.reduced ? *red.reduced : inst;
 
-  Problem p{work, opt.rcc, 0, opt.seed, true, opt.verbose, opt.load_model, opt.save_model};
+  Problem p{work, opt.rcc, 0, opt.seed, opt.verbose, opt.load_model, opt.save_model};
   p.required = opt.rcc * work.coverable_weight() * (1.0 - kCoverageTolerance);
-  p.unit_costs = std::all_of(work.view_cost.begin(), work.view_cost.end(), [](double c) { return c == 1.0; });
   Progress progress(term, opt.verbose);
   if (opt.verbose && red.reduced)
     fmt::print(stderr, "reduce: {} views x {} faces -> {} x {} ({})\n", inst.num_views(), inst.num_coverable(),

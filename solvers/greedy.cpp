@@ -29,12 +29,7 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   double covered = 0;
   for (std::size_t i = 0; i < inst.num_faces(); ++i)
     if (s.count(FaceId(static_cast<std::int32_t>(i))) > 0) covered += q.weight[i];
-  const double target = std::min(q.required(required, inst.num_faces()), [&] {
-    double all = 0;  // never ask for more than all coverable faces
-    for (std::size_t i = 0; i < inst.num_faces(); ++i)
-      if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) all += q.weight[i];
-    return all;
-  }());
+  const double target = q.required(required, inst.num_faces());
   std::vector<double> gain(n, 0.0);
   std::vector<std::int32_t> uncovered(n, 0);  // exact zero test, immune to rounding
   for (std::size_t j = 0; j < n; ++j) {

@@ -12,15 +12,12 @@
 #include <OsiClpSolverInterface.hpp>
 #include <fmt/format.h>
 
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <string>
 
+#include "solvers/child.hpp"
 #include "solvers/coverage.hpp"
 #include "solvers/solvers.hpp"
 
@@ -34,40 +31,32 @@ namespace {
 // CBC costs the run its proof, never the process.
 class ReportHandler final : public CbcEventHandler {
  public:
-  ReportHandler(int fd, int n) : fd_(fd), n_(n) {}
+  using Send = std::function<void(const std::string&)>;
+  ReportHandler(const Send& send, int n) : send_(&send), n_(n) {}
   CbcAction event(CbcEvent e) override {
-    if (e == solution || e == heuristicSolution) send_incumbent();
+    if (e == solution || e == heuristicSolution) send_incumbent(*model_);
     if (e == node) {
       double b = model_->getBestPossibleObjValue();
       if (b > last_bound_ + 1e-9) {
         last_bound_ = b;
-        send(fmt::format("B {}\n", b));
+        (*send_)(fmt::format("B {}\n", b));
       }
     }
     return noAction;
   }
   CbcEventHandler* clone() const override { return new ReportHandler(*this); }
-  void send_incumbent() {
-    const double* x = model_->bestSolution();
+  void send_incumbent(CbcModel& model) const {
+    const double* x = model.bestSolution();
     if (!x) return;
-    std::string line = fmt::format("S {}", model_->getObjValue());
+    std::string line = fmt::format("S {}", model.getObjValue());
     for (int j = 0; j < n_; ++j)
       if (x[j] > 0.5) line += fmt::format(" {}", j);
-    send(line + "\n");
-  }
-  void send(const std::string& line) {
-    const char* p = line.data();
-    std::size_t left = line.size();
-    while (left > 0) {
-      ssize_t w = ::write(fd_, p, left);
-      if (w <= 0) return;
-      p += w;
-      left -= static_cast<std::size_t>(w);
-    }
+    (*send_)(line + "\n");
   }
 
  private:
-  int fd_, n_;
+  const Send* send_;
+  int n_;
   double last_bound_ = -1e300;
 };
 
@@ -139,13 +128,9 @@ class IlpCbc final : public Solver {
     for (ViewId v : s.order()) start[v.index()] = 1.0;
     for (int k = 0; k < ny; ++k) start[n + k] = s.count(FaceId(faces[k])) > 0 ? 1.0 : 0.0;
 
-    int fds[2];
-    if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
     const double budget = std::max(0.01, term.remaining());
-    pid_t pid = ::fork();
-    if (pid < 0) throw std::runtime_error("fork failed");
-    if (pid == 0) {
-      ::close(fds[0]);
+    // The child gets its budget plus a small grace for its final report.
+    ChildResult out = run_in_child(term, term.time_limit() + 0.2, [&](const ReportHandler::Send& send) {
       CbcModel model(solver);
       CbcMain0(model);
       model.setLogLevel(0);
@@ -153,7 +138,7 @@ class IlpCbc final : public Solver {
       model.solver()->messageHandler()->setLogLevel(0);
       if (auto* clp = dynamic_cast<OsiClpSolverInterface*>(model.solver())) clp->getModelPtr()->setLogLevel(0);
       model.setBestSolution(start.data(), ncols, s.cost(), true);
-      ReportHandler handler(fds[1], n);
+      ReportHandler handler(send, n);
       model.passInEventHandler(&handler);
       std::string log = fmt::format("{}", params.get_int("log"));
       std::string seconds = fmt::format("{}", budget);
@@ -162,27 +147,21 @@ class IlpCbc final : public Solver {
       const char* argv[] = {"vpbench-cbc", "-log", log.c_str(), "-slog", log.c_str(), "-seconds", seconds.c_str(),
                             "-randomCbcSeed", seed.c_str(), "-threads", threads.c_str(), "-solve", "-quit"};
       CbcMain1(static_cast<int>(std::size(argv)), argv, model);
-      ReportHandler final_report(fds[1], n);
-      if (model.bestSolution()) {
-        std::string line = fmt::format("S {}", model.getObjValue());
-        for (int j = 0; j < n; ++j)
-          if (model.bestSolution()[j] > 0.5) line += fmt::format(" {}", j);
-        final_report.send(line + "\n");
-      }
-      final_report.send(fmt::format("B {}\nF {} {}\n", model.getBestPossibleObjValue(),
-                                    model.isProvenOptimal() ? 1 : 0, model.getNodeCount()));
-      ::close(fds[1]);
-      ::_exit(0);
-    }
-    ::close(fds[1]);
+      handler.send_incumbent(model);
+      send(fmt::format("B {}\nF {} {}\n", model.getBestPossibleObjValue(), model.isProvenOptimal() ? 1 : 0,
+                       model.getNodeCount()));
+    });
+    // The report: incumbents (S cost views...), bounds (B b), the end (F proven nodes);
+    // a line cut off by the deadline is ignored.
     std::vector<ViewId> chosen;
     double bound = -1e300;
-    bool proven = false, finished = false;
+    bool proven = false;
     long long nodes = 0;
-    std::string buffer;
-    auto parse = [&](const std::string& line) {
+    std::istringstream lines(out.output);
+    for (std::string line; std::getline(lines, line);) {
+      if (lines.eof()) break;  // no newline: incomplete
       std::istringstream in(line);
-      char tag;
+      char tag = 0;
       in >> tag;
       if (tag == 'S') {
         double obj;
@@ -195,32 +174,11 @@ class IlpCbc final : public Solver {
         double b;
         if (in >> b) bound = std::max(bound, b);
       } else if (tag == 'F') {
-        int pr;
+        int pr = 0;
         in >> pr >> nodes;
         proven = pr == 1;
-        finished = true;
-      }
-    };
-    // The child gets its budget plus a small grace for its final report.
-    while (!finished) {
-      double left = term.time_limit() + 0.2 - term.elapsed();
-      if (left <= 0 || (term.stop() && !term.timed_out())) break;  // deadline, or Ctrl-C
-      pollfd pfd{fds[0], POLLIN, 0};
-      int rc = ::poll(&pfd, 1, static_cast<int>(std::min(left, 0.1) * 1000) + 1);
-      if (rc < 0) break;
-      if (rc == 0) continue;
-      char buf[65536];
-      ssize_t got = ::read(fds[0], buf, sizeof buf);
-      if (got <= 0) break;  // the child ended (or crashed)
-      buffer.append(buf, static_cast<std::size_t>(got));
-      for (std::size_t nl; (nl = buffer.find('\n')) != std::string::npos;) {
-        parse(buffer.substr(0, nl));
-        buffer.erase(0, nl + 1);
       }
     }
-    ::close(fds[0]);
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, nullptr, 0);
     if (bound < 0) bound = 0;
     if (integral_costs(inst))
       bound = std::ceil(bound - 1e-6);  // integral objective

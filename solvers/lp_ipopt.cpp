@@ -186,7 +186,7 @@ class LpIpopt final : public Solver {
     // Ipopt runs in a child process (solvers/child.hpp): its first
     // factorisation on a large LP cannot be interrupted from a callback.
     const double deadline = term.time_limit() - 2 * round_cost - 0.02;
-    auto blob = run_in_child(term, deadline, [&]() -> std::string {
+    ChildResult child = run_in_child(term, deadline, [&](const std::function<void(const std::string&)>& send) {
       Ipopt::SmartPtr<CoverLp> lp = new CoverLp(p, term);
       lp->set_reserve(2 * round_cost + 0.02);
       Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -203,14 +203,14 @@ class LpIpopt final : public Solver {
       // Back to the parent: status, objective, dual bound, then x.
       std::vector<double> out = {static_cast<double>(st), lp->objective(), lp->dual_bound()};
       out.insert(out.end(), lp->x().begin(), lp->x().end());
-      return std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double));
+      send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
     });
     std::vector<double> x;
     double bound = 0, lp_objective = std::nan("");
     int ipopt_status = -100;  // not finished in time
-    if (blob && blob->size() >= 3 * sizeof(double)) {
-      std::vector<double> in(blob->size() / sizeof(double));
-      std::memcpy(in.data(), blob->data(), in.size() * sizeof(double));
+    if (child.finished && child.output.size() >= 3 * sizeof(double)) {
+      std::vector<double> in(child.output.size() / sizeof(double));
+      std::memcpy(in.data(), child.output.data(), in.size() * sizeof(double));
       ipopt_status = static_cast<int>(in[0]);
       lp_objective = in[1];
       bound = in[2];

@@ -100,7 +100,6 @@ struct Problem {
   double rcc = 1.0;
   double required = 0;      // rcc * coverable weight, less the tolerance of verify
   std::uint64_t seed = 1;
-  bool unit_costs = true;
   bool verbose = false;     // progress lines on stderr
   std::string load_model;   // RL agents: trained weights to start from
   std::string save_model;   // RL agents: where to save the trained weights

@@ -57,6 +57,10 @@ double brute_force(const Instance& inst, double rcc) {
 
 // Anytime solvers stop at the iteration limit, so results do not depend on
 // the machine's speed.
+// OR-Library files with proven optima (../shared/data/orlib/OPTIMA.tsv).
+const std::pair<const char*, double> kOrlibOptima[] = {{"scp41", 429}, {"scp42", 512}, {"scp43", 516},
+                                                       {"scp44", 494}, {"scp45", 512}, {"scp51", 253}};
+
 Solution run(const Instance& inst, const std::string& solver, double rcc, double time_limit = 10,
              std::vector<std::string> params = {}, std::uint64_t seed = 1, std::int64_t iterations = 20000) {
   RunOptions o;
@@ -172,9 +176,7 @@ TEST(LambdaGreedy, LambdaOnePicksTheCompactView) {
 }
 
 TEST(Solvers, OrlibKnownOptimaProvedByCbc) {
-  const std::pair<const char*, double> rows[] = {{"scp41", 429}, {"scp42", 512}, {"scp43", 516},
-                                                 {"scp44", 494}, {"scp45", 512}, {"scp51", 253}};
-  for (auto [name, opt] : rows) {
+  for (auto [name, opt] : kOrlibOptima) {
     std::string path = test::shared_data() + "/orlib/" + name + ".txt";
     VP_REQUIRE_SHARED(path);
     Instance inst = read_instance(path);
@@ -299,9 +301,7 @@ TEST(Solvers, SameSeedSameAnswerAndParamsValidated) {
 }
 
 TEST(Solvers, LagrangianWithinOnePercentOfOrlibOptimaIn10s) {
-  const std::pair<const char*, double> rows[] = {{"scp41", 429}, {"scp42", 512}, {"scp43", 516},
-                                                 {"scp44", 494}, {"scp45", 512}, {"scp51", 253}};
-  for (auto [name, opt] : rows) {
+  for (auto [name, opt] : kOrlibOptima) {
     std::string path = test::shared_data() + "/orlib/" + name + ".txt";
     VP_REQUIRE_SHARED(path);
     Instance inst = read_instance(path);

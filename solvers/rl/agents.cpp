@@ -258,11 +258,14 @@ class RlSolver final : public Solver {
     }
     // Greedy's first view (most area per cost) for the demonstration episode.
     std::int32_t greedy_first = 0;
-    for (std::size_t j = 1; j < inst.num_views(); ++j) {
-      double a = 0, b = 0;
+    double best_ratio = -1;
+    for (std::size_t j = 0; j < inst.num_views(); ++j) {
+      double a = 0;
       for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) a += inst.face_weight[f.index()];
-      for (FaceId f : inst.faces_of(ViewId(greedy_first))) b += inst.face_weight[f.index()];
-      if (a / inst.view_cost[j] > b / inst.view_cost[greedy_first]) greedy_first = static_cast<std::int32_t>(j);
+      if (a / inst.view_cost[j] > best_ratio) {
+        best_ratio = a / inst.view_cost[j];
+        greedy_first = static_cast<std::int32_t>(j);
+      }
     }
     int smallest = 0;
     for (int a = 1; a < static_cast<int>(lambdas.size()); ++a)

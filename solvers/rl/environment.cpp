@@ -65,7 +65,7 @@ std::int32_t ViewPlanningEnv::peek(int a) {
     ++misses_;
     std::int32_t v = bc_.nbv(lambdas_[a]).value();
     nbv_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    entry().next[a] = v;  // entry() again: materialise does not touch the cache, but keep it obvious
+    e.next[a] = v;  // unordered_map references survive rehashing
     return v;
   }
   return e.next[a];

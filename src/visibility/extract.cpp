@@ -1,7 +1,6 @@
 #include "visibility/extract.hpp"
 
 #include <fmt/format.h>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -184,8 +183,6 @@ Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views_in
   if (views.empty())
     throw InputError("", "", fmt::format("all {} candidate views were dropped ({} inside the solid, {} too close)",
                                          views_in.size(), stats.dropped_inside, stats.dropped_close));
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                            opt.threads > 0 ? static_cast<std::size_t>(opt.threads) : tbb::this_task_arena::max_concurrency());
   auto seen = visible_faces(scene, views, cam, opt, &stats.rays);
 
   Instance inst;

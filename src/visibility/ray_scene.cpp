@@ -78,7 +78,6 @@ void fill(RTCRay& r, const Ray& ray) {
 RayScene::RayScene(const TriMesh& mesh) : impl_(std::make_unique<Impl>()), mesh_(mesh) {
   geom_ = face_geometry(mesh);
   eps_ = 1e-5 * mesh.bounds().diagonal();
-  MeshReport r;
   MeshEdges edges = build_edges(mesh);
   closed_ = true;
   for (std::size_t e = 0; e < edges.size(); ++e)
