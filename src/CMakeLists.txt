@@ -5,7 +5,7 @@ add_library(vpcore STATIC
   core/error.cpp core/io.cpp core/json.cpp core/text_reader.cpp
   mesh/mesh.cpp mesh/mesh_io.cpp mesh/scenes.cpp
   views/views.cpp
-  visibility/ray_scene.cpp visibility/extract.cpp
+  visibility/ray_scene.cpp visibility/extract.cpp visibility/build.cpp
   instance/instance.cpp instance/formats.cpp
   solution/solution.cpp solution/verify.cpp
   report/render.cpp

@@ -15,7 +15,7 @@
 #include "mesh/scenes.hpp"
 #include "report/render.hpp"
 #include "solution/verify.hpp"
-#include "visibility/extract.hpp"
+#include "visibility/build.hpp"
 
 namespace vp::cli {
 
@@ -32,56 +32,33 @@ int scenes() {
 }
 
 int extract(const ExtractArgs& a) {
-  if (a.mesh.empty() == a.scene.empty()) throw InputError("", "", "extract needs exactly one of MESH or --scene NAME");
-  TriMesh mesh;
-  MeshReport report;
-  std::string source, views_spec = a.views, mesh_hash;
-  if (!a.scene.empty()) {
-    mesh = make_scene(a.scene, SceneParams{a.detail, a.scene_seed});
-    source = fmt::format("scene:{} detail={} seed={}", a.scene, a.detail, a.scene_seed);
-    for (const auto& s : scene_catalogue())
-      if (s.name == a.scene && views_spec.empty()) views_spec = s.default_views;
-    mesh_hash = "procedural";
-  } else {
-    mesh = load_mesh(a.mesh, &report);
-    source = a.mesh;
-    mesh_hash = hash_hex(read_file(a.mesh));
-  }
-  if (views_spec.empty()) views_spec = "sphere:300";
-  Camera cam;
-  cam.near = -1;  // automatic unless given
-  cam.far = 0;
-  if (!a.camera.empty()) cam = parse_camera(a.camera, cam);
-  resolve_camera_limits(cam, mesh.bounds());
-  cam.validate("--camera");
-  std::vector<View> views = generate_views(views_spec, mesh);
-  ExtractOptions opt;
-  opt.mode = parse_sampling_mode(a.sampling);
-  opt.samples = a.samples;
-  opt.min_fraction = a.min_fraction;
-  opt.min_hits = a.min_hits;
-  opt.min_clearance = a.min_clearance;
-  opt.drop_inside = !a.keep_inside;
-  opt.threads = a.threads;
-  if (!a.quiet)
-    fmt::print(stderr, "extract: {} faces, {} candidate views ({}), {} sampling...\n", mesh.num_faces(), views.size(),
-               views_spec, a.sampling);
-  ExtractStats st;
-  Instance inst = extract_instance(mesh, views, cam, opt, &st);
-  inst.name = !a.scene.empty() ? a.scene : std::filesystem::path(a.mesh).stem().string();
-  inst.meta.insert(inst.meta.begin(), {{"source", source},
-                                       {"source_hash", mesh_hash},
-                                       {"views", views_spec},
-                                       {"degenerate_faces_dropped", std::to_string(report.degenerate_dropped)}});
+  ExtractSpec spec;
+  spec.mesh = a.mesh;
+  spec.scene = a.scene;
+  spec.detail = a.detail;
+  spec.scene_seed = a.scene_seed;
+  spec.views = a.views;
+  spec.camera = a.camera;
+  spec.options.mode = parse_sampling_mode(a.sampling);
+  spec.options.samples = a.samples;
+  spec.options.min_fraction = a.min_fraction;
+  spec.options.min_hits = a.min_hits;
+  spec.options.min_clearance = a.min_clearance;
+  spec.options.drop_inside = !a.keep_inside;
+  spec.options.threads = a.threads;
+  if (!a.quiet) fmt::print(stderr, "extract: {} ...\n", !a.scene.empty() ? "scene " + a.scene : a.mesh);
+  BuildReport rep;
+  Instance inst = build_instance(spec, &rep);
   write_vpi(inst, a.output);
   if (!a.quiet) {
+    const ExtractStats& st = rep.extract;
     if (!a.mesh.empty())
       fmt::print(stderr, "mesh: {} faces, {} degenerate dropped, {} boundary edges, {} non-manifold edges\n",
-                 mesh.num_faces(), report.degenerate_dropped, report.boundary_edges, report.nonmanifold_edges);
-    fmt::print(stderr, "views: {} kept, {} inside the solid, {} too close to the surface\n", inst.num_views(),
-               st.dropped_inside, st.dropped_close);
-    fmt::print(stderr, "visibility: {} nonzeros, {} rays, {:.3f} s ({:.0f} views/s); coverable {:.2f}% of the area\n",
-               inst.nnz(), st.rays, st.seconds, inst.num_views() / std::max(st.seconds, 1e-9),
+                 rep.mesh_faces, rep.mesh.degenerate_dropped, rep.mesh.boundary_edges, rep.mesh.nonmanifold_edges);
+    fmt::print(stderr, "views: {} candidates ({}), {} kept, {} inside the solid, {} too close to the surface\n",
+               rep.candidate_views, rep.views_spec, inst.num_views(), st.dropped_inside, st.dropped_close);
+    fmt::print(stderr, "visibility: {} faces, {} nonzeros, {} rays, {:.3f} s ({:.0f} views/s); coverable {:.2f}% of the area\n",
+               rep.mesh_faces, inst.nnz(), st.rays, st.seconds, inst.num_views() / std::max(st.seconds, 1e-9),
                100.0 * inst.coverable_weight() / std::max(inst.total_weight(), 1e-300));
     fmt::print(stderr, "wrote {} (fingerprint {})\n", a.output, inst.fingerprint());
   }

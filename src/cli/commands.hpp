@@ -83,4 +83,24 @@ struct DemoArgs {
 };
 int demo(const DemoArgs& a);
 
+struct CompareArgs {
+  std::string campaign, output_dir, emit_jobs, emit_slurm;
+  std::vector<std::string> runs;
+  int jobs = 1;
+  bool quiet = false, list = false;
+};
+int compare(const CompareArgs& a);
+
+struct ReportArgs {
+  std::string results, output_dir, optima;
+  bool no_plots = false, quiet = false;
+};
+int report(const ReportArgs& a);
+
+struct MergeArgs {
+  std::vector<std::string> inputs;
+  std::string output;
+};
+int merge(const MergeArgs& a);
+
 }  // namespace vp::cli

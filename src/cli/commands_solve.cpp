@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
+#include <unistd.h>
 #include <filesystem>
 
 #include "cli/commands.hpp"
@@ -32,6 +34,20 @@ std::string caps_text(const Capabilities& c) {
   add(c.stochastic, "stochastic");
   add(c.reduces, "exact reductions");
   return s.empty() ? "constructive" : s;
+}
+// Fault injection for the campaign isolation tests (docs/reliability.md):
+// VPBENCH_FAULT=crash:SOLVER or hang:SOLVER makes `solve` with that solver die
+// by SIGSEGV or never return, the way a buggy solver would, so the tests
+// exercise real process failures rather than simulated records.
+void inject_fault(const std::string& solver) {
+  const char* env = std::getenv("VPBENCH_FAULT");
+  if (!env) return;
+  std::string f(env);
+  if (f == "crash:" + solver) std::raise(SIGSEGV);
+  if (f == "hang:" + solver) {
+    std::signal(SIGINT, SIG_IGN);
+    for (;;) ::pause();
+  }
 }
 }  // namespace
 
@@ -70,6 +86,7 @@ int solvers(bool json) {
 
 int solve(const SolveArgs& a) {
   Instance inst = read_instance(a.instance, parse_instance_format(a.format));
+  inject_fault(a.solver);
   RunOptions opt;
   opt.solver = a.solver;
   opt.params = a.params;

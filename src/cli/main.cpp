@@ -122,6 +122,35 @@ int main(int argc, char** argv) {
   render_c->add_flag("--no-cameras", rn.no_cameras, "Do not draw the chosen cameras");
   render_c->add_option("--ply", rn.ply, "Also write the mesh with per-face colours and camera frusta as PLY");
 
+  CompareArgs cmp;
+  auto* compare_c = app.add_subcommand(
+      "compare", "Run a campaign (instances x solvers x rcc x seeds), each run isolated and verified, records appended "
+                 "to DIR/results.jsonl; re-running resumes. Or emit the runs as jobs for GNU parallel / Slurm");
+  compare_c->add_option("campaign", cmp.campaign, "Campaign file (JSON, docs/formats.md)")->required();
+  compare_c->add_option("-o,--output-dir", cmp.output_dir, "Result folder (records, solutions, logs, instance cache)");
+  compare_c->add_option("-j,--jobs", cmp.jobs, "Runs at once (1 gives the fairest timings)")->capture_default_str()->check(CLI::Range(1, 1024));
+  compare_c->add_option("--run", cmp.runs, "Execute only this run id (repeatable); records go to DIR/shards/ID.jsonl");
+  compare_c->add_option("--emit-jobs", cmp.emit_jobs, "Write one self-contained command per pending run to this file "
+                                                      "(for GNU parallel), extract the instances, and stop");
+  compare_c->add_option("--emit-slurm", cmp.emit_slurm, "Write a Slurm array script for the pending runs, and stop");
+  compare_c->add_flag("--list", cmp.list, "Print the run ids and what they are, and stop");
+  compare_c->add_flag("-q,--quiet", cmp.quiet, "No progress on stderr");
+
+  MergeArgs mg;
+  auto* merge_c = app.add_subcommand("merge", "Combine result shards (files, or folders with results.jsonl / shards/) into one "
+                                              "result set; duplicated runs and mixed vpbench versions are rejected");
+  merge_c->add_option("inputs", mg.inputs, "Result files or folders")->required();
+  merge_c->add_option("-o,--output", mg.output, "Merged .jsonl file")->required();
+
+  ReportArgs rp;
+  auto* report_c = app.add_subcommand("report", "Tables (Markdown, CSV) in the papers' layout and plots (PNG, gnuplot) "
+                                                "from a result folder");
+  report_c->add_option("results", rp.results, "Result folder of `vpbench compare` (or a .jsonl file)")->required();
+  report_c->add_option("-o,--output-dir", rp.output_dir, "Report folder")->required();
+  report_c->add_option("--optima", rp.optima, "TSV of best-known values (columns instance, best_known), e.g. OR-Library OPTIMA.tsv");
+  report_c->add_flag("--no-plots", rp.no_plots, "Tables only");
+  report_c->add_flag("-q,--quiet", rp.quiet, "No summary on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -139,6 +168,9 @@ int main(int argc, char** argv) {
     if (*solve_c) return solve(sv);
     if (*verify_c) return verify(vf);
     if (*render_c) return render(rn);
+    if (*compare_c) return compare(cmp);
+    if (*merge_c) return merge(mg);
+    if (*report_c) return report(rp);
   } catch (const vp::InputError& e) {
     fmt::print(stderr, "vpbench: error: {}\n", e.what());
     return vp::kExitBadInput;

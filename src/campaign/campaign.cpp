@@ -1,0 +1,351 @@
+#include "campaign/campaign.hpp"
+
+#include <fmt/format.h>
+#include <glob.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "core/error.hpp"
+#include "core/io.hpp"
+#include "core/json.hpp"
+#include "instance/formats.hpp"
+#include "solvers/solver.hpp"
+
+namespace vp {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Ctx {
+  const std::string& file;
+  [[noreturn]] void fail(const std::string& where, const std::string& reason) const {
+    throw InputError(file, where, reason);
+  }
+};
+
+void check_keys(const Ctx& c, const json& obj, const std::string& where, const std::set<std::string>& allowed) {
+  if (!obj.is_object()) c.fail(where, "expected a JSON object");
+  for (const auto& [k, v] : obj.items())
+    if (!allowed.count(k)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      c.fail(where, fmt::format("unknown key \"{}\" (allowed: {})", k, list));
+    }
+}
+
+double number(const Ctx& c, const json& v, const std::string& where, double lo, double hi) {
+  if (!v.is_number()) c.fail(where, "expected a number");
+  double x = v.get<double>();
+  if (!std::isfinite(x) || x < lo || x > hi) c.fail(where, fmt::format("{} is outside [{}, {}]", x, lo, hi));
+  return x;
+}
+
+std::string text(const Ctx& c, const json& v, const std::string& where) {
+  if (!v.is_string() || v.get<std::string>().empty()) c.fail(where, "expected a non-empty string");
+  return v.get<std::string>();
+}
+
+// rcc: 0.99 | [0.9, 1.0] | {"from": 0.9, "to": 1.0, "step": 0.01}
+std::vector<double> rcc_list(const Ctx& c, const json& v, const std::string& where) {
+  std::vector<double> out;
+  auto one = [&](const json& x, const std::string& w) {
+    double r = number(c, x, w, 0, 1);
+    if (r <= 0) c.fail(w, "rcc must be in (0, 1]");
+    out.push_back(r);
+  };
+  if (v.is_number()) one(v, where);
+  else if (v.is_array() && !v.empty())
+    for (std::size_t i = 0; i < v.size(); ++i) one(v[i], fmt::format("{}[{}]", where, i));
+  else if (v.is_object()) {
+    check_keys(c, v, where, {"from", "to", "step"});
+    if (!v.contains("from") || !v.contains("to") || !v.contains("step")) c.fail(where, "a range needs from, to and step");
+    double a = number(c, v["from"], where + ".from", 0, 1), b = number(c, v["to"], where + ".to", 0, 1);
+    double st = number(c, v["step"], where + ".step", 1e-6, 1);
+    if (a <= 0 || b < a) c.fail(where, "need 0 < from <= to <= 1");
+    // Rounded to 1e-9 so 0.9 + 7 * 0.01 prints as 0.97, not 0.9700000000000001.
+    for (int k = 0;; ++k) {
+      double r = std::round((a + k * st) * 1e9) / 1e9;
+      if (r > b + 1e-12) break;
+      out.push_back(r);
+    }
+  } else
+    c.fail(where, "expected a number, a non-empty array or {from, to, step}");
+  return out;
+}
+
+std::vector<std::string> expand_glob(const Ctx& c, const std::string& pattern, const std::string& where,
+                                     bool optional, std::vector<std::string>& skipped) {
+  bool is_glob = pattern.find_first_of("*?[") != std::string::npos;
+  if (!is_glob) {
+    if (fs::is_regular_file(pattern)) return {pattern};
+    if (optional) {
+      skipped.push_back(fmt::format("{}: {} is absent (optional, skipped)", where, pattern));
+      return {};
+    }
+    if (fs::exists(pattern)) c.fail(where, pattern + " is not a regular file");
+    c.fail(where, pattern + " does not exist");
+  }
+  glob_t g{};
+  int rc = ::glob(pattern.c_str(), 0, nullptr, &g);
+  std::vector<std::string> out;
+  if (rc == 0)
+    for (std::size_t i = 0; i < g.gl_pathc; ++i)
+      if (fs::is_regular_file(g.gl_pathv[i])) out.emplace_back(g.gl_pathv[i]);
+  ::globfree(&g);
+  std::sort(out.begin(), out.end());
+  if (out.empty()) {
+    if (optional) skipped.push_back(fmt::format("{}: no file matches {} (optional, skipped)", where, pattern));
+    else c.fail(where, "no file matches " + pattern);
+  }
+  return out;
+}
+
+std::string resolve(const std::string& base, const std::string& p) {
+  fs::path q(p);
+  return q.is_absolute() ? p : (fs::path(base) / q).lexically_normal().string();
+}
+
+void read_extract_options(const Ctx& c, const json& e, const std::string& w, ExtractSpec& s) {
+  if (e.contains("views")) s.views = text(c, e["views"], w + ".views");
+  if (e.contains("camera")) s.camera = text(c, e["camera"], w + ".camera");
+  if (e.contains("sampling")) {
+    try {
+      s.options.mode = parse_sampling_mode(text(c, e["sampling"], w + ".sampling"));
+    } catch (const InputError& err) {
+      c.fail(w + ".sampling", err.reason());
+    }
+  }
+  if (e.contains("samples")) s.options.samples = static_cast<int>(number(c, e["samples"], w + ".samples", 1, 7));
+  if (e.contains("min_fraction")) s.options.min_fraction = number(c, e["min_fraction"], w + ".min_fraction", 0, 1);
+  if (e.contains("min_hits")) s.options.min_hits = static_cast<int>(number(c, e["min_hits"], w + ".min_hits", 1, 1e6));
+  if (e.contains("min_clearance")) s.options.min_clearance = number(c, e["min_clearance"], w + ".min_clearance", -1, 1e12);
+  if (e.contains("keep_inside")) {
+    if (!e["keep_inside"].is_boolean()) c.fail(w + ".keep_inside", "expected true or false");
+    s.options.drop_inside = !e["keep_inside"].get<bool>();
+  }
+  if (e.contains("detail")) s.detail = number(c, e["detail"], w + ".detail", 1e-3, 16);
+  if (e.contains("seed")) s.scene_seed = static_cast<std::uint64_t>(number(c, e["seed"], w + ".seed", 0, 9e15));
+}
+
+std::string param_text(const json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
+  return fmt::format("{}", v.get<double>());
+}
+
+}  // namespace
+
+Campaign read_campaign(const std::string& path) {
+  if (fs::is_directory(path)) throw InputError(path, "", "is a directory, expected a campaign file (JSON)");
+  return parse_campaign(read_file(path), path);
+}
+
+Campaign parse_campaign(const std::string& text_in, const std::string& path) {
+  Ctx c{path};
+  json j = parse_json(text_in, path);
+  check_keys(c, j, "top level",
+             {"format", "name", "description", "instances", "solvers", "rcc", "seeds", "time_limit",
+              "timeout_grace", "memory_limit_mb", "tour"});
+  if (!j.contains("format") || j["format"] != "vpbench-campaign/1")
+    c.fail("format", "expected \"format\": \"vpbench-campaign/1\"");
+  Campaign camp;
+  camp.path = path;
+  if (!j.contains("name")) c.fail("name", "missing the campaign name");
+  camp.name = text(c, j["name"], "name");
+  if (j.contains("description")) camp.description = text(c, j["description"], "description");
+  if (j.contains("rcc")) camp.rcc = rcc_list(c, j["rcc"], "rcc");
+  if (j.contains("seeds")) {
+    const json& s = j["seeds"];
+    camp.seeds.clear();
+    if (s.is_number_integer()) {
+      auto n = static_cast<std::uint64_t>(number(c, s, "seeds", 1, 1e6));
+      for (std::uint64_t k = 1; k <= n; ++k) camp.seeds.push_back(k);
+    } else if (s.is_array() && !s.empty()) {
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        if (!s[i].is_number_unsigned()) c.fail(fmt::format("seeds[{}]", i), "expected a non-negative integer");
+        camp.seeds.push_back(s[i].get<std::uint64_t>());
+      }
+      std::set<std::uint64_t> uniq(camp.seeds.begin(), camp.seeds.end());
+      if (uniq.size() != camp.seeds.size()) c.fail("seeds", "duplicated seed");
+    } else
+      c.fail("seeds", "expected a count or a non-empty array of seeds");
+  }
+  if (j.contains("time_limit")) camp.time_limit = number(c, j["time_limit"], "time_limit", 1e-3, 1e7);
+  if (j.contains("timeout_grace")) camp.timeout_grace = number(c, j["timeout_grace"], "timeout_grace", 0, 1e6);
+  if (j.contains("memory_limit_mb") && !j["memory_limit_mb"].is_null())
+    camp.memory_limit_mb = number(c, j["memory_limit_mb"], "memory_limit_mb", 1, 1e9);
+  if (j.contains("tour")) {
+    if (!j["tour"].is_object()) c.fail("tour", "expected an object of tour settings");
+    camp.tour = j["tour"];
+  }
+
+  const std::string base = fs::path(path).parent_path().string();
+  if (!j.contains("instances") || !j["instances"].is_array() || j["instances"].empty())
+    c.fail("instances", "expected a non-empty array of instance sources");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < j["instances"].size(); ++i) {
+    const json& e = j["instances"][i];
+    std::string w = fmt::format("instances[{}]", i);
+    check_keys(c, e, w,
+               {"file", "orlib", "mesh", "scene", "name", "format", "optional", "rcc", "views", "camera", "sampling",
+                "samples", "min_fraction", "min_hits", "min_clearance", "keep_inside", "detail", "seed"});
+    int kinds = int(e.contains("file")) + int(e.contains("orlib")) + int(e.contains("mesh")) + int(e.contains("scene"));
+    if (kinds != 1) c.fail(w, "give exactly one of \"file\", \"orlib\", \"mesh\", \"scene\"");
+    bool optional = e.contains("optional") && e["optional"].is_boolean() && e["optional"].get<bool>();
+    std::optional<std::vector<double>> rcc;
+    if (e.contains("rcc")) rcc = rcc_list(c, e["rcc"], w + ".rcc");
+    std::vector<CampaignInstance> found;
+    if (e.contains("scene")) {
+      CampaignInstance ci;
+      ci.extract = true;
+      ci.spec.scene = text(c, e["scene"], w + ".scene");
+      read_extract_options(c, e, w, ci.spec);
+      found.push_back(ci);
+    } else {
+      const char* kind = e.contains("file") ? "file" : e.contains("orlib") ? "orlib" : "mesh";
+      std::string pattern = resolve(base, text(c, e[kind], w + "." + kind));
+      for (const auto& f : expand_glob(c, pattern, w + "." + kind, optional, camp.skipped)) {
+        CampaignInstance ci;
+        if (std::string(kind) == "mesh") {
+          ci.extract = true;
+          ci.spec.mesh = f;
+          read_extract_options(c, e, w, ci.spec);
+        } else {
+          ci.file = f;
+          if (e.contains("format")) ci.format = text(c, e["format"], w + ".format");
+          try {
+            parse_instance_format(ci.format);
+          } catch (const InputError& err) {
+            c.fail(w + ".format", err.reason());
+          }
+        }
+        found.push_back(ci);
+      }
+    }
+    if (e.contains("name") && found.size() > 1) c.fail(w + ".name", "a name cannot be given to a pattern matching several files");
+    for (auto& ci : found) {
+      ci.rcc = rcc;
+      if (e.contains("name")) ci.name = text(c, e["name"], w + ".name");
+      else if (ci.extract && !ci.spec.scene.empty()) ci.name = ci.spec.scene;
+      else {
+        fs::path p(ci.extract ? ci.spec.mesh : ci.file);
+        ci.name = p.extension() == ".gz" ? p.stem().stem().string() : p.stem().string();
+      }
+      if (ci.extract) ci.spec.name = ci.name;
+      if (!names.insert(ci.name).second)
+        c.fail(w, fmt::format("two instances are named \"{}\"; give one a \"name\"", ci.name));
+      // The key is what the instance is, not where it lives: its settings and
+      // the bytes of its source.
+      ci.key = ci.extract ? "extract:" + spec_hash(ci.spec) : "file:" + hash_hex(read_file(ci.file)) + ":" + ci.format;
+      camp.instances.push_back(std::move(ci));
+    }
+  }
+  if (camp.instances.empty()) c.fail("instances", "no instance found (every source optional and absent)");
+
+  if (!j.contains("solvers") || !j["solvers"].is_array() || j["solvers"].empty())
+    c.fail("solvers", "expected a non-empty array of solvers");
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < j["solvers"].size(); ++i) {
+    const json& e = j["solvers"][i];
+    std::string w = fmt::format("solvers[{}]", i);
+    check_keys(c, e, w, {"solver", "label", "params", "improve"});
+    if (!e.contains("solver")) c.fail(w, "missing \"solver\"");
+    std::string name = text(c, e["solver"], w + ".solver");
+    const SolverEntry* entry = nullptr;
+    try {
+      entry = &find_solver(name);
+    } catch (const InputError& err) {
+      c.fail(w + ".solver", err.reason());
+    }
+    bool improve = false;
+    if (e.contains("improve")) {
+      if (!e["improve"].is_boolean()) c.fail(w + ".improve", "expected true or false");
+      improve = e["improve"].get<bool>();
+    }
+    // Parameter sweeps: an array value is a list of alternatives; the runs are
+    // the cartesian product, in the order the keys appear sorted.
+    std::vector<std::vector<std::string>> points{{}};
+    std::vector<bool> swept;
+    if (e.contains("params")) {
+      if (!e["params"].is_object()) c.fail(w + ".params", "expected an object of parameter values");
+      for (const auto& [k, v] : e["params"].items()) {
+        std::vector<std::string> alts;
+        if (v.is_array()) {
+          if (v.empty()) c.fail(w + ".params." + k, "an empty sweep");
+          for (const auto& x : v) alts.push_back(param_text(x));
+        } else if (v.is_primitive() && !v.is_null())
+          alts.push_back(param_text(v));
+        else
+          c.fail(w + ".params." + k, "expected a value or an array of values");
+        std::vector<std::vector<std::string>> next;
+        for (const auto& pt : points)
+          for (const auto& a : alts) {
+            auto q = pt;
+            q.push_back(k + "=" + a);
+            next.push_back(q);
+          }
+        points = std::move(next);
+        swept.push_back(alts.size() > 1);
+      }
+    }
+    for (const auto& pt : points) {
+      try {
+        ParamSet::parse(entry->info, pt);
+      } catch (const InputError& err) {
+        c.fail(w + ".params", err.reason());
+      }
+      CampaignSolver cs;
+      cs.solver = name;
+      cs.params = pt;
+      cs.improve = improve;
+      cs.stochastic = entry->info.caps.stochastic;
+      std::string suffix;
+      for (std::size_t k = 0; k < pt.size(); ++k)
+        if (swept[k]) suffix += (suffix.empty() ? "" : ",") + pt[k];
+      std::string label = e.contains("label") ? text(c, e["label"], w + ".label") : name;
+      cs.label = suffix.empty() ? label : label + "[" + suffix + "]";
+      if (!labels.insert(cs.label).second)
+        c.fail(w, fmt::format("two solver entries are labelled \"{}\"; give one a \"label\"", cs.label));
+      camp.solvers.push_back(std::move(cs));
+    }
+  }
+  Fnv1a h;
+  h.str(camp.name);
+  for (const Run& r : expand_runs(camp)) h.str(r.id);
+  camp.hash = h.hex();
+  return camp;
+}
+
+std::vector<Run> expand_runs(const Campaign& c) {
+  std::vector<Run> runs;
+  for (std::size_t i = 0; i < c.instances.size(); ++i) {
+    const auto& rccs = c.instances[i].rcc ? *c.instances[i].rcc : c.rcc;
+    for (std::size_t s = 0; s < c.solvers.size(); ++s)
+      for (double r : rccs)
+        for (std::size_t k = 0; k < (c.solvers[s].stochastic ? c.seeds.size() : 1); ++k) {
+          Run run{"", i, s, r, c.seeds[k]};
+          Fnv1a h;
+          h.str("vpbench-run/1");
+          h.str(c.instances[i].key);
+          h.str(c.solvers[s].solver);
+          for (const auto& p : c.solvers[s].params) h.str(p);
+          h.u64(c.solvers[s].improve ? 1 : 0);
+          h.f64(r);
+          h.u64(run.seed);
+          h.f64(c.time_limit);
+          h.f64(c.memory_limit_mb.value_or(0));
+          h.str(c.tour.is_null() ? "" : c.tour.dump());
+          run.id = h.hex();
+          runs.push_back(run);
+        }
+  }
+  return runs;
+}
+
+}  // namespace vp

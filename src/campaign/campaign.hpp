@@ -1,0 +1,73 @@
+// Campaigns: instances x solvers x coverage targets x seeds, run isolated,
+// verified, and logged as durable JSON-line records (docs/formats.md,
+// "vpbench-campaign/1" and "vpbench-record/1").
+//
+// A campaign file is parsed and expanded into a list of runs, each with a
+// stable run id (a hash of what determines its result, not of where files
+// live), so a killed campaign resumes, jobs emitted for GNU parallel or Slurm
+// write shards that merge into the same records, and reports group by id.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "visibility/build.hpp"
+
+namespace vp {
+
+// One distinct instance of the campaign: a file read as is, or a mesh/scene
+// extracted once into the output folder's cache.
+struct CampaignInstance {
+  std::string name;
+  std::string key;                  // stable identity (spec as written + content hash)
+  std::string file;                 // instance file (Kind::File); resolved path
+  std::string format = "auto";      // for files
+  bool extract = false;             // true: build from `spec` (mesh or scene)
+  ExtractSpec spec;
+  std::optional<std::vector<double>> rcc;  // per-instance coverage targets
+};
+
+struct CampaignSolver {
+  std::string label;                // row name in reports (default: solver[, params])
+  std::string solver;
+  std::vector<std::string> params;  // key=value, one point of the sweep
+  bool improve = false;
+  bool stochastic = false;          // from the registry: several seeds only when true
+};
+
+struct Campaign {
+  std::string name, description;
+  std::string path;                 // the campaign file
+  std::string hash;                 // of the expanded campaign (instances, solvers, limits)
+  std::vector<CampaignInstance> instances;
+  std::vector<CampaignSolver> solvers;
+  std::vector<double> rcc{1.0};
+  std::vector<std::uint64_t> seeds{1};
+  double time_limit = 60;
+  double timeout_grace = 10;        // a run is killed at time_limit * 1.1 + grace
+  std::optional<double> memory_limit_mb;
+  nlohmann::json tour;              // optional tour stage after each run (docs/formats.md; null: none)
+  std::vector<std::string> skipped; // optional sources that were absent, with the reason
+};
+
+struct Run {
+  std::string id;                   // 16 hex digits
+  std::size_t instance = 0;         // index into Campaign::instances
+  std::size_t solver = 0;           // index into Campaign::solvers
+  double rcc = 1.0;
+  std::uint64_t seed = 1;
+};
+
+// Parses and validates a campaign file (InputError with file, JSON position or
+// the offending key, and reason). Relative paths are relative to the file.
+Campaign read_campaign(const std::string& path);
+Campaign parse_campaign(const std::string& text, const std::string& path);
+
+// Every run, in the order instances x solvers x rcc x seeds. Deterministic
+// solvers (not "stochastic" in the registry) run with the first seed only.
+std::vector<Run> expand_runs(const Campaign& c);
+
+}  // namespace vp

@@ -1,0 +1,157 @@
+#include "campaign/records.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <tuple>
+
+#include "core/error.hpp"
+#include "core/io.hpp"
+#include "core/json.hpp"
+
+namespace vp {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+RecordFile read_records(const std::string& path, bool repair) {
+  RecordFile rf;
+  rf.path = path;
+  if (!fs::exists(path)) return rf;
+  if (!fs::is_regular_file(path)) throw InputError(path, "", "is not a regular file");
+  std::string text = read_file(path);
+  std::size_t pos = 0, line = 0, good_end = 0;
+  while (pos < text.size()) {
+    ++line;
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) {  // torn last line
+      rf.dropped_partial = 1;
+      break;
+    }
+    std::string_view l(text.data() + pos, nl - pos);
+    if (!l.empty()) {
+      json j;
+      try {
+        j = json::parse(l);
+      } catch (const std::exception& e) {
+        throw InputError(path, fmt::format("line {}", line), std::string("not a JSON record: ") + e.what());
+      }
+      if (!j.is_object() || !j.contains("format") || j["format"] != "vpbench-record/1" || !j.contains("run_id") ||
+          !j["run_id"].is_string())
+        throw InputError(path, fmt::format("line {}", line), "not a vpbench-record/1 object with a run_id");
+      rf.records.push_back(std::move(j));
+    }
+    pos = nl + 1;
+    good_end = pos;
+  }
+  if (rf.dropped_partial && repair) fs::resize_file(path, good_end);
+  return rf;
+}
+
+RecordWriter::RecordWriter(const std::string& path) : path_(path) {
+  f_ = std::fopen(path.c_str(), "ab");
+  if (!f_) throw InputError(path, "", "cannot open the result file for appending");
+}
+
+RecordWriter::~RecordWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void RecordWriter::append(const json& record) {
+  std::string line = record.dump() + "\n";
+  if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0 || ::fsync(fileno(f_)) != 0)
+    throw std::runtime_error("cannot write a record to " + path_);
+}
+
+std::vector<json> load_results(const std::string& dir_or_file) {
+  std::vector<std::string> files;
+  if (fs::is_directory(dir_or_file)) {
+    fs::path d(dir_or_file);
+    if (fs::exists(d / "results.jsonl")) files.push_back((d / "results.jsonl").string());
+    if (fs::is_directory(d / "shards"))
+      for (const auto& e : fs::directory_iterator(d / "shards"))
+        if (e.path().extension() == ".jsonl") files.push_back(e.path().string());
+    std::sort(files.begin() + (files.empty() || files[0].find("results.jsonl") == std::string::npos ? 0 : 1),
+              files.end());
+    if (files.empty()) throw InputError(dir_or_file, "", "holds no results.jsonl and no shards/*.jsonl");
+  } else if (fs::exists(dir_or_file)) {
+    files.push_back(dir_or_file);
+  } else {
+    throw InputError(dir_or_file, "", "does not exist");
+  }
+  std::map<std::string, json> by_id;
+  std::vector<json> out;
+  for (const auto& f : files)
+    for (auto& r : read_records(f, false).records) {
+      const std::string id = r["run_id"].get<std::string>();
+      if (by_id.count(id)) continue;  // a shard repeated in results.jsonl after a merge
+      by_id[id] = r;
+      out.push_back(std::move(r));
+    }
+  return out;
+}
+
+std::vector<json> merge_records(const std::vector<std::string>& inputs) {
+  std::vector<std::string> files;
+  for (const auto& in : inputs) {
+    if (fs::is_directory(in)) {
+      // A folder contributes its shards (emitted jobs) when it has any, else
+      // its results.jsonl: merging the shards into results.jsonl and merging
+      // again then gives the same set, not duplicates.
+      fs::path d(in);
+      std::vector<std::string> shards;
+      if (fs::is_directory(d / "shards"))
+        for (const auto& e : fs::directory_iterator(d / "shards"))
+          if (e.path().extension() == ".jsonl") shards.push_back(e.path().string());
+      std::sort(shards.begin(), shards.end());
+      if (shards.empty() && fs::exists(d / "results.jsonl")) shards.push_back((d / "results.jsonl").string());
+      files.insert(files.end(), shards.begin(), shards.end());
+    } else {
+      if (!fs::exists(in)) throw InputError(in, "", "does not exist");
+      files.push_back(in);
+    }
+  }
+  if (files.empty()) throw InputError("", "", "nothing to merge: no results.jsonl or shards/*.jsonl in the inputs");
+  std::map<std::string, std::string> seen;  // run id -> file
+  std::string commit, campaign, commit_file, campaign_file;
+  std::vector<json> out;
+  for (const auto& f : files)
+    for (auto& r : read_records(f, false).records) {
+      const std::string id = r["run_id"].get<std::string>();
+      if (auto it = seen.find(id); it != seen.end())
+        throw InputError(f, "", fmt::format("run {} is also in {}: duplicated record", id, it->second));
+      seen[id] = f;
+      std::string c = r.value("commit", ""), h = r.value("campaign_hash", "");
+      if (commit.empty()) commit = c, commit_file = f;
+      else if (c != commit)
+        throw InputError(f, "", fmt::format("records of vpbench {} mixed with {} from {}", c, commit, commit_file));
+      if (campaign.empty()) campaign = h, campaign_file = f;
+      else if (h != campaign)
+        throw InputError(f, "", fmt::format("records of campaign {} mixed with {} from {}", h, campaign, campaign_file));
+      out.push_back(std::move(r));
+    }
+  std::stable_sort(out.begin(), out.end(), [](const json& a, const json& b) {
+    return std::make_tuple(a.value("instance", ""), a.value("label", ""), a.value("rcc", 0.0), a.value("seed", 0)) <
+           std::make_tuple(b.value("instance", ""), b.value("label", ""), b.value("rcc", 0.0), b.value("seed", 0));
+  });
+  return out;
+}
+
+void write_records(const std::vector<json>& records, const std::string& path) {
+  write_file_atomic(path, [&](std::ostream& o) {
+    for (const auto& r : records) o << r.dump() << '\n';
+  });
+}
+
+json outcome_fields(const json& record) {
+  json o = record;
+  for (const char* k : {"time_s", "time_to_best_s", "wall_s", "memory_peak_mb", "host", "started", "log"}) o.erase(k);
+  if (o.contains("tour") && o["tour"].is_object()) o["tour"].erase("planning_s");
+  return o;
+}
+
+}  // namespace vp

@@ -1,0 +1,52 @@
+// Result records of campaign runs: one JSON object per line ("vpbench-record/1",
+// docs/formats.md), appended durably (flush + fsync per record) so a campaign
+// killed at any moment loses at most the run in flight.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace vp {
+
+struct RecordFile {
+  std::string path;
+  std::vector<nlohmann::json> records;   // complete records, in file order
+  std::size_t dropped_partial = 0;       // a torn last line (a kill mid-write), removed
+};
+
+// Reads a .jsonl file. A last line without its newline is a record torn by a
+// kill: it is dropped and, with `repair`, cut off the file so appends stay
+// line-aligned. Any other unparsable line is an InputError (file, line, reason).
+RecordFile read_records(const std::string& path, bool repair);
+
+// Appends one record as a line and makes it durable before returning.
+class RecordWriter {
+ public:
+  explicit RecordWriter(const std::string& path);
+  ~RecordWriter();
+  RecordWriter(const RecordWriter&) = delete;
+  RecordWriter& operator=(const RecordWriter&) = delete;
+  void append(const nlohmann::json& record);
+
+ private:
+  std::string path_;
+  std::FILE* f_ = nullptr;
+};
+
+// All records of a result folder (results.jsonl and shards/*.jsonl) or a file.
+std::vector<nlohmann::json> load_results(const std::string& dir_or_file);
+
+// Combines shards into one result set (a folder contributes shards/*.jsonl,
+// or its results.jsonl when it has no shards): duplicated run ids, mixed vpbench
+// versions (commit) or records of different campaigns are InputErrors naming
+// the files. Sorted by instance, label, rcc and seed.
+std::vector<nlohmann::json> merge_records(const std::vector<std::string>& inputs);
+void write_records(const std::vector<nlohmann::json>& records, const std::string& path);
+
+// The fields that describe the outcome of a run, without the ones that vary
+// between executions (times, memory, host): what "the same results" means.
+nlohmann::json outcome_fields(const nlohmann::json& record);
+
+}  // namespace vp

@@ -1,0 +1,83 @@
+// Campaign verbs: compare (run or emit), merge (shards -> one result set),
+// report (tables and plots).
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "campaign/records.hpp"
+#include "campaign/runner.hpp"
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "report/report.hpp"
+
+#ifndef VPBENCH_VERSION
+#define VPBENCH_VERSION "unknown"
+#endif
+#ifndef VPBENCH_GIT_COMMIT
+#define VPBENCH_GIT_COMMIT "unknown"
+#endif
+
+namespace vp::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+// The binary the runs execute: this very vpbench, so records and binary agree.
+std::string self_exe() {
+  std::error_code ec;
+  auto p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the vpbench binary (/proc/self/exe)");
+  return p.string();
+}
+}  // namespace
+
+int compare(const CompareArgs& a) {
+  Campaign c = read_campaign(a.campaign);
+  if (a.list) {
+    for (const auto& r : expand_runs(c))
+      fmt::print("{} {} {} rcc={} seed={}\n", r.id, c.instances[r.instance].name, c.solvers[r.solver].label, r.rcc,
+                 r.seed);
+    return kExitOk;
+  }
+  if (a.output_dir.empty()) throw InputError("", "", "compare needs -o DIR (the result folder)");
+  if (fs::exists(a.output_dir) && !fs::is_directory(a.output_dir))
+    throw InputError(a.output_dir, "", "exists and is not a folder");
+  CompareOptions opt;
+  opt.output_dir = a.output_dir;
+  opt.self_exe = self_exe();
+  opt.version = VPBENCH_VERSION;
+  opt.commit = VPBENCH_GIT_COMMIT;
+  opt.jobs = a.jobs;
+  opt.only = a.runs;
+  opt.emit_jobs = a.emit_jobs;
+  opt.emit_slurm = a.emit_slurm;
+  opt.quiet = a.quiet;
+  CompareSummary s = run_campaign(c, opt);
+  if (s.interrupted) return 130;
+  return kExitOk;
+}
+
+int merge(const MergeArgs& a) {
+  auto recs = merge_records(a.inputs);
+  write_records(recs, a.output);
+  fmt::print(stderr, "merge: {} records -> {}\n", recs.size(), a.output);
+  return kExitOk;
+}
+
+int report(const ReportArgs& a) {
+  ReportOptions opt;
+  opt.results = a.results;
+  opt.output_dir = a.output_dir;
+  opt.optima = a.optima;
+  opt.plots = !a.no_plots;
+  opt.quiet = a.quiet;
+  ReportSummary s = write_report(opt);
+  if (!a.quiet) {
+    for (const auto& w : s.warnings) fmt::print(stderr, "report: warning: {}\n", w);
+    fmt::print(stderr, "report: wrote {} files; start with {}/report.md\n", s.files.size(), a.output_dir);
+  }
+  return kExitOk;
+}
+
+}  // namespace vp::cli

@@ -1,0 +1,333 @@
+// Campaigns end to end through the real vpbench binary: parsing and bad files,
+// isolated runs (crash, hang, memory), durable records under SIGKILL, emitted
+// jobs through GNU parallel + merge, and reports.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "campaign/campaign.hpp"
+#include "campaign/records.hpp"
+#include "core/error.hpp"
+#include "instance/formats.hpp"
+#include "solution/verify.hpp"
+#include "test_util.hpp"
+
+namespace vp {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using test::read_text;
+using test::temp_dir;
+using test::write_text;
+
+int run_cmd(const std::string& cmd) {
+  int st = std::system((cmd + " 2>>" + (temp_dir() / "stderr.log").string()).c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::string vpbench() { return VPBENCH_BINARY; }
+
+// Two instances (an extracted scene and a shipped file) x three solvers x two seeds.
+std::string tiny_campaign(const std::string& extra = "") {
+  return std::string(R"({"format": "vpbench-campaign/1", "name": "tiny",
+    "instances": [{"scene": "cube", "views": "sphere:40"},
+                  {"file": ")") + VPBENCH_SOURCE_DIR + R"(/instances/cube-sphere12.vpi", "name": "cube12"}],
+    "solvers": [{"solver": "greedy"}, {"solver": "lambda-greedy", "params": {"lambda": 1}}, {"solver": "annealing"}],
+    "rcc": 1.0, "seeds": [1, 2], "time_limit": 0.3)" + extra + "}";
+}
+
+// The deterministic campaign of the kill/resume and emit/merge tests.
+std::string det_campaign() {
+  return std::string(R"({"format": "vpbench-campaign/1", "name": "det",
+    "instances": [{"scene": "cube", "views": "sphere:40"}, {"scene": "sphere", "views": "sphere:30"},
+                  {"file": ")") + VPBENCH_SOURCE_DIR + R"(/instances/cube-sphere12.vpi", "name": "cube12"}],
+    "solvers": [{"solver": "greedy"}, {"solver": "lambda-greedy", "params": {"lambda": [0, 1, 2]}},
+                {"solver": "ilp-cbc"}],
+    "rcc": {"from": 0.96, "to": 1.0, "step": 0.02}, "seeds": 1, "time_limit": 20})";
+}
+
+std::map<std::string, json> by_run(const std::vector<json>& recs) {
+  std::map<std::string, json> m;
+  for (const auto& r : recs) {
+    EXPECT_FALSE(m.count(r["run_id"])) << "duplicated run " << r["run_id"];
+    m[r["run_id"]] = outcome_fields(r);
+  }
+  return m;
+}
+
+TEST(Campaign, ExpandsSweepsAndSeeds) {
+  auto d = temp_dir();
+  write_text(d / "c.json", tiny_campaign());
+  Campaign c = read_campaign((d / "c.json").string());
+  ASSERT_EQ(c.instances.size(), 2u);
+  ASSERT_EQ(c.solvers.size(), 3u);
+  auto runs = expand_runs(c);
+  // greedy and lambda-greedy are deterministic (one seed), annealing stochastic (two).
+  EXPECT_EQ(runs.size(), 2u * (1 + 1 + 2));
+  std::set<std::string> ids;
+  for (const auto& r : runs) ids.insert(r.id);
+  EXPECT_EQ(ids.size(), runs.size());
+  // Ids depend on what a run is, not on the file's location.
+  fs::create_directories(d / "elsewhere");
+  write_text(d / "elsewhere" / "c.json", tiny_campaign());
+  auto runs2 = expand_runs(read_campaign((d / "elsewhere" / "c.json").string()));
+  for (std::size_t k = 0; k < runs.size(); ++k) EXPECT_EQ(runs[k].id, runs2[k].id);
+
+  write_text(d / "sweep.json", det_campaign());
+  Campaign s = read_campaign((d / "sweep.json").string());
+  EXPECT_EQ(s.rcc, (std::vector<double>{0.96, 0.98, 1.0}));
+  ASSERT_EQ(s.solvers.size(), 5u);
+  EXPECT_EQ(s.solvers[1].label, "lambda-greedy[lambda=0]");
+  EXPECT_EQ(s.solvers[3].params, (std::vector<std::string>{"lambda=2"}));
+  EXPECT_EQ(expand_runs(s).size(), 3u * 5u * 3u);
+}
+
+TEST(Campaign, BadFilesGiveClearErrors) {
+  auto d = temp_dir();
+  struct Case {
+    std::string text, expect;
+  } cases[] = {
+      {"", "JSON"},
+      {"[1, 2", "JSON"},
+      {R"({"format": "vpbench-campaign/2", "name": "x"})", "vpbench-campaign/1"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": []})", "instances"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instnces": []})", "unknown key \"instnces\""},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}], "solvers": [{"solver": "gredy"}]})",
+       "solvers[0].solver"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}], "solvers": [{"solver": "lambda-greedy", "params": {"lambda": -3}}]})",
+       "solvers[0].params"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}], "solvers": [{"solver": "greedy"}], "rcc": 0})",
+       "rcc"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}], "solvers": [{"solver": "greedy"}], "rcc": 1.5})",
+       "rcc"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"file": "nope.vpi"}], "solvers": [{"solver": "greedy"}]})",
+       "instances[0].file"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"file": "none*.vpi"}], "solvers": [{"solver": "greedy"}]})",
+       "no file matches"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}, {"scene": "cube", "views": "sphere:9"}], "solvers": [{"solver": "greedy"}]})",
+       "two instances are named"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube", "mesh": "a.ply"}], "solvers": [{"solver": "greedy"}]})",
+       "exactly one of"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}], "solvers": [{"solver": "greedy"}], "seeds": [1, 1]})",
+       "duplicated seed"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}], "solvers": [{"solver": "greedy"}], "time_limit": -1})",
+       "time_limit"},
+  };
+  for (const auto& c : cases) {
+    write_text(d / "bad.json", c.text);
+    try {
+      read_campaign((d / "bad.json").string());
+      ADD_FAILURE() << "accepted: " << c.text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find((d / "bad.json").string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
+    }
+  }
+  // Optional absent sources are skipped, saying so.
+  write_text(d / "opt.json", R"({"format": "vpbench-campaign/1", "name": "x",
+    "instances": [{"scene": "cube"}, {"mesh": "absent/*.ply", "optional": true}], "solvers": [{"solver": "greedy"}]})");
+  Campaign c = read_campaign((d / "opt.json").string());
+  EXPECT_EQ(c.instances.size(), 1u);
+  ASSERT_EQ(c.skipped.size(), 1u);
+  EXPECT_NE(c.skipped[0].find("optional, skipped"), std::string::npos);
+  // The CLI: exit 2, nothing written.
+  EXPECT_EQ(run_cmd(vpbench() + " compare " + (d / "bad.json").string() + " -o " + (d / "out").string()), 2);
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+TEST(Campaign, TinyCampaignEndToEnd) {
+  auto d = temp_dir();
+  fs::remove_all(d / "out");
+  write_text(d / "c.json", tiny_campaign());
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "out").string()), 0);
+  auto recs = read_records((d / "out" / "results.jsonl").string(), false).records;
+  ASSERT_EQ(recs.size(), 8u);
+  Campaign c = read_campaign((d / "c.json").string());
+  std::set<std::pair<std::string, std::uint64_t>> annealing_seeds;
+  for (const auto& r : recs) {
+    EXPECT_EQ(r["campaign"], "tiny");
+    EXPECT_EQ(r["campaign_hash"], c.hash);
+    EXPECT_TRUE(r["status"] == "FEASIBLE" || r["status"] == "TIME_LIMIT") << r.dump();
+    EXPECT_DOUBLE_EQ(r["coverage"].get<double>(), 1.0);
+    EXPECT_GT(r["memory_peak_mb"].get<double>(), 0);
+    ASSERT_TRUE(r["solution"].is_string());
+    // The recorded objective is the verifier's, recomputed here again.
+    std::string inst_path = r["instance"] == "cube12" ? std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi"
+                                                      : "";
+    if (inst_path.empty())
+      for (const auto& e : fs::directory_iterator(d / "out" / "cache")) inst_path = e.path().string();
+    Instance inst = read_instance(inst_path);
+    EXPECT_EQ(r["instance_fingerprint"], inst.fingerprint());
+    Solution sol = read_solution((d / "out" / r["solution"].get<std::string>()).string());
+    Verdict v = verify(inst, sol);
+    EXPECT_TRUE(v.ok);
+    EXPECT_DOUBLE_EQ(v.objective, r["objective"].get<double>());
+    EXPECT_EQ(sol.seed, r["seed"].get<std::uint64_t>());
+    if (r["solver"] == "annealing") annealing_seeds.insert({r["instance"].get<std::string>(), r["seed"].get<std::uint64_t>()});
+  }
+  EXPECT_EQ(annealing_seeds.size(), 4u);
+  // Extraction happened once and is cached.
+  EXPECT_EQ(std::distance(fs::directory_iterator(d / "out" / "cache"), fs::directory_iterator{}), 1);
+  // Running again resumes: nothing to do, the same records.
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "out").string() + " -q"), 0);
+  EXPECT_EQ(read_records((d / "out" / "results.jsonl").string(), false).records.size(), 8u);
+  // Another campaign into the same folder is refused.
+  write_text(d / "other.json", det_campaign());
+  EXPECT_EQ(run_cmd(vpbench() + " compare " + (d / "other.json").string() + " -o " + (d / "out").string() + " -q"), 2);
+
+  // The report: Table 1 layout with every solver row and both instances.
+  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " -q"), 0);
+  std::string md = read_text(d / "rep" / "report.md");
+  EXPECT_NE(md.find("| solver | cube | cube12 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| greedy |"), std::string::npos);
+  EXPECT_NE(md.find("| annealing |"), std::string::npos);
+  EXPECT_NE(read_text(d / "rep" / "table1.csv").find("1,cube12,greedy,greedy,1,1,"), std::string::npos);
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(fs::exists(d / "rep" / "plots" / "views-rcc1.png"));
+    EXPECT_GT(fs::file_size(d / "rep" / "plots" / "views-rcc1.png"), 1000u);
+  } else {
+    EXPECT_TRUE(fs::exists(d / "rep" / "plots" / "views-rcc1.gp"));
+  }
+}
+
+TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
+  auto d = temp_dir();
+  fs::remove_all(d / "out");
+  write_text(d / "c.json", tiny_campaign(R"(, "timeout_grace": 1)"));
+  // A real segfault in greedy's process and a real hang in lambda-greedy's.
+  ASSERT_EQ(run_cmd("VPBENCH_FAULT=crash:greedy " + vpbench() + " compare " + (d / "c.json").string() + " -o " +
+                    (d / "out").string()),
+            0);
+  ASSERT_EQ(run_cmd("VPBENCH_FAULT=hang:lambda-greedy " + vpbench() + " compare " + (d / "c.json").string() + " -o " +
+                    (d / "out2").string()),
+            0);
+  std::map<std::string, std::string> status;
+  for (const auto& r : read_records((d / "out" / "results.jsonl").string(), false).records)
+    status[r["instance"].get<std::string>() + "/" + r["solver"].get<std::string>()] = r["status"];
+  EXPECT_EQ(status["cube/greedy"], "CRASH");
+  EXPECT_EQ(status["cube12/greedy"], "CRASH");
+  EXPECT_EQ(status["cube/lambda-greedy"], "FEASIBLE");
+  auto recs2 = read_records((d / "out2" / "results.jsonl").string(), false).records;
+  ASSERT_EQ(recs2.size(), 8u);
+  for (const auto& r : recs2) {
+    if (r["solver"] == "lambda-greedy") {
+      EXPECT_EQ(r["status"], "TIMEOUT");
+      EXPECT_LT(r["wall_s"].get<double>(), 0.3 * 1.1 + 1 + 2 * test::time_scale());
+    } else {
+      EXPECT_NE(r["status"], "TIMEOUT");
+    }
+  }
+  // A memory limit below what the process needs: MEMORY, and the campaign goes on.
+  write_text(d / "m.json", tiny_campaign(R"(, "memory_limit_mb": 2)"));
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "m.json").string() + " -o " + (d / "out3").string()), 0);
+  auto recs3 = read_records((d / "out3" / "results.jsonl").string(), false).records;
+  ASSERT_EQ(recs3.size(), 8u);
+  for (const auto& r : recs3) EXPECT_EQ(r["status"], "MEMORY") << r.dump();
+  // The report lists the failures.
+  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"), 0);
+  EXPECT_NE(read_text(d / "rep" / "report.md").find("| CRASH | terminated by signal 11"), std::string::npos);
+}
+
+TEST(Campaign, SigkillAndResumeLosesAndDuplicatesNothing) {
+  auto d = temp_dir();
+  fs::remove_all(d / "ref");
+  fs::remove_all(d / "killed");
+  write_text(d / "c.json", det_campaign());
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "ref").string() + " -q"), 0);
+  auto ref = by_run(read_records((d / "ref" / "results.jsonl").string(), false).records);
+  ASSERT_EQ(ref.size(), 45u);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> ms(50, 900);
+  int kills = 0;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      std::string out = (d / "killed").string(), camp = (d / "c.json").string();
+      ::execl(VPBENCH_BINARY, "vpbench", "compare", camp.c_str(), "-o", out.c_str(), "-q", nullptr);
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(ms(rng)));
+    int st = 0;
+    if (::waitpid(pid, &st, WNOHANG) == 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &st, 0);
+      ++kills;
+    }
+  }
+  EXPECT_GE(kills, 1);
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "killed").string() + " -q"), 0);
+  auto got = by_run(read_records((d / "killed" / "results.jsonl").string(), false).records);
+  EXPECT_EQ(got, ref);
+}
+
+TEST(Campaign, EmittedJobsThroughParallelMergeToTheDirectRun) {
+  auto d = temp_dir();
+  fs::remove_all(d / "ref");
+  fs::remove_all(d / "jobs");
+  write_text(d / "c.json", det_campaign());
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "ref").string() + " -q"), 0);
+  auto ref = by_run(read_records((d / "ref" / "results.jsonl").string(), false).records);
+  std::string jobs = (d / "jobs.txt").string(), slurm = (d / "array.sh").string();
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "jobs").string() +
+                    " --emit-jobs " + jobs + " --emit-slurm " + slurm + " -q"),
+            0);
+  std::string lines = read_text(jobs);
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 45);
+  std::string script = read_text(slurm);
+  EXPECT_NE(script.find("#SBATCH --array=0-44"), std::string::npos);
+  EXPECT_NE(script.find("${RUNS[$SLURM_ARRAY_TASK_ID]}"), std::string::npos);
+  // GNU parallel is the engine when installed (README set-up installs it);
+  // otherwise the same lines run one by one through sh.
+  bool have_parallel = std::system("command -v parallel >/dev/null 2>&1") == 0;
+  if (have_parallel)
+    ASSERT_EQ(run_cmd("parallel --will-cite -j2 --joblog " + (d / "joblog").string() + " < " + jobs), 0);
+  else
+    ASSERT_EQ(run_cmd("sh " + jobs), 0);
+  std::string merged = (d / "merged.jsonl").string();
+  ASSERT_EQ(run_cmd(vpbench() + " merge " + (d / "jobs").string() + " -o " + merged), 0);
+  EXPECT_EQ(by_run(read_records(merged, false).records), ref);
+  if (!have_parallel) GTEST_SKIP() << "GNU parallel absent: jobs ran through sh (install the Debian package parallel)";
+}
+
+TEST(Campaign, MergeRejectsDuplicatesAndMixedVersions) {
+  auto d = temp_dir();
+  json a = {{"format", "vpbench-record/1"}, {"run_id", "aaaa"}, {"commit", "c1"}, {"campaign_hash", "h"}};
+  json b = a;
+  b["run_id"] = "bbbb";
+  write_text(d / "1.jsonl", a.dump() + "\n");
+  write_text(d / "2.jsonl", a.dump() + "\n" + b.dump() + "\n");
+  EXPECT_THROW(merge_records({(d / "1.jsonl").string(), (d / "2.jsonl").string()}), InputError);
+  b["commit"] = "c2";
+  write_text(d / "3.jsonl", b.dump() + "\n");
+  try {
+    merge_records({(d / "1.jsonl").string(), (d / "3.jsonl").string()});
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mixed"), std::string::npos);
+  }
+  b["commit"] = "c1";
+  b["campaign_hash"] = "other";
+  write_text(d / "4.jsonl", b.dump() + "\n");
+  EXPECT_THROW(merge_records({(d / "1.jsonl").string(), (d / "4.jsonl").string()}), InputError);
+  // A torn last line (a kill mid-write) is dropped, and cut off with repair.
+  write_text(d / "torn.jsonl", a.dump() + "\n" + b.dump().substr(0, 20));
+  RecordFile rf = read_records((d / "torn.jsonl").string(), true);
+  EXPECT_EQ(rf.records.size(), 1u);
+  EXPECT_EQ(rf.dropped_partial, 1u);
+  EXPECT_EQ(read_text(d / "torn.jsonl"), a.dump() + "\n");
+  write_text(d / "garbage.jsonl", "{\"x\": 1}\n");
+  EXPECT_THROW(read_records((d / "garbage.jsonl").string(), false), InputError);
+}
+
+}  // namespace
+}  // namespace vp
