@@ -40,6 +40,7 @@ endif()
 add_subdirectory(src)
 add_subdirectory(solvers)
 add_subdirectory(src/campaign)
+add_subdirectory(src/tours)
 add_subdirectory(src/cli)
 
 enable_testing()

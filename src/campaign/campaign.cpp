@@ -193,7 +193,7 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
     const json& e = j["instances"][i];
     std::string w = fmt::format("instances[{}]", i);
     check_keys(c, e, w,
-               {"file", "orlib", "mesh", "scene", "name", "format", "optional", "rcc", "views", "camera", "sampling",
+               {"file", "orlib", "mesh", "scene", "name", "prefix", "format", "optional", "rcc", "views", "camera", "sampling",
                 "samples", "min_fraction", "min_hits", "min_clearance", "keep_inside", "detail", "seed"});
     int kinds = int(e.contains("file")) + int(e.contains("orlib")) + int(e.contains("mesh")) + int(e.contains("scene"));
     if (kinds != 1) c.fail(w, "give exactly one of \"file\", \"orlib\", \"mesh\", \"scene\"");
@@ -237,6 +237,7 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
         fs::path p(ci.extract ? ci.spec.mesh : ci.file);
         ci.name = p.extension() == ".gz" ? p.stem().stem().string() : p.stem().string();
       }
+      if (e.contains("prefix")) ci.name = text(c, e["prefix"], w + ".prefix") + ci.name;
       if (ci.extract) ci.spec.name = ci.name;
       if (!names.insert(ci.name).second)
         c.fail(w, fmt::format("two instances are named \"{}\"; give one a \"name\"", ci.name));

@@ -15,6 +15,7 @@
 #include "mesh/scenes.hpp"
 #include "report/render.hpp"
 #include "solution/verify.hpp"
+#include "tours/tour.hpp"
 #include "visibility/build.hpp"
 
 namespace vp::cli {
@@ -160,6 +161,17 @@ int render(const RenderArgs& a) {
   if (!a.eye.empty()) {
     std::vector<View> v = parse_views(a.eye + "\n", false, "--eye");
     opt.eye = v.at(0);
+  }
+  if (!a.tour.empty()) {
+    nlohmann::json t = read_tour(a.tour);
+    if (t["instance_fingerprint"] != inst.fingerprint())
+      throw InputError(a.tour, "field \"instance_fingerprint\"", "the tour belongs to another instance");
+    for (const auto& r : t["tours"]) {
+      std::vector<Vec3> path;
+      for (const auto& p : r.value("path", nlohmann::json::array()))
+        if (p.is_array() && p.size() == 3) path.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+      opt.paths.push_back(std::move(path));
+    }
   }
   write_png(render_coverage(inst, sol, opt), a.output);
   if (!a.ply.empty()) write_coverage_ply(inst, sol, a.ply, a.overlap);

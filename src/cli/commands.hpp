@@ -70,7 +70,7 @@ struct VerifyArgs {
 int verify(const VerifyArgs& a);
 
 struct RenderArgs {
-  std::string instance, solution, output, ply, eye, format = "auto";
+  std::string instance, solution, output, ply, eye, tour, format = "auto";
   int width = 800, height = 600;
   bool overlap = false, no_cameras = false;
 };
@@ -102,5 +102,24 @@ struct MergeArgs {
   std::string output;
 };
 int merge(const MergeArgs& a);
+
+struct TourArgs {
+  std::string instance, solution, output, format = "auto";
+  std::string space = "aerial", planner = "prmstar", start = "auto", objective = "minmax";
+  int robots = 1;
+  bool closed = false, quiet = false;
+  double safety_radius = 0, padding = 0.1, query_time = 2, total_time = 600;
+  double cell = 0, height_limit = -1, step = -1;
+  std::size_t samples = 1500;
+  std::uint32_t seed = 1;
+};
+int tour(const TourArgs& a);
+
+struct EvaluateArgs {
+  std::string tour, instance, output_dir;
+  double speed = 1, dwell = 0, budget = -1, metres_per_unit = 1;
+  bool no_plot = false;
+};
+int evaluate(const EvaluateArgs& a);
 
 }  // namespace vp::cli

@@ -120,7 +120,48 @@ int main(int argc, char** argv) {
   render_c->add_option("--eye", rn.eye, "Viewpoint px,py,pz,dx,dy,dz (default: automatic)");
   render_c->add_flag("--overlap", rn.overlap, "Green = seen by one chosen view, red = by several (Kaba Fig. 2)");
   render_c->add_flag("--no-cameras", rn.no_cameras, "Do not draw the chosen cameras");
+  render_c->add_option("--tour", rn.tour, "Draw the paths of this tour file (vpbench tour)");
   render_c->add_option("--ply", rn.ply, "Also write the mesh with per-face colours and camera frusta as PLY");
+
+  TourArgs tr;
+  auto* tour_c = app.add_subcommand("tour", "Chain a solution's views into collision-free tours (OMPL) for one or K robots: "
+                                            "path lengths, visit order, coverage versus distance");
+  tour_c->add_option("instance", tr.instance, "Instance file with mesh and poses (from vpbench extract)")->required();
+  tour_c->add_option("solution", tr.solution, "Solution file")->required();
+  tour_c->add_option("-o,--output", tr.output, "Tour file (JSON, vpbench-tour/1)")->required();
+  tour_c->add_option("--space", tr.space, "aerial (R^3, clearance from the mesh) or ground (SE(2) on the projected map)")
+      ->check(CLI::IsMember({"aerial", "ground"}))->capture_default_str();
+  tour_c->add_option("--robots", tr.robots, "Number of robots")->check(CLI::Range(1, 1000))->capture_default_str();
+  tour_c->add_option("--start", tr.start, "auto (a take-off point outside the scene), x,y,z, or view:ID")->capture_default_str();
+  tour_c->add_flag("--closed", tr.closed, "Return to the start (closed tours)");
+  tour_c->add_option("--objective", tr.objective, "K robots: minmax (the longest tour) or sum")
+      ->check(CLI::IsMember({"minmax", "sum"}))->capture_default_str();
+  tour_c->add_option("--planner", tr.planner, "OMPL planner: prmstar, prm (roadmap reused), rrtconnect, rrtstar")
+      ->check(CLI::IsMember({"prmstar", "prm", "rrtconnect", "rrtstar"}))->capture_default_str();
+  tour_c->add_option("--safety-radius", tr.safety_radius, "Clearance / robot radius in scene units (default 1 % of the "
+                                                          "mesh's bounding diagonal)");
+  tour_c->add_option("--padding", tr.padding, "Grow the planning box by this fraction of its diagonal")->capture_default_str();
+  tour_c->add_option("--samples", tr.samples, "Roadmap samples per growth round")->capture_default_str();
+  tour_c->add_option("--query-time", tr.query_time, "Seconds per query (tree planners)")->capture_default_str();
+  tour_c->add_option("--total-time", tr.total_time, "Seconds for all planning; beyond it the command fails")->capture_default_str();
+  tour_c->add_option("--cell", tr.cell, "Ground: map cell size (default diagonal / 256)");
+  tour_c->add_option("--height-limit", tr.height_limit, "Ground: obstacles up to this height above the floor (default all)");
+  tour_c->add_option("--step", tr.step, "Ground: obstacles start this far above the floor (default 1 % of the height)");
+  tour_c->add_option("--seed", tr.seed, "Seed of OMPL's random numbers")->capture_default_str();
+  tour_c->add_option("--format", tr.format, "auto, vpi")->capture_default_str();
+  tour_c->add_flag("-q,--quiet", tr.quiet, "No progress on stderr");
+
+  EvaluateArgs ev;
+  auto* eval_c = app.add_subcommand("evaluate", "Coverage versus distance of a tour file: summary on stdout; with -o the "
+                                                "curve (CSV), summary (JSON) and plot (PNG)");
+  eval_c->add_option("tour", ev.tour, "Tour file (vpbench tour)")->required();
+  eval_c->add_option("-o,--output-dir", ev.output_dir, "Folder for curve.csv, summary.json, curve.png");
+  eval_c->add_option("--instance", ev.instance, "Instance file (default: the one the tour names)");
+  eval_c->add_option("--speed", ev.speed, "Scene units per second")->capture_default_str();
+  eval_c->add_option("--dwell", ev.dwell, "Seconds spent at each view")->capture_default_str();
+  eval_c->add_option("--budget", ev.budget, "Travel budget per robot in metres: report the coverage within it");
+  eval_c->add_option("--metres-per-unit", ev.metres_per_unit, "Metres per scene unit")->capture_default_str();
+  eval_c->add_flag("--no-plot", ev.no_plot, "No PNG");
 
   CompareArgs cmp;
   auto* compare_c = app.add_subcommand(
@@ -169,6 +210,8 @@ int main(int argc, char** argv) {
     if (*verify_c) return verify(vf);
     if (*render_c) return render(rn);
     if (*compare_c) return compare(cmp);
+    if (*tour_c) return tour(tr);
+    if (*eval_c) return evaluate(ev);
     if (*merge_c) return merge(mg);
     if (*report_c) return report(rp);
   } catch (const vp::InputError& e) {

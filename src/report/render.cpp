@@ -100,16 +100,35 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
       put(img, x, y, {static_cast<std::uint8_t>(c[0] * shade), static_cast<std::uint8_t>(c[1] * shade),
                       static_cast<std::uint8_t>(c[2] * shade)});
     }
+  auto project = [&](const Vec3& p, int& px, int& py) {
+    Vec3 d = p - eye.position;
+    double z = d.dot(f.forward);
+    if (z <= 1e-9) return false;
+    px = static_cast<int>(std::lround(((d.dot(f.right) / (z * t * aspect)) + 1) * 0.5 * opt.width - 0.5));
+    py = static_cast<int>(std::lround((1 - d.dot(f.up) / (z * t)) * 0.5 * opt.height - 0.5));
+    return true;
+  };
+  // Tours: each segment sampled densely enough to draw a connected 2-pixel line.
+  static constexpr std::array<std::array<std::uint8_t, 3>, 4> kTourColours{
+      {{20, 40, 200}, {230, 120, 0}, {0, 150, 60}, {160, 0, 160}}};
+  for (std::size_t r = 0; r < opt.paths.size(); ++r) {
+    const auto& path = opt.paths[r];
+    for (std::size_t k = 1; k < path.size(); ++k) {
+      int ax, ay, bx, by;
+      if (!project(path[k - 1], ax, ay) || !project(path[k], bx, by)) continue;
+      int steps = std::max(1, std::max(std::abs(bx - ax), std::abs(by - ay)));
+      if (steps > 20000) continue;
+      for (int s = 0; s <= steps; ++s) {
+        Vec3 q = path[k - 1] + (path[k] - path[k - 1]) * (static_cast<double>(s) / steps);
+        int qx, qy;
+        if (!project(q, qx, qy)) continue;
+        for (int dy = 0; dy <= 1; ++dy)
+          for (int dx = 0; dx <= 1; ++dx) put(img, qx + dx, qy + dy, kTourColours[r % kTourColours.size()]);
+      }
+    }
+  }
   if (opt.draw_cameras && inst.has_geometry()) {
     const double r = 0.5 * inst.mesh.bounds().diagonal();
-    auto project = [&](const Vec3& p, int& px, int& py) {
-      Vec3 d = p - eye.position;
-      double z = d.dot(f.forward);
-      if (z <= 1e-9) return false;
-      px = static_cast<int>(std::lround(((d.dot(f.right) / (z * t * aspect)) + 1) * 0.5 * opt.width - 0.5));
-      py = static_cast<int>(std::lround((1 - d.dot(f.up) / (z * t)) * 0.5 * opt.height - 0.5));
-      return true;
-    };
     for (std::size_t k = 0; k < sol.selected.size(); ++k) {
       const View& v = inst.views[sol.selected[k].index()];
       auto c = opt.overlap ? std::array<std::uint8_t, 3>{20, 20, 20} : view_colour(k);

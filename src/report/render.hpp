@@ -23,6 +23,7 @@ struct RenderOptions {
   double fov_deg = 45;
   bool overlap = false;        // Kaba Fig. 2: green = seen by one chosen view, red = by several
   bool draw_cameras = true;
+  std::vector<std::vector<Vec3>> paths;  // tours to draw as polylines, one colour per robot
 };
 
 struct Image {
