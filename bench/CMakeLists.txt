@@ -8,3 +8,5 @@ target_link_libraries(bench_solvers PRIVATE vpsolvers vpcore benchmark::benchmar
 target_compile_definitions(bench_solvers PRIVATE VPBENCH_SHARED_DATA="${VPBENCH_SHARED_DATA}")
 add_executable(bench_rl bench_rl.cpp)
 target_link_libraries(bench_rl PRIVATE vpsolvers vpcore benchmark::benchmark)
+add_executable(bench_tours bench_tours.cpp)
+target_link_libraries(bench_tours PRIVATE vptours vpsolvers vpcore benchmark::benchmark)

@@ -331,3 +331,39 @@ TEST(Campaign, MergeRejectsDuplicatesAndMixedVersions) {
 
 }  // namespace
 }  // namespace vp
+
+namespace vp {
+namespace {
+
+TEST(Campaign, TourStageRecordsLengthAndCoveragePerMetre) {
+  auto d = test::temp_dir();
+  fs::remove_all(d / "out");
+  test::write_text(d / "c.json", std::string(R"({"format": "vpbench-campaign/1", "name": "tours",
+    "instances": [{"file": ")") + VPBENCH_SOURCE_DIR + R"(/instances/knot-small-sphere40.vpi", "name": "knot40"}],
+    "solvers": [{"solver": "greedy"}, {"solver": "lambda-greedy"}], "rcc": 0.95, "time_limit": 5,
+    "tour": {"robots": 2, "budget": 30, "metres_per_unit": 1}})");
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "out").string() + " -q"), 0);
+  auto recs = read_records((d / "out" / "results.jsonl").string(), false).records;
+  ASSERT_EQ(recs.size(), 2u);
+  for (const auto& r : recs) {
+    ASSERT_TRUE(r.contains("tour")) << r.dump();
+    const json& t = r["tour"];
+    EXPECT_EQ(t["status"], "OK") << t.dump();
+    EXPECT_EQ(t["robots"], 2);
+    EXPECT_EQ(t["views"], r["views"]);
+    EXPECT_GT(t["total_length"].get<double>(), 0);
+    EXPECT_GE(t["total_length"].get<double>(), t["max_length"].get<double>());
+    EXPECT_NEAR(t["final_coverage"].get<double>(), r["coverage"].get<double>(), 1e-9);
+    EXPECT_LE(t["coverage_within_budget"].get<double>(), t["final_coverage"].get<double>());
+    EXPECT_TRUE(fs::exists(d / "out" / t["file"].get<std::string>()));
+  }
+  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"), 0);
+  EXPECT_NE(test::read_text(d / "rep" / "report.md").find("## Tours"), std::string::npos);
+  // A bad tour setting is refused when the campaign is read.
+  test::write_text(d / "bad.json", R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}],
+    "solvers": [{"solver": "greedy"}], "tour": {"robts": 2}})");
+  EXPECT_THROW(read_campaign((d / "bad.json").string()), InputError);
+}
+
+}  // namespace
+}  // namespace vp

@@ -3,5 +3,5 @@
 # processes; the solver registry is linked only to validate campaign files.
 add_library(vpcampaign STATIC campaign.cpp records.cpp runner.cpp ../report/report.cpp)
 target_include_directories(vpcampaign PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(vpcampaign PUBLIC vpsolvers vpcore)
+target_link_libraries(vpcampaign PUBLIC vptours vpsolvers vpcore)
 target_compile_options(vpcampaign PRIVATE -Wall -Wextra)

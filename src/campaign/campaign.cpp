@@ -181,8 +181,22 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
   if (j.contains("memory_limit_mb") && !j["memory_limit_mb"].is_null())
     camp.memory_limit_mb = number(c, j["memory_limit_mb"], "memory_limit_mb", 1, 1e9);
   if (j.contains("tour")) {
-    if (!j["tour"].is_object()) c.fail("tour", "expected an object of tour settings");
-    camp.tour = j["tour"];
+    // The optional tour stage after each answered run: `vpbench tour` options
+    // (docs/cli.md) and the evaluation's speed, dwell, budget, metres_per_unit.
+    const json& t = j["tour"];
+    check_keys(c, t, "tour",
+               {"space", "robots", "start", "closed", "objective", "planner", "safety_radius", "padding", "samples",
+                "query_time", "total_time", "cell", "height_limit", "step", "budget", "metres_per_unit", "speed", "dwell"});
+    for (const auto& [k, v] : t.items()) {
+      std::string w = "tour." + k;
+      if (k == "space" || k == "start" || k == "objective" || k == "planner") text(c, v, w);
+      else if (k == "closed") {
+        if (!v.is_boolean()) c.fail(w, "expected true or false");
+      } else if (k == "robots") number(c, v, w, 1, 1000);
+      else number(c, v, w, k == "height_limit" || k == "step" || k == "budget" ? -1 : 0, 1e12);
+    }
+    if (t.contains("space") && t["space"] != "aerial" && t["space"] != "ground") c.fail("tour.space", "aerial or ground");
+    camp.tour = t;
   }
 
   const std::string base = fs::path(path).parent_path().string();

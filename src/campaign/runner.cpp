@@ -28,6 +28,7 @@
 #include "core/json.hpp"
 #include "instance/formats.hpp"
 #include "solution/verify.hpp"
+#include "tours/tour.hpp"
 
 namespace vp {
 
@@ -99,6 +100,50 @@ std::string last_line(const std::string& path) {
   while (std::getline(in, line))
     if (!line.empty()) last = line;
   return last;
+}
+
+// Starts `args` (args[0] = the binary) in its own process group with stdout
+// and stderr to `log`; the child dies with this process.
+pid_t spawn(std::vector<std::string> args, const std::string& log, bool append) {
+  std::vector<char*> argv;
+  for (auto& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC) | O_CLOEXEC, 0644);
+  if (log_fd < 0) throw InputError(log, "", "cannot create the run's log file");
+  pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed campaign leaves no orphan runs
+    if (::getppid() != parent) ::_exit(127);
+    int nul = ::open("/dev/null", O_RDONLY);
+    ::dup2(nul, 0);
+    ::dup2(log_fd, 1);
+    ::dup2(log_fd, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::close(log_fd);
+  ::setpgid(pid, pid);
+  return pid;
+}
+
+// The command-line flags of the campaign's tour stage (validated when parsed).
+std::vector<std::string> tour_flags(const json& t) {
+  std::vector<std::string> f;
+  for (const auto& [k, v] : t.items()) {
+    if (k == "budget" || k == "metres_per_unit" || k == "speed" || k == "dwell") continue;  // evaluation settings
+    std::string flag = "--" + k;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    if (v.is_boolean()) {
+      if (v.get<bool>()) f.push_back(flag);
+    } else {
+      f.push_back(flag);
+      f.push_back(v.is_string() ? v.get<std::string>() : v.dump());
+    }
+  }
+  return f;
 }
 
 struct Active {
@@ -256,6 +301,52 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
   std::map<std::string, std::unique_ptr<RecordWriter>> writers;
   const std::string host = host_name();
 
+  // The optional tour stage: `vpbench tour` in a child (same isolation), then
+  // the coverage-versus-distance evaluation here.
+  fs::create_directories(dir / "tours");
+  auto tour_stage = [&](const Active& a, const json& rec) -> json {
+    const auto& ci = c.instances[a.run.instance];
+    std::string out = (dir / "tours" / (a.run.id + ".json")).string();
+    fs::remove(out);
+    std::vector<std::string> args{opt.self_exe, "tour", instance_path(c, ci, opt.output_dir), a.solution, "-o", out,
+                                  "--seed", std::to_string(a.run.seed), "-q"};
+    for (auto& f : tour_flags(c.tour)) args.push_back(f);
+    const double limit = c.tour.value("total_time", 600.0) + c.timeout_grace;
+    pid_t pid = spawn(args, a.log, true);
+    const auto t0 = Clock::now();
+    int st = 0;
+    bool killed = false;
+    while (::waitpid(pid, &st, WNOHANG) == 0) {
+      if (std::chrono::duration<double>(Clock::now() - t0).count() > limit && !killed) {
+        ::kill(-pid, SIGKILL);
+        killed = true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ::kill(-pid, SIGKILL);
+    double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (killed) return {{"status", "TIMEOUT"}, {"planning_s", secs}};
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0 || !fs::exists(out))
+      return {{"status", WIFSIGNALED(st) ? "CRASH" : "ERROR"}, {"message", last_line(a.log)}, {"planning_s", secs}};
+    try {
+      json t = read_tour(out);
+      auto& inst = loaded[a.run.instance];
+      EvalOptions eo;
+      eo.budget = c.tour.value("budget", -1.0);
+      eo.metres_per_unit = c.tour.value("metres_per_unit", 1.0);
+      eo.speed = c.tour.value("speed", 1.0);
+      eo.dwell = c.tour.value("dwell", 0.0);
+      json s = evaluate_tour(*inst, t, eo).summary;
+      s["status"] = "OK";
+      s["file"] = fs::relative(out, dir).string();
+      s["planning_s"] = secs;
+      (void)rec;
+      return s;
+    } catch (const InputError& e) {
+      return {{"status", "ERROR"}, {"message", e.what()}, {"planning_s", secs}};
+    }
+  };
+
   auto finish = [&](const Active& a, int wstatus, const rusage& ru) {
     const auto& ci = c.instances[a.run.instance];
     const auto& cs = c.solvers[a.run.solver];
@@ -347,6 +438,8 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
         rec["message"] = e.what();
       }
     }
+    if (!c.tour.is_null() && (rec["status"] == "OPTIMAL" || rec["status"] == "FEASIBLE" || rec["status"] == "TIME_LIMIT"))
+      rec["tour"] = tour_stage(a, rec);
     rec["started"] = iso_now();
     auto& w = writers[record_path(a.run)];
     if (!w) w = std::make_unique<RecordWriter>(record_path(a.run));
@@ -380,28 +473,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
       }
       fs::remove(a.solution);  // a stale answer of a killed attempt must not be taken for this run's
       std::vector<std::string> args = solve_args(r, a.solution);
-      std::vector<char*> argv;
-      for (auto& s : args) argv.push_back(s.data());
-      argv.push_back(nullptr);
-      const pid_t parent = ::getpid();
-      int log_fd = ::open(a.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-      if (log_fd < 0) throw InputError(a.log, "", "cannot create the run's log file");
-      pid_t pid = ::fork();
-      if (pid < 0) throw std::runtime_error("fork failed");
-      if (pid == 0) {
-        ::setpgid(0, 0);
-        ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed campaign leaves no orphan runs
-        if (::getppid() != parent) ::_exit(127);
-        int nul = ::open("/dev/null", O_RDONLY);
-        ::dup2(nul, 0);
-        ::dup2(log_fd, 1);
-        ::dup2(log_fd, 2);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-      }
-      ::close(log_fd);
-      ::setpgid(pid, pid);
-      a.pid = pid;
+      a.pid = spawn(args, a.log, false);
       a.start = Clock::now();
       a.next_poll = a.start;
       a.deadline_s = c.time_limit * 1.1 + c.timeout_grace;

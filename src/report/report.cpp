@@ -284,15 +284,22 @@ ReportSummary write_report(const ReportOptions& opt) {
   // Tour stage (when the campaign had one): flight length and coverage per metre.
   bool tours = std::any_of(recs.begin(), recs.end(), [](const json& r) { return r.contains("tour") && r["tour"].is_object(); });
   if (tours) {
-    md += "## Tours: total length / longest robot tour, and distance to 90 % coverage\n\n| instance | rcc | solver | "
-          "views | total length | max length | to 90 % | final coverage |\n|---|---:|---|---:|---:|---:|---:|---:|\n";
+    md += "## Tours: total length / longest robot tour, distance to 90 % coverage, coverage within the travel budget\n\n"
+          "| instance | rcc | solver | views | total length | max length | to 90 % | final coverage | within budget |\n"
+          "|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
     for (const auto& r : recs) {
       if (!r.contains("tour") || !r["tour"].is_object()) continue;
       const json& t = r["tour"];
       auto f = [&](const char* k) { return t.contains(k) && t[k].is_number() ? fmt::format("{:.2f}", t[k].get<double>()) : std::string("-"); };
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", r["instance"].get<std::string>(), rcc_text(r["rcc"]),
-                        r["label"].get<std::string>(), r["views"].is_null() ? "-" : std::to_string(r["views"].get<int>()),
-                        f("total_length"), f("max_length"), f("distance_to_90"), f("final_coverage"));
+      if (t.value("status", "") != "OK") {
+        md += fmt::format("| {} | {} | {} | tour {} | | | | | |\n", r["instance"].get<std::string>(), rcc_text(r["rcc"]),
+                          r["label"].get<std::string>(), t.value("status", "?"));
+        continue;
+      }
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r["instance"].get<std::string>(),
+                        rcc_text(r["rcc"]), r["label"].get<std::string>(),
+                        r["views"].is_null() ? "-" : std::to_string(r["views"].get<int>()), f("total_length"),
+                        f("max_length"), f("distance_to_90"), f("final_coverage"), f("coverage_within_budget"));
     }
     md += "\n";
   }
