@@ -29,13 +29,13 @@ endif()
 
 include(cmake/Dependencies.cmake)
 
-# The commit the binary was built from, recorded in every result for provenance.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE VPBENCH_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT VPBENCH_GIT_COMMIT)
-  set(VPBENCH_GIT_COMMIT "unknown")
-endif()
+# The commit the binary was built from, recorded in every result for
+# provenance: regenerated at each build (cmake/version.cmake).
+add_custom_target(vpbench_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/vpbench_version.hpp
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/vpbench_version.hpp
+  COMMENT "vpbench version stamp")
 
 add_subdirectory(src)
 add_subdirectory(solvers)

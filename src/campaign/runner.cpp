@@ -209,7 +209,13 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
     RecordFile rf = read_records(record_path(Run{}), true);
     if (rf.dropped_partial && !opt.quiet)
       fmt::print(stderr, "compare: dropped a torn last record in {} (a run was killed while writing)\n", rf.path);
-    for (const auto& r : rf.records) done.insert(r["run_id"].get<std::string>());
+    for (const auto& r : rf.records) {
+      // Resuming with another build would mix versions in one result set.
+      if (r.value("commit", "") != opt.commit)
+        throw InputError(rf.path, "", fmt::format("holds records of vpbench {}, this is {}; resume with that build or "
+                                                  "use another folder", r.value("commit", "?"), opt.commit));
+      done.insert(r["run_id"].get<std::string>());
+    }
   } else {
     for (const auto& r : runs)
       for (const auto& rec : read_records(record_path(r), true).records) done.insert(rec["run_id"].get<std::string>());

@@ -1,5 +1,6 @@
-add_executable(vpbench main.cpp commands.cpp commands_solve.cpp commands_campaign.cpp commands_tour.cpp)
+add_executable(vpbench main.cpp commands.cpp commands_solve.cpp commands_campaign.cpp commands_tour.cpp version.cpp)
 target_link_libraries(vpbench PRIVATE vpcampaign vptours vpsolvers vpcore CLI11::CLI11)
-target_compile_definitions(vpbench PRIVATE VPBENCH_VERSION="${PROJECT_VERSION}" VPBENCH_GIT_COMMIT="${VPBENCH_GIT_COMMIT}")
+target_include_directories(vpbench PRIVATE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(vpbench vpbench_version)
 target_compile_options(vpbench PRIVATE -Wall -Wextra)
 set_target_properties(vpbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -8,6 +8,10 @@
 
 namespace vp::cli {
 
+// The version and the commit the binary was built from (version.cpp, stamped at build time).
+const char* vpbench_version();
+const char* vpbench_commit();
+
 struct SceneArgs {
   std::string name, output;
   double detail = 1.0;

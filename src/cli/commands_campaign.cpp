@@ -11,12 +11,6 @@
 #include "core/error.hpp"
 #include "report/report.hpp"
 
-#ifndef VPBENCH_VERSION
-#define VPBENCH_VERSION "unknown"
-#endif
-#ifndef VPBENCH_GIT_COMMIT
-#define VPBENCH_GIT_COMMIT "unknown"
-#endif
 
 namespace vp::cli {
 
@@ -46,8 +40,8 @@ int compare(const CompareArgs& a) {
   CompareOptions opt;
   opt.output_dir = a.output_dir;
   opt.self_exe = self_exe();
-  opt.version = VPBENCH_VERSION;
-  opt.commit = VPBENCH_GIT_COMMIT;
+  opt.version = vpbench_version();
+  opt.commit = vpbench_commit();
   opt.jobs = a.jobs;
   opt.only = a.runs;
   opt.emit_jobs = a.emit_jobs;

@@ -10,18 +10,12 @@
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 
-#ifndef VPBENCH_VERSION
-#define VPBENCH_VERSION "unknown"
-#endif
-#ifndef VPBENCH_GIT_COMMIT
-#define VPBENCH_GIT_COMMIT "unknown"
-#endif
 
 int main(int argc, char** argv) {
   using namespace vp::cli;
   CLI::App app{"vpbench: model-based view planning as a verified set-cover benchmark.\n"
                "Data flow: mesh -> candidate views -> Embree visibility -> instance -> solver -> verified solution."};
-  app.set_version_flag("--version", std::string(VPBENCH_VERSION " (" VPBENCH_GIT_COMMIT ")"));
+  app.set_version_flag("--version", std::string(vpbench_version()) + " (" + vpbench_commit() + ")");
   app.require_subcommand(1);
   app.footer("Exit status: 0 ok, 1 check failed (e.g. verify), 2 bad input, 3 internal error.\n"
              "Formats and semantics: docs/formats.md, docs/cli.md.");
