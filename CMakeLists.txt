@@ -41,6 +41,7 @@ add_subdirectory(src)
 add_subdirectory(solvers)
 add_subdirectory(src/campaign)
 add_subdirectory(src/tours)
+add_subdirectory(src/explore)
 add_subdirectory(src/cli)
 
 enable_testing()

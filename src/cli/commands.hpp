@@ -126,4 +126,22 @@ struct EvaluateArgs {
 };
 int evaluate(const EvaluateArgs& a);
 
+struct ExploreArgs {
+  std::string source, scene, output, utility, robots = "1", strategy = "coordinated", start;
+  double budget = 400, metres_per_unit = 1, density = 0.5, voxel = 4, detail = 1;
+  double A = -1, B = -1, C = -1;
+  std::uint64_t seed = 1, scene_seed = 1;
+  int max_evals = 30, width = 1000;
+  bool quiet = false, no_plot = false;
+};
+int explore_cmd(const ExploreArgs& a);
+int tune_utility_cmd(const ExploreArgs& a);
+
+struct RenderMapArgs {
+  std::vector<std::string> runs;
+  std::string output;
+  int width = 1000;
+};
+int render_map_cmd(const RenderMapArgs& a);
+
 }  // namespace vp::cli

@@ -157,6 +157,43 @@ int main(int argc, char** argv) {
   eval_c->add_option("--metres-per-unit", ev.metres_per_unit, "Metres per scene unit")->capture_default_str();
   eval_c->add_flag("--no-plot", ev.no_plot, "No PNG");
 
+  ExploreArgs xa;
+  auto add_explore_options = [&](CLI::App* c) {
+    c->add_option("source", xa.source, "Point cloud: BAL file (.txt/.bal) or PLY; default the embedded city's facades");
+    c->add_option("--scene", xa.scene, "Embedded scene whose facades are sampled (default city)");
+    c->add_option("--density", xa.density, "Scene points per square unit of facade")->capture_default_str();
+    c->add_option("--detail", xa.detail, "Scene detail")->capture_default_str();
+    c->add_option("--scene-seed", xa.scene_seed, "Scene seed")->capture_default_str();
+    c->add_option("--robots", xa.robots, "Robot count, or a list (1,2,3,5) for a sweep")->capture_default_str();
+    c->add_option("--budget", xa.budget, "Travel budget per robot, metres")->capture_default_str();
+    c->add_option("--metres-per-unit", xa.metres_per_unit, "Metres per scene unit (BAL gauges are arbitrary)")->capture_default_str();
+    c->add_option("--voxel", xa.voxel, "Voxel side, metres (§V-B: 4)")->capture_default_str();
+    c->add_option("--utility", xa.utility, "A, B, C from a tune-utility file");
+    c->add_option("--A", xa.A, "Utility weight of the gain (eq. 9)");
+    c->add_option("--B", xa.B, "Utility weight per metre travelled (eq. 9)");
+    c->add_option("--C", xa.C, "Utility weight per radian turned (eq. 9)");
+    c->add_option("--start", xa.start, "Start x,y (scene units); default the free cell nearest the cloud's centre");
+    c->add_option("--seed", xa.seed, "Seed (random strategies, OMPL)")->capture_default_str();
+    c->add_flag("-q,--quiet", xa.quiet, "No progress on stderr");
+  };
+  auto* explore_c = app.add_subcommand("explore", "Online multi-robot exploration with the directional visual descriptor "
+                                                  "(Tamassia et al.) under a travel budget");
+  add_explore_options(explore_c);
+  explore_c->add_option("--strategy", xa.strategy, "coordinated, uncoordinated, random, semi-random, or all")
+      ->check(CLI::IsMember({"coordinated", "uncoordinated", "random", "semi-random", "all"}))->capture_default_str();
+  explore_c->add_option("-o,--output", xa.output, "Result file (one run) or folder (a sweep: several robot counts or strategies)")->required();
+  explore_c->add_flag("--no-plot", xa.no_plot, "Sweeps: no PNG");
+  auto* tune_c = app.add_subcommand("tune-utility", "Tune A, B, C of the utility (eq. 9) with NLopt BOBYQA on one robot "
+                                                    "(the paper's tuning phase)");
+  add_explore_options(tune_c);
+  tune_c->add_option("--max-evals", xa.max_evals, "Exploration runs NLopt may spend")->capture_default_str();
+  tune_c->add_option("-o,--output", xa.output, "Utility file (JSON)")->required();
+  RenderMapArgs rm;
+  auto* rmap_c = app.add_subcommand("render-map", "Top-down map of exploration runs: obstacles, observed points, paths (Fig. 6/7)");
+  rmap_c->add_option("runs", rm.runs, "Result files of vpbench explore (same scene)")->required();
+  rmap_c->add_option("-o,--output", rm.output, "PNG file")->required();
+  rmap_c->add_option("--width", rm.width, "Image width")->capture_default_str();
+
   CompareArgs cmp;
   auto* compare_c = app.add_subcommand(
       "compare", "Run a campaign (instances x solvers x rcc x seeds), each run isolated and verified, records appended "
@@ -204,6 +241,9 @@ int main(int argc, char** argv) {
     if (*verify_c) return verify(vf);
     if (*render_c) return render(rn);
     if (*compare_c) return compare(cmp);
+    if (*explore_c) return explore_cmd(xa);
+    if (*tune_c) return tune_utility_cmd(xa);
+    if (*rmap_c) return render_map_cmd(rm);
     if (*tour_c) return tour(tr);
     if (*eval_c) return evaluate(ev);
     if (*merge_c) return merge(mg);

@@ -22,7 +22,11 @@ struct NavMapOptions {
 
 class NavMap {
  public:
+  // From a mesh: triangles are sampled densely and the samples in the band mark cells.
   NavMap(const TriMesh& mesh, const Aabb& area, const NavMapOptions& opt);
+  // From a point cloud (z = elevation): points in the band mark cells. The floor
+  // is given (e.g. a low percentile of the elevations).
+  NavMap(const std::vector<Vec3>& points, double floor, double height, const Aabb& area, const NavMapOptions& opt);
   bool free(double x, double y) const;          // outside the map = not free
   bool occupied_cell(int ix, int iy) const { return dilated_[index(ix, iy)] != 0; }
   bool obstacle_cell(int ix, int iy) const { return raw_[index(ix, iy)] != 0; }
@@ -35,6 +39,10 @@ class NavMap {
   std::size_t occupied_cells() const;
 
  private:
+  void init(const Aabb& area, double floor, double height, const NavMapOptions& opt);
+  void mark(const Vec3& p);
+  void dilate(double radius);
+  double band_lo_ = 0, band_hi_ = 0;
   std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix); }
   int nx_ = 0, ny_ = 0;
   double cell_ = 1, x0_ = 0, y0_ = 0, floor_ = 0;

@@ -38,9 +38,9 @@ TourSpace parse_tour_space(const std::string& s) {
 std::string to_string(TourSpace s) { return s == TourSpace::Aerial ? "aerial" : "ground"; }
 
 struct PathPlanner::Impl {
-  const RayScene& scene;
+  const RayScene* scene;
   PlannerSettings set;
-  std::unique_ptr<NavMap> nav;
+  std::shared_ptr<const NavMap> nav;
   ob::StateSpacePtr space;
   ob::SpaceInformationPtr si;
   std::shared_ptr<og::PRM> roadmap;   // prm / prmstar
@@ -50,7 +50,7 @@ struct PathPlanner::Impl {
   std::vector<std::vector<std::pair<std::size_t, double>>> adj;
   int rounds_grown = 0;
 
-  Impl(const RayScene& sc, const PlannerSettings& s) : scene(sc), set(s) {}
+  Impl(const RayScene* sc, const PlannerSettings& s) : scene(sc), set(s) {}
 
   bool ground() const { return set.space == TourSpace::Ground; }
 
@@ -84,8 +84,8 @@ struct PathPlanner::Impl {
     if (ground()) return nav->free(p.x(), p.y());
     for (int k = 0; k < 3; ++k)
       if (p[k] < set.bounds.lo[k] || p[k] > set.bounds.hi[k]) return false;
-    if (scene.distance_to_surface(p, set.safety_radius) < set.safety_radius) return false;
-    return !(scene.closed() && scene.inside(p));
+    if (scene->distance_to_surface(p, set.safety_radius) < set.safety_radius) return false;
+    return !(scene->closed() && scene->inside(p));
   }
 
   void refresh_graph() {
@@ -165,19 +165,32 @@ struct PathPlanner::Impl {
   }
 };
 
-PathPlanner::PathPlanner(const RayScene& scene, const PlannerSettings& s) : impl_(std::make_unique<Impl>(scene, s)) {
+PathPlanner::PathPlanner(const RayScene& scene, const PlannerSettings& s) : impl_(std::make_unique<Impl>(&scene, s)) {
+  if (impl_->ground()) {
+    NavMapOptions nav = s.nav;
+    nav.robot_radius = s.safety_radius;
+    impl_->nav = std::make_shared<NavMap>(scene.mesh(), s.bounds, nav);
+  }
+  init();
+}
+
+PathPlanner::PathPlanner(std::shared_ptr<const NavMap> map, const PlannerSettings& s)
+    : impl_(std::make_unique<Impl>(nullptr, s)) {
+  if (!impl_->ground()) throw std::invalid_argument("a planner on a navigation map is a ground planner");
+  impl_->nav = std::move(map);
+  init();
+}
+
+void PathPlanner::init() {
   static bool seeded = false;
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   if (!seeded) {
-    ompl::RNG::setSeed(s.seed);
+    ompl::RNG::setSeed(impl_->set.seed);
     seeded = true;
   }
   Impl& m = *impl_;
   if (m.set.safety_radius <= 0) throw InputError("", "--safety-radius", "must be > 0");
   if (m.ground()) {
-    NavMapOptions nav = m.set.nav;
-    nav.robot_radius = m.set.safety_radius;
-    m.nav = std::make_unique<NavMap>(scene.mesh(), m.set.bounds, nav);
     auto se2 = std::make_shared<ob::SE2StateSpace>();
     ob::RealVectorBounds b(2);
     b.setLow(0, m.set.bounds.lo.x());

@@ -57,6 +57,9 @@ class PathPlanner {
   // `scene` must outlive the planner. Seeds OMPL's RNG (once per process:
   // OMPL allows setting the seed only before its first random number).
   PathPlanner(const RayScene& scene, const PlannerSettings& s);
+  // Ground robots on a given map (e.g. projected from a point cloud); the
+  // map's floor is the paths' z.
+  PathPlanner(std::shared_ptr<const NavMap> map, const PlannerSettings& s);
   ~PathPlanner();
   PathPlanner(const PathPlanner&) = delete;
   PathPlanner& operator=(const PathPlanner&) = delete;
@@ -68,6 +71,7 @@ class PathPlanner {
   const NavMap* nav_map() const;
 
  private:
+  void init();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
