@@ -203,6 +203,7 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
   const double total = static_cast<double>(sc.cloud.points.size());
 
   auto do_observe = [&](std::size_t r, const Pose& h, double distance) {
+    ++res.observations;
     auto pts = sensed.visible_points(cam, h);
     for (auto i : pts)
       if (!seen[i]) {
@@ -294,6 +295,7 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
       return false;
     }
     Descriptor& d = descriptor_of(r);
+    ++res.decisions;
     // Voxels the other robots' next poses will observe (coordinated, §IV-B).
     std::vector<std::uint8_t> claimed;
     if (strategy == Strategy::Coordinated && robots.size() > 1) {
@@ -324,6 +326,7 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
         for (double tilt_deg : s.tilts_deg)
           for (double yaw : yaws) {
             double tilt = rad(tilt_deg), gain = 0;
+            ++res.poses_evaluated;
             for (const auto& v : rv)
               if ((claimed.empty() || !claimed[static_cast<std::size_t>(v.k)]) && ang_delta(yaw, v.az) <= half &&
                   ang_delta(tilt, v.el) <= half)

@@ -63,6 +63,7 @@ struct ExploreResult {
   std::vector<std::pair<double, double>> curve;  // (distance per robot in metres, observed fraction), by distance
   std::vector<std::uint32_t> observed;           // point ids observed
   double observed_fraction = 0;
+  std::size_t decisions = 0, poses_evaluated = 0, observations = 0;  // work done (benchmarks)
 };
 
 // The prepared scene: cloud, sensing structures and the navigation map.

@@ -8,17 +8,19 @@
 namespace vp {
 
 nlohmann::json tune_utility(const ExploreScene& scene, const ExploreSettings& start, const TuneOptions& opt) {
-  std::vector<double> x0{std::log10(start.A), std::log10(start.B), std::log10(start.C)};
-  nlopt::opt solver(nlopt::LN_BOBYQA, 3);
-  std::vector<double> lo(3), hi(3);
-  for (int k = 0; k < 3; ++k) {
+  // Only the ratios B/A and C/A change the argmax of eq. (9), so A stays 1
+  // and the search is over log10 B/A and log10 C/A.
+  std::vector<double> x0{std::log10(start.B / start.A), std::log10(start.C / start.A)};
+  nlopt::opt solver(nlopt::LN_SBPLX, 2);
+  std::vector<double> lo(2), hi(2);
+  for (int k = 0; k < 2; ++k) {
     lo[static_cast<std::size_t>(k)] = x0[static_cast<std::size_t>(k)] - opt.log_range;
     hi[static_cast<std::size_t>(k)] = x0[static_cast<std::size_t>(k)] + opt.log_range;
   }
   solver.set_lower_bounds(lo);
   solver.set_upper_bounds(hi);
   solver.set_maxeval(opt.max_evaluations);
-  solver.set_initial_step(0.5);
+  solver.set_initial_step(0.3);
   struct State {
     const ExploreScene* scene;
     ExploreSettings s;
@@ -32,9 +34,9 @@ nlohmann::json tune_utility(const ExploreScene& scene, const ExploreSettings& st
       [](const std::vector<double>& x, std::vector<double>&, void* data) {
         auto* st = static_cast<State*>(data);
         ExploreSettings s = st->s;
-        s.A = std::pow(10.0, x[0]);
-        s.B = std::pow(10.0, x[1]);
-        s.C = std::pow(10.0, x[2]);
+        s.A = 1;
+        s.B = std::pow(10.0, x[0]);
+        s.C = std::pow(10.0, x[1]);
         double f = explore(*st->scene, s, Strategy::Coordinated, 1).observed_fraction;
         ++st->evaluations;
         st->trace.push_back({{"A", s.A}, {"B", s.B}, {"C", s.C}, {"observed_fraction", f}});
@@ -57,12 +59,12 @@ nlohmann::json tune_utility(const ExploreScene& scene, const ExploreSettings& st
     result = "roundoff_limited";
   }
   return {{"format", "vpbench-utility/1"},
-          {"A", std::pow(10.0, st.best_x[0])},
-          {"B", std::pow(10.0, st.best_x[1])},
-          {"C", std::pow(10.0, st.best_x[2])},
+          {"A", 1.0},
+          {"B", std::pow(10.0, st.best_x[0])},
+          {"C", std::pow(10.0, st.best_x[1])},
           {"observed_fraction", st.best},
           {"evaluations", st.evaluations},
-          {"algorithm", "NLopt LN_BOBYQA on log10(A, B, C)"},
+          {"algorithm", "NLopt LN_SBPLX on log10(B/A), log10(C/A), A = 1"},
           {"nlopt_result", result},
           {"source", scene.source},
           {"budget_m", start.budget_m},
