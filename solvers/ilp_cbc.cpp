@@ -146,6 +146,11 @@ class IlpCbc final : public Solver {
       std::string threads = fmt::format("{}", params.get_int("threads"));
       const char* argv[] = {"vpbench-cbc", "-log", log.c_str(), "-slog", log.c_str(), "-seconds", seconds.c_str(),
                             "-randomCbcSeed", seed.c_str(), "-threads", threads.c_str(), "-solve", "-quit"};
+      // The LP relaxation first: its value is a valid bound even when the
+      // deadline comes before CBC's root cuts report one (large partial-cover
+      // models); CBC then starts from this basis.
+      model.solver()->initialSolve();
+      if (model.solver()->isProvenOptimal()) send(fmt::format("B {}\n", model.solver()->getObjValue()));
       CbcMain1(static_cast<int>(std::size(argv)), argv, model);
       handler.send_incumbent(model);
       send(fmt::format("B {}\nF {} {}\n", model.getBestPossibleObjValue(), model.isProvenOptimal() ? 1 : 0,

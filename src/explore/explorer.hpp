@@ -31,7 +31,10 @@ struct ExploreSettings {
   CameraModel camera;             // fov 90, near 1 m, far 30 m, epsilon 70 (metres converted at run time)
   double tau = 5;                 // eq. (13)
   double beta = 2000, c = 1, p = 0.1;  // eq. (15)
-  double A = 1, B = 20, C = 50;   // eq. (9): utility weights (per metre, per radian)
+  // eq. (9): utility weights (gain, per metre, per radian). From `vpbench
+  // tune-utility --scene city --robots 1 --budget 400` (Sbplx, 40 runs, seed 1,
+  // start B = 20, C = 50: observed 0.1669 -> 0.1726), held fixed as in §V-B.
+  double A = 1, B = 20, C = 59.4;
   double budget_m = 400;          // per robot
   double rotation_cost_m = 0.2;   // metres of budget a radian of rotation costs
   double camera_height_m = 1.0;

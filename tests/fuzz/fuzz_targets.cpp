@@ -9,7 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "campaign/campaign.hpp"
 #include "core/json.hpp"
+#include "explore/pointcloud.hpp"
 #include "instance/formats.hpp"
 #include "solution/solution.hpp"
 #include "solvers/rl/network.hpp"
@@ -34,6 +36,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #elif VPBENCH_FUZZ_TARGET == 7
     nlohmann::json j = vp::parse_json(text, "fuzz-model.json");
     if (j.is_object() && j.contains("network")) (void)vp::rl::ValueNetwork::from_json(j["network"], "fuzz-model.json");
+#elif VPBENCH_FUZZ_TARGET == 8
+    (void)vp::parse_campaign(text, "fuzz/campaign.json");
+#elif VPBENCH_FUZZ_TARGET == 9
+    (void)vp::parse_bal(text, "fuzz.bal");
 #else
 #error "unknown VPBENCH_FUZZ_TARGET"
 #endif
