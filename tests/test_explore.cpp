@@ -272,6 +272,14 @@ TEST(Explore, StrategiesKeepTheirInvariantsOnASymmetricScene) {
     if (st == Strategy::Uncoordinated) uncoord = r.observed_fraction;
   }
   EXPECT_NEAR(coord, uncoord, 0.05);
+  // In one process, runs do not depend on the runs before them: one robot
+  // coordinated twice, and uncoordinated (the same algorithm for one robot).
+  ExploreResult a = explore(sc, s, Strategy::Coordinated, 1), b = explore(sc, s, Strategy::Uncoordinated, 1),
+                c = explore(sc, s, Strategy::Coordinated, 1);
+  EXPECT_EQ(a.observed, c.observed);
+  EXPECT_EQ(a.observed, b.observed);
+  ASSERT_EQ(a.robots[0].path.size(), c.robots[0].path.size());
+  for (std::size_t k = 0; k < a.robots[0].path.size(); ++k) EXPECT_EQ(a.robots[0].path[k], c.robots[0].path[k]);
 }
 
 // Tamassia Fig. 5's claim on a large scene: three coordinated robots observe

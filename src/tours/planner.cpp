@@ -182,12 +182,14 @@ PathPlanner::PathPlanner(std::shared_ptr<const NavMap> map, const PlannerSetting
 }
 
 void PathPlanner::init() {
-  static bool seeded = false;
+  // Re-seeding OMPL's seed generator makes every random generator created
+  // from here on (this planner's samplers and simplifier) a function of the
+  // seed, so runs in one process do not depend on the runs before them. OMPL
+  // warns when the generator was used before; the warning is silenced because
+  // everything random in this planner is created after the call.
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(impl_->set.seed == 0 ? 1 : impl_->set.seed);
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  if (!seeded) {
-    ompl::RNG::setSeed(impl_->set.seed);
-    seeded = true;
-  }
   Impl& m = *impl_;
   if (m.set.safety_radius <= 0) throw InputError("", "--safety-radius", "must be > 0");
   if (m.ground()) {

@@ -54,8 +54,8 @@ struct PlannedPath {
 
 class PathPlanner {
  public:
-  // `scene` must outlive the planner. Seeds OMPL's RNG (once per process:
-  // OMPL allows setting the seed only before its first random number).
+  // `scene` must outlive the planner. Re-seeds OMPL's seed generator, so a
+  // planner's paths depend on its seed only, not on earlier planners.
   PathPlanner(const RayScene& scene, const PlannerSettings& s);
   // Ground robots on a given map (e.g. projected from a point cloud); the
   // map's floor is the paths' z.

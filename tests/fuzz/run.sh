@@ -21,7 +21,7 @@ for t in "${TARGETS[@]}"; do
     -artifact_prefix=build-fuzz/findings/$t- -print_final_stats=1 > "$log" 2>&1
   rc=$?
   set -e
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  execs=$(grep -a -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
   found=$(ls build-fuzz/findings/ 2>/dev/null | grep -c "^$t-" || true)
   echo "$t: $execs executions in ${SECONDS_EACH}s, exit $rc, $found findings"
 done
