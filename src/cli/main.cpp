@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 
 
 int main(int argc, char** argv) {
@@ -17,6 +18,9 @@ int main(int argc, char** argv) {
                "Data flow: mesh -> candidate views -> Embree visibility -> instance -> solver -> verified solution."};
   app.set_version_flag("--version", std::string(vpbench_version()) + " (" + vpbench_commit() + ")");
   app.require_subcommand(1);
+  double memory_limit_mb = 0;
+  app.add_option("--memory-limit", memory_limit_mb,
+                 "MB: refuse instances and extractions estimated above this (default: available memory)");
   app.footer("Exit status: 0 ok, 1 check failed (e.g. verify), 2 bad input, 3 internal error.\n"
              "Formats and semantics: docs/formats.md, docs/cli.md.");
 
@@ -229,6 +233,7 @@ int main(int argc, char** argv) {
     int rc = app.exit(e);
     return rc == 0 ? 0 : vp::kExitBadInput;
   }
+  vp::set_memory_limit_mb(memory_limit_mb);
   try {
     if (*demo_c) return demo(demo_a);
     if (*scene_c) return scene(scene_a);

@@ -1,0 +1,19 @@
+// Memory admission: before allocating for an instance or an extraction, the
+// readers estimate the bytes from the header counts and refuse, with a clear
+// InputError, above the limit, rather than dying in the allocator. The limit
+// is `vpbench --memory-limit MB`, else VPBENCH_MEMORY_LIMIT_MB, else the
+// machine's available memory (MemAvailable in /proc/meminfo).
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace vp {
+
+void set_memory_limit_mb(double mb);   // <= 0: back to the default
+double memory_limit_bytes();           // +inf when unknown
+
+// Throws InputError(file, position, "... needs about X MB ... limit Y MB ...")
+// when `bytes` exceeds the limit.
+void admit_memory(double bytes, const std::string& what, const std::string& file, const std::string& position = "");
+
+}  // namespace vp
