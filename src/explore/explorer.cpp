@@ -126,6 +126,7 @@ struct RangeVoxel {
   std::int64_t k;
   double az, el;
   double value;  // (c + beta rho(E)) U of eq. (15)
+  int bin;
 };
 
 }  // namespace
@@ -262,7 +263,7 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
           int b = d.bin(t - g.centre(k));
           if (d.cov(k, b, s.tau) != 0) continue;  // U = 0 (eq. 14): nothing to gain
           double value = s.c + s.beta * ramp(expected(d, k, b), mu);
-          out.push_back({k, std::atan2(r.y(), r.x()), std::atan2(r.z(), std::hypot(r.x(), r.y())), value});
+          out.push_back({k, std::atan2(r.y(), r.x()), std::atan2(r.z(), std::hypot(r.x(), r.y())), value, b});
         }
     return out;
   };
@@ -296,13 +297,19 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
     }
     Descriptor& d = descriptor_of(r);
     ++res.decisions;
-    // Voxels the other robots' next poses will observe (coordinated, §IV-B).
+    // What the other robots' next poses will observe (coordinated, §IV-B):
+    // the utility a voxel yields in eq. (15) is that of one direction bin, so
+    // the discount is per (voxel, direction) — discounting whole voxels lost
+    // to uncoordinated robots on the city at 2-3 robots (0.213 vs 0.239 at
+    // 400 m); per direction it gains at 3 and 5 (docs/results.md).
     std::vector<std::uint8_t> claimed;
     if (strategy == Strategy::Coordinated && robots.size() > 1) {
-      claimed.assign(g.count(), 0);
+      claimed.assign(g.count() * static_cast<std::size_t>(d.bins()), 0);
       for (std::size_t o = 0; o < robots.size(); ++o)
         if (o != r && robots[o].active && robots[o].travelling)
-          for (auto k : robots[o].target_voxels) claimed[static_cast<std::size_t>(k)] = 1;
+          for (auto k : robots[o].target_voxels)
+            claimed[static_cast<std::size_t>(k) * static_cast<std::size_t>(d.bins()) +
+                    static_cast<std::size_t>(d.bin(robots[o].target.t - g.centre(k)))] = 1;
     }
     struct Cand {
       double utility, gain, move;
@@ -328,7 +335,7 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
             double tilt = rad(tilt_deg), gain = 0;
             ++res.poses_evaluated;
             for (const auto& v : rv)
-              if ((claimed.empty() || !claimed[static_cast<std::size_t>(v.k)]) && ang_delta(yaw, v.az) <= half &&
+              if ((claimed.empty() || !claimed[static_cast<std::size_t>(v.k) * static_cast<std::size_t>(d.bins()) + static_cast<std::size_t>(v.bin)]) && ang_delta(yaw, v.az) <= half &&
                   ang_delta(tilt, v.el) <= half)
                 gain += v.value;  // eq. (15)
             if (gain <= 0) continue;
