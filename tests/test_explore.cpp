@@ -18,6 +18,7 @@
 #include "core/io.hpp"
 #include "explore/descriptor.hpp"
 #include "explore/explorer.hpp"
+#include "explore/offline.hpp"
 #include "explore/pointcloud.hpp"
 #include "test_util.hpp"
 
@@ -272,6 +273,14 @@ TEST(Explore, StrategiesKeepTheirInvariantsOnASymmetricScene) {
     if (st == Strategy::Uncoordinated) uncoord = r.observed_fraction;
   }
   EXPECT_NEAR(coord, uncoord, 0.05);
+  // The offline pipeline (candidate poses -> set cover -> tour) under the same budget.
+  OfflineReport rep;
+  ExploreResult off = offline_plan(sc, s, 2, "greedy", 8.0, &rep);
+  EXPECT_GT(rep.candidates, rep.selected);
+  EXPECT_GT(rep.selected, 0u);
+  EXPECT_GT(off.observed_fraction, 0.0);
+  for (const auto& rb : off.robots) EXPECT_LE(rb.distance, s.budget_m + 1e-9);
+  for (std::size_t k = 1; k < off.curve.size(); ++k) EXPECT_GE(off.curve[k].second, off.curve[k - 1].second);
   // In one process, runs do not depend on the runs before them: one robot
   // coordinated twice, and uncoordinated (the same algorithm for one robot).
   ExploreResult a = explore(sc, s, Strategy::Coordinated, 1), b = explore(sc, s, Strategy::Uncoordinated, 1),
@@ -299,7 +308,7 @@ TEST(Explore, CoordinationHelpsOnTheCity) {
     auto j = nlohmann::json::parse(line);
     f[j["strategy"].get<std::string>()] = j["observed_fraction"].get<double>();
   }
-  ASSERT_EQ(f.size(), 4u);
+  ASSERT_EQ(f.size(), 5u);  // the four online strategies and the offline plan
   EXPECT_GT(f["coordinated"], f["uncoordinated"]);
   EXPECT_GT(f["coordinated"], f["random"]);
   EXPECT_TRUE(fs::exists(d / "sweep" / "coordinated-3.json"));

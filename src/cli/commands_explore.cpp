@@ -14,6 +14,7 @@
 #include "core/io.hpp"
 #include "core/json.hpp"
 #include "explore/explorer.hpp"
+#include "explore/offline.hpp"
 #include "explore/tune.hpp"
 #include "mesh/scenes.hpp"
 
@@ -128,7 +129,7 @@ int explore_cmd(const ExploreArgs& a) {
   std::vector<int> counts = robot_counts(a.robots);
   std::vector<Strategy> strategies;
   if (a.strategy == "all")
-    strategies = {Strategy::Coordinated, Strategy::Uncoordinated, Strategy::SemiRandom, Strategy::Random};
+    strategies = {Strategy::Coordinated, Strategy::Uncoordinated, Strategy::SemiRandom, Strategy::Random, Strategy::Offline};
   else
     strategies = {parse_strategy(a.strategy)};
   json spec = source_spec(a);
@@ -140,10 +141,14 @@ int explore_cmd(const ExploreArgs& a) {
   for (Strategy st : strategies)
     for (int k : counts) {
       auto t0 = std::chrono::steady_clock::now();
-      ExploreResult r = explore(scene, s, st, k);
+      OfflineReport off;
+      ExploreResult r = st == Strategy::Offline ? offline_plan(scene, s, k, "greedy", 8.0, &off) : explore(scene, s, st, k);
       double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       json j = result_json(scene, s, r);
       j["source_spec"] = spec;
+      if (st == Strategy::Offline)
+        j["offline"] = {{"candidates", off.candidates}, {"nonzeros", off.nonzeros}, {"selected", off.selected},
+                        {"solver", off.solver}, {"lattice_m", 8.0}};
       std::string file = sweep ? (fs::path(a.output) / fmt::format("{}-{}.json", to_string(st), k)).string() : a.output;
       write_file_atomic(file, [&](std::ostream& o) { o << j.dump(1) << '\n'; });
       if (!a.quiet)

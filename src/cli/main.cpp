@@ -183,8 +183,9 @@ int main(int argc, char** argv) {
   auto* explore_c = app.add_subcommand("explore", "Online multi-robot exploration with the directional visual descriptor "
                                                   "(Tamassia et al.) under a travel budget");
   add_explore_options(explore_c);
-  explore_c->add_option("--strategy", xa.strategy, "coordinated, uncoordinated, random, semi-random, or all")
-      ->check(CLI::IsMember({"coordinated", "uncoordinated", "random", "semi-random", "all"}))->capture_default_str();
+  explore_c->add_option("--strategy", xa.strategy, "coordinated, uncoordinated, random, semi-random, offline (set cover "
+                                                  "+ tour on candidate ground poses), or all")
+      ->check(CLI::IsMember({"coordinated", "uncoordinated", "random", "semi-random", "offline", "all"}))->capture_default_str();
   explore_c->add_option("-o,--output", xa.output, "Result file (one run) or folder (a sweep: several robot counts or strategies)")->required();
   explore_c->add_flag("--no-plot", xa.no_plot, "Sweeps: no PNG");
   auto* tune_c = app.add_subcommand("tune-utility", "Tune A, B, C of the utility (eq. 9) with NLopt BOBYQA on one robot "

@@ -1,7 +1,7 @@
 # vpexplore: online exploration with the directional descriptor (Tamassia et
 # al.): point clouds, descriptor, strategies, NLopt tuning. Paths come from
 # vptours (OMPL on the navigation map).
-add_library(vpexplore STATIC pointcloud.cpp descriptor.cpp explorer.cpp tune.cpp)
+add_library(vpexplore STATIC pointcloud.cpp descriptor.cpp explorer.cpp offline.cpp tune.cpp)
 target_include_directories(vpexplore PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(vpexplore PUBLIC vptours vpcore PRIVATE assimp::assimp NLopt::nlopt_cxx)
+target_link_libraries(vpexplore PUBLIC vptours vpsolvers vpcore PRIVATE assimp::assimp NLopt::nlopt_cxx)
 target_compile_options(vpexplore PRIVATE -Wall -Wextra)

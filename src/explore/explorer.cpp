@@ -26,7 +26,8 @@ Strategy parse_strategy(const std::string& s) {
   if (s == "uncoordinated") return Strategy::Uncoordinated;
   if (s == "random") return Strategy::Random;
   if (s == "semi-random") return Strategy::SemiRandom;
-  throw InputError("", "--strategy", "\"" + s + "\" is not coordinated, uncoordinated, random, semi-random or all");
+  if (s == "offline") return Strategy::Offline;
+  throw InputError("", "--strategy", "\"" + s + "\" is not coordinated, uncoordinated, random, semi-random, offline or all");
 }
 
 std::string to_string(Strategy s) {
@@ -35,6 +36,7 @@ std::string to_string(Strategy s) {
     case Strategy::Uncoordinated: return "uncoordinated";
     case Strategy::Random: return "random";
     case Strategy::SemiRandom: return "semi-random";
+    case Strategy::Offline: return "offline";
   }
   return "?";
 }
@@ -133,6 +135,7 @@ struct RangeVoxel {
 
 ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy strategy, int nrobots) {
   if (nrobots < 1) throw InputError("", "--robots", "must be >= 1");
+  if (strategy == Strategy::Offline) throw std::invalid_argument("the offline plan is explore/offline.hpp's offline_plan");
   const double u = s.metres_per_unit;
   const SensedScene& sensed = *sc.sensed;
   const VoxelGrid& g = sensed.grid;

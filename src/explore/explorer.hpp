@@ -19,7 +19,7 @@
 
 namespace vp {
 
-enum class Strategy { Coordinated, Uncoordinated, Random, SemiRandom };
+enum class Strategy { Coordinated, Uncoordinated, Random, SemiRandom, Offline };
 Strategy parse_strategy(const std::string& s);
 std::string to_string(Strategy s);
 
