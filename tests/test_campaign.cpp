@@ -226,6 +226,18 @@ TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
       EXPECT_NE(r["status"], "TIMEOUT");
     }
   }
+  // An answer that does not hold what it claims: the campaign's verifier says INVALID.
+  ASSERT_EQ(run_cmd("VPBENCH_FAULT=invalid:greedy " + vpbench() + " compare " + (d / "c.json").string() + " -o " +
+                    (d / "out4").string()),
+            0);
+  for (const auto& r : read_records((d / "out4" / "results.jsonl").string(), false).records) {
+    if (r["solver"] == "greedy") {
+      EXPECT_EQ(r["status"], "INVALID") << r.dump();
+      EXPECT_NE(r["message"].get<std::string>().find("cover"), std::string::npos) << r.dump();
+    } else {
+      EXPECT_NE(r["status"], "INVALID");
+    }
+  }
   // A memory limit below what the process needs: MEMORY, and the campaign goes on.
   write_text(d / "m.json", tiny_campaign(R"(, "memory_limit_mb": 2)"));
   ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "m.json").string() + " -o " + (d / "out3").string()), 0);

@@ -205,6 +205,24 @@ TEST(Explore, BalReaderOnRealAndMalformedFiles) {
   }
 }
 
+TEST(Explore, PlyPointCloudsAreReadWithTheirNormals) {
+  auto d = test::temp_dir();
+  test::write_text(d / "pts.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                  "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+                                  "end_header\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 2 3 1 0 0\n");
+  PointCloud pc = read_point_file((d / "pts.ply").string());
+  ASSERT_EQ(pc.points.size(), 3u);
+  EXPECT_NEAR((pc.points[2] - Vec3(0, 2, 3)).norm(), 0, 1e-6);
+  EXPECT_NEAR((pc.normals[2] - Vec3(1, 0, 0)).norm(), 0, 1e-6);
+  test::write_text(d / "bad.ply", "ply\nformat ascii 1.0\nelement vertex 3\n");
+  try {
+    read_point_file((d / "bad.ply").string());
+    ADD_FAILURE() << "accepted a truncated PLY";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.ply"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Explore, PcaAlignsATiltedPlane) {
   PointCloud pc;
   std::mt19937 rng(9);

@@ -37,7 +37,8 @@ std::string caps_text(const Capabilities& c) {
 }
 // Fault injection for the campaign isolation tests (docs/reliability.md):
 // VPBENCH_FAULT=crash:SOLVER or hang:SOLVER makes `solve` with that solver die
-// by SIGSEGV or never return, the way a buggy solver would, so the tests
+// by SIGSEGV or never return, and invalid:SOLVER makes it write an answer one
+// view short of what it claims, the way a buggy solver would, so the tests
 // exercise real process failures rather than simulated records.
 void inject_fault(const std::string& solver) {
   const char* env = std::getenv("VPBENCH_FAULT");
@@ -105,6 +106,8 @@ int solve(const SolveArgs& a) {
   auto previous = std::signal(SIGINT, on_sigint);
   Solution sol = run_solver(inst, a.instance, opt);
   std::signal(SIGINT, previous);
+  if (const char* env = std::getenv("VPBENCH_FAULT"); env && std::string(env) == "invalid:" + a.solver && !sol.selected.empty())
+    sol.selected.pop_back();  // a solver whose answer misses what it claims (fault injection, docs/reliability.md)
   write_solution(sol, a.output);
   if (!a.quiet) {
     std::string lb = sol.lower_bound ? fmt::format("{}", *sol.lower_bound) : "none";

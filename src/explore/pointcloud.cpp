@@ -65,6 +65,7 @@ PointCloud parse_bal(const std::string& text, const std::string& source) {
 PointCloud read_bal(const std::string& path) { return parse_bal(read_file(path), path); }
 
 PointCloud read_point_file(const std::string& path) {
+  precheck_for_assimp(path);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, 0);
   if (!scene) throw InputError(path, "", std::string("cannot read points: ") + importer.GetErrorString());

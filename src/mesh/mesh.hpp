@@ -58,6 +58,9 @@ void clean_mesh(TriMesh& mesh, MeshReport& report, const std::string& source);
 // Any format assimp reads; triangulated and cleaned. Throws InputError for an
 // unreadable file, no triangles, or non-finite coordinates.
 TriMesh load_mesh(const std::string& path, MeshReport* report = nullptr);
+// Checks a file before assimp reads it (exists, not a folder, no PLY header
+// assimp would hang on); InputError otherwise.
+void precheck_for_assimp(const std::string& path);
 
 // Writes .ply (binary little-endian, or ASCII with ascii=true), .obj, .off or
 // .stl (ASCII), chosen by the extension; atomically.

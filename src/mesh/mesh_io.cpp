@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "core/error.hpp"
 #include "core/io.hpp"
@@ -22,10 +23,22 @@ namespace fs = std::filesystem;
 // finiteness, counts) before the rest of vpbench sees it.
 static constexpr std::size_t kMaxFaces = 200'000'000;
 
-TriMesh load_mesh(const std::string& path, MeshReport* report) {
+void precheck_for_assimp(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(path, "", "is a directory, expected a mesh file");
   if (!fs::exists(path, ec)) throw InputError(path, "", "no such file");
+  // assimp 5.2's PLY reader never returns on a header without end_header
+  // (found by the exploration tests): refuse such files before it sees them.
+  std::ifstream in(path, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.rfind("ply", 0) == 0 && head.find("end_header") == std::string::npos)
+    throw InputError(path, "header", "a PLY header without end_header (truncated file?)");
+}
+
+TriMesh load_mesh(const std::string& path, MeshReport* report) {
+  precheck_for_assimp(path);
   Assimp::Importer importer;
   // Points and lines are not surfaces: let assimp drop them.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
