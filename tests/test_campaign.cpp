@@ -203,7 +203,7 @@ TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
   auto d = temp_dir();
   fs::remove_all(d / "out");
   write_text(d / "c.json", tiny_campaign(R"(, "timeout_grace": 1)"));
-  // A real segfault in greedy's process and a real hang in lambda-greedy's.
+  // A real abort in greedy's process and a real hang in lambda-greedy's.
   ASSERT_EQ(run_cmd("VPBENCH_FAULT=crash:greedy " + vpbench() + " compare " + (d / "c.json").string() + " -o " +
                     (d / "out").string()),
             0);
@@ -246,7 +246,7 @@ TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
   for (const auto& r : recs3) EXPECT_EQ(r["status"], "MEMORY") << r.dump();
   // The report lists the failures.
   ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"), 0);
-  EXPECT_NE(read_text(d / "rep" / "report.md").find("| CRASH | terminated by signal 11"), std::string::npos);
+  EXPECT_NE(read_text(d / "rep" / "report.md").find("| CRASH | terminated by signal 6"), std::string::npos);
 }
 
 TEST(Campaign, SigkillAndResumeLosesAndDuplicatesNothing) {

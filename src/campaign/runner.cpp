@@ -404,7 +404,20 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
       rec["status"] = last.find("out of memory") != std::string::npos ? "MEMORY" : "ERROR";
       rec["message"] = fmt::format("exit status {}: {}", code, last);
     } else if (!fs::exists(a.solution)) {
-      rec["message"] = fmt::format("exit status {} but no solution file", code);
+      // A sanitizer build reports a crash and exits with status 1.
+      std::string log = last_line(a.log);
+      bool sanitizer = false;
+      {
+        std::ifstream in(a.log);
+        for (std::string l; std::getline(in, l);)
+          if (l.find("ERROR: AddressSanitizer") != std::string::npos || l.find("runtime error:") != std::string::npos) {
+            sanitizer = true;
+            log = l;
+            break;
+          }
+      }
+      rec["status"] = sanitizer ? "CRASH" : "ERROR";
+      rec["message"] = sanitizer ? log : fmt::format("exit status {} but no solution file", code);
     } else {
       try {
         Solution sol = read_solution(a.solution);

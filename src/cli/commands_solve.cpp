@@ -37,14 +37,14 @@ std::string caps_text(const Capabilities& c) {
 }
 // Fault injection for the campaign isolation tests (docs/reliability.md):
 // VPBENCH_FAULT=crash:SOLVER or hang:SOLVER makes `solve` with that solver die
-// by SIGSEGV or never return, and invalid:SOLVER makes it write an answer one
+// by SIGABRT or never return, and invalid:SOLVER makes it write an answer one
 // view short of what it claims, the way a buggy solver would, so the tests
 // exercise real process failures rather than simulated records.
 void inject_fault(const std::string& solver) {
   const char* env = std::getenv("VPBENCH_FAULT");
   if (!env) return;
   std::string f(env);
-  if (f == "crash:" + solver) std::raise(SIGSEGV);
+  if (f == "crash:" + solver) std::abort();  // SIGABRT: sanitizer builds intercept SIGSEGV, not this
   if (f == "hang:" + solver) {
     std::signal(SIGINT, SIG_IGN);
     for (;;) ::pause();
