@@ -1,4 +1,7 @@
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <sstream>
 
 #include <functional>
 #include <random>
@@ -187,6 +190,43 @@ TEST(RlAgents, SameSeedSameWeightsAndPlanAndSaveLoadReplans) {
   std::string m = (dir / "rl-td-1.json").string();
   EXPECT_THROW(run(other, "rl-td", {"episodes=0"}, 1.0, 7, m, ""), InputError);
   EXPECT_THROW(run(inst, "rl-sarsa", {"episodes=0"}, 1.0, 7, m, ""), InputError);
+}
+
+}  // namespace
+}  // namespace vp
+
+namespace vp {
+namespace {
+
+// Kaba Fig. 6 as a typed log: `solve --learning-log` writes episode, mean views.
+TEST(Rl, LearningLogIsATypedCsv) {
+  auto d = test::temp_dir();
+  std::string bin = VPBENCH_BINARY, inst = std::string(VPBENCH_SOURCE_DIR) + "/instances/knot-small-sphere40.vpi";
+  std::string log = (d / "curve.csv").string(), sol = (d / "s.json").string();
+  ASSERT_EQ(std::system((bin + " solve " + inst + " --solver rl-sarsa --param episodes=500 -q -o " + sol +
+                         " --learning-log " + log).c_str()), 0);
+  std::istringstream in(test::read_text(log));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "episode,mean_views");
+  int rows = 0;
+  double last_episode = 0;
+  while (std::getline(in, line)) {
+    double ep = 0, views = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf", &ep, &views), 2) << line;
+    EXPECT_GT(ep, last_episode);
+    EXPECT_GT(views, 0);
+    last_episode = ep;
+    ++rows;
+  }
+  EXPECT_GT(rows, 5);
+  EXPECT_LE(last_episode, 500);
+  // Not an RL agent: refused before solving, nothing written.
+  std::string sol2 = (d / "g.json").string();
+  int st = std::system((bin + " solve " + inst + " --solver greedy -q -o " + sol2 + " --learning-log " +
+                        (d / "x.csv").string() + " 2>/dev/null").c_str());
+  EXPECT_EQ(WEXITSTATUS(st), 2);
+  EXPECT_FALSE(std::filesystem::exists(sol2));
 }
 
 }  // namespace

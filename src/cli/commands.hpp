@@ -61,7 +61,7 @@ struct SolveArgs {
   std::uint64_t seed = 1;
   bool quiet = false;
   bool no_reduce = false;
-  std::string load_model, save_model;
+  std::string load_model, save_model, learning_log;
   bool improve = false;
 };
 int solve(const SolveArgs& a);

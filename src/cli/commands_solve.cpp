@@ -11,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/io.hpp"
 #include "instance/formats.hpp"
 #include "mesh/scenes.hpp"
 #include "solution/verify.hpp"
@@ -86,6 +87,8 @@ int solvers(bool json) {
 }
 
 int solve(const SolveArgs& a) {
+  if (!a.learning_log.empty() && a.solver.rfind("rl-", 0) != 0)
+    throw InputError("", "--learning-log", "solver " + a.solver + " has no learning curve (RL agents only)");
   Instance inst = read_instance(a.instance, parse_instance_format(a.format));
   inject_fault(a.solver);
   RunOptions opt;
@@ -109,6 +112,13 @@ int solve(const SolveArgs& a) {
   if (const char* env = std::getenv("VPBENCH_FAULT"); env && std::string(env) == "invalid:" + a.solver && !sol.selected.empty())
     sol.selected.pop_back();  // a solver whose answer misses what it claims (fault injection, docs/reliability.md)
   write_solution(sol, a.output);
+  if (!a.learning_log.empty()) {
+    // Kaba Fig. 6 as a typed log: one CSV row per block of episodes.
+    write_file_atomic(a.learning_log, [&](std::ostream& o) {
+      o << "episode,mean_views\n";
+      for (const auto& p : sol.extra.value("learning_curve", nlohmann::json::object()).value("points", nlohmann::json::array())) o << p[0].dump() << ',' << p[1].dump() << '\n';
+    });
+  }
   if (!a.quiet) {
     std::string lb = sol.lower_bound ? fmt::format("{}", *sol.lower_bound) : "none";
     fmt::print(stderr, "{}: status {}, {} views, objective {}, coverage {:.6f}, lower bound {}, {:.3f} s -> {}\n",

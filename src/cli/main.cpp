@@ -97,6 +97,8 @@ int main(int argc, char** argv) {
   solve_c->add_flag("--improve", sv.improve, "Afterwards: remove redundant views, then 2-for-1 swaps (any solver)");
   solve_c->add_option("--load-model", sv.load_model, "RL agents: start from these trained weights (resumes training)");
   solve_c->add_option("--save-model", sv.save_model, "RL agents: save the trained weights here");
+  solve_c->add_option("--learning-log", sv.learning_log, "RL agents: write the learning curve (episode, mean views; "
+                                                         "Kaba Fig. 6) as CSV here");
   solve_c->add_option("-o,--output", sv.output, "Solution file (JSON)")->required();
   solve_c->add_flag("-q,--quiet", sv.quiet, "No progress on stderr");
 
