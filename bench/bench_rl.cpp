@@ -47,6 +47,46 @@ BENCHMARK(BM_RlEpisodes)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
+// Episodes to convergence: views per episode averaged over blocks of 500
+// episodes; converged at the first block after which no block average exceeds
+// the final block's by more than 0.25 views (Kaba Fig. 6's flattening).
+void BM_RlEpisodesToConvergence(benchmark::State& state) {
+  const Instance& inst = knot();
+  const auto kind = static_cast<rl::AgentKind>(state.range(0));
+  const std::int64_t episodes = state.range(1), block = 500;
+  std::vector<double> means;
+  for (auto _ : state) {
+    rl::ViewPlanningEnv env(inst, {0.0, 1.0}, inst.coverable_weight() * (1 - kCoverageTolerance), 1);
+    rl::AgentConfig cfg;
+    rl::Agent agent(kind, env, cfg);
+    std::mt19937_64 rng(1);
+    means.clear();
+    double sum = 0;
+    for (std::int64_t e = 0; e < episodes; ++e) {
+      double eps = kind == rl::AgentKind::WatkinsQ && e < episodes / 2 ? 0.1 : 0.0;
+      sum += static_cast<double>(agent.episode(static_cast<std::int32_t>(rng() % inst.num_views()), eps, rng));
+      if ((e + 1) % block == 0) {
+        means.push_back(sum / block);
+        sum = 0;
+      }
+    }
+  }
+  std::size_t converged = means.size();
+  for (std::size_t b = means.size(); b-- > 0;) {
+    if (means[b] > means.back() + 0.25) break;
+    converged = b;
+  }
+  state.SetLabel(rl::to_string(kind));
+  state.counters["episodes_to_convergence"] = static_cast<double>((converged + 1) * block);
+  state.counters["first_block_views"] = means.empty() ? 0 : means.front();
+  state.counters["final_block_views"] = means.empty() ? 0 : means.back();
+}
+
+BENCHMARK(BM_RlEpisodesToConvergence)
+    ->ArgsProduct({{0, 1, 2}, {20000}})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 }  // namespace
 
 BENCHMARK_MAIN();
