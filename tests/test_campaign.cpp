@@ -379,3 +379,30 @@ TEST(Campaign, TourStageRecordsLengthAndCoveragePerMetre) {
 
 }  // namespace
 }  // namespace vp
+
+namespace vp {
+namespace {
+
+TEST(Campaign, RlBestDuringTrainingIsVerifiedAndReported) {
+  auto d = test::temp_dir();
+  fs::remove_all(d / "out");
+  test::write_text(d / "c.json", std::string(R"({"format": "vpbench-campaign/1", "name": "rl",
+    "instances": [{"file": ")") + VPBENCH_SOURCE_DIR + R"(/instances/knot-small-sphere40.vpi", "name": "knot40"}],
+    "solvers": [{"solver": "greedy"}, {"solver": "rl-sarsa", "params": {"episodes": 300}}], "rcc": 0.99, "time_limit": 10})");
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "out").string() + " -q"), 0);
+  double greedy = 0, best = 0;
+  for (const auto& r : read_records((d / "out" / "results.jsonl").string(), false).records) {
+    if (r["solver"] == "greedy") greedy = r["objective"].get<double>();
+    if (r["solver"] != "rl-sarsa") continue;
+    ASSERT_TRUE(r.contains("best_during_training")) << r.dump();
+    EXPECT_TRUE(r["best_during_training"]["verified"].get<bool>());
+    best = r["best_during_training"]["objective"].get<double>();
+  }
+  EXPECT_GT(best, 0);
+  EXPECT_LE(best, greedy);  // Kaba: at least as good as greedy
+  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"), 0);
+  EXPECT_NE(test::read_text(d / "rep" / "report.md").find("| rl-sarsa (best in training) |"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vp

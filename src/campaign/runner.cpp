@@ -441,6 +441,19 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
             break;
           }
         rec["time_to_best_s"] = ttb;
+        // The RL agents' anytime answer (Kaba: "at least as good as greedy"),
+        // verified here like the plan.
+        if (sol.extra.contains("best_during_training") && sol.extra["best_during_training"].is_object()) {
+          Solution bt = sol;
+          bt.selected.clear();
+          bt.objective = sol.extra["best_during_training"].value("objective", 0.0);   // the claims the verifier checks
+          bt.coverage = sol.extra["best_during_training"].value("coverage", 0.0);
+          for (const auto& v : sol.extra["best_during_training"].value("selected", nlohmann::json::array()))
+            if (v.is_number_integer()) bt.selected.push_back(ViewId(v.get<std::int32_t>()));
+          Verdict bv = verify(*inst, bt);
+          rec["best_during_training"] = {{"objective", bv.objective}, {"views", bt.selected.size()},
+                                         {"coverage", bv.coverage}, {"verified", bv.ok}};
+        }
         std::string st = to_string(sol.status);
         std::transform(st.begin(), st.end(), st.begin(), [](unsigned char ch) { return std::toupper(ch); });
         rec["status"] = st;

@@ -146,6 +146,17 @@ ReportSummary write_report(const ReportOptions& opt) {
     labels.add(label);
     rccs.insert(rcc);
     solver_of[label] = r.value("solver", label);
+    // The RL agents' verified best-during-training answers get a row of their own.
+    if (r.contains("best_during_training") && r["best_during_training"].is_object() &&
+        r["best_during_training"].value("verified", false)) {
+      std::string bl = label + " (best in training)";
+      labels.add(bl);
+      solver_of[bl] = r.value("solver", label);
+      Cell& b = cells[{inst, bl, rcc}];
+      b.objective.push_back(r["best_during_training"]["objective"].get<double>());
+      b.time_s.push_back(r["time_s"].is_number() ? r["time_s"].get<double>() : 0.0);
+      b.time_to_best.push_back(NAN);
+    }
     Cell& c = cells[{inst, label, rcc}];
     c.records.push_back(r);
     if (answered(st) && r["objective"].is_number()) {
@@ -208,7 +219,7 @@ ReportSummary write_report(const ReportOptions& opt) {
         row += " " + cell + " |";
         double best = c.objective.empty() ? NAN : *std::min_element(c.objective.begin(), c.objective.end());
         csv1 += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", rcc, csv_field(i), csv_field(l), solver_of[l],
-                            c.records.size(), c.objective.size(), std::isnan(best) ? "" : num(best),
+                            std::max(c.records.size(), c.objective.size()), c.objective.size(), std::isnan(best) ? "" : num(best),
                             c.objective.empty() ? "" : fmt::format("{:.4f}", mean(c.objective)),
                             c.time_s.empty() ? "" : fmt::format("{:.4f}", mean(c.time_s)),
                             c.time_to_best.empty() ? "" : fmt::format("{:.4f}", mean(c.time_to_best)),
