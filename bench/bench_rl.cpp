@@ -5,6 +5,7 @@
 // Lambda = {0, 1}, rcc 1). The paper reports 0.51 / 0.50 / 1.12 s per episode.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <memory>
 #include <random>
 
@@ -48,8 +49,8 @@ BENCHMARK(BM_RlEpisodes)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 // Episodes to convergence: views per episode averaged over blocks of 500
-// episodes; converged at the first block after which no block average exceeds
-// the final block's by more than 0.25 views (Kaba Fig. 6's flattening).
+// episodes; converged at the first block within 0.05 views of the best block
+// (where Kaba Fig. 6's curve flattens).
 void BM_RlEpisodesToConvergence(benchmark::State& state) {
   const Instance& inst = knot();
   const auto kind = static_cast<rl::AgentKind>(state.range(0));
@@ -71,15 +72,15 @@ void BM_RlEpisodesToConvergence(benchmark::State& state) {
       }
     }
   }
-  std::size_t converged = means.size();
-  for (std::size_t b = means.size(); b-- > 0;) {
-    if (means[b] > means.back() + 0.25) break;
-    converged = b;
-  }
+  // The first block whose mean is within 0.05 views of the best block's.
+  std::size_t converged = 0;
+  double best = means.empty() ? 0 : *std::min_element(means.begin(), means.end());
+  while (converged + 1 < means.size() && means[converged] > best + 0.05) ++converged;
   state.SetLabel(rl::to_string(kind));
   state.counters["episodes_to_convergence"] = static_cast<double>((converged + 1) * block);
   state.counters["first_block_views"] = means.empty() ? 0 : means.front();
   state.counters["final_block_views"] = means.empty() ? 0 : means.back();
+  state.counters["best_block_views"] = best;
 }
 
 BENCHMARK(BM_RlEpisodesToConvergence)
