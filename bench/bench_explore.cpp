@@ -18,14 +18,7 @@ ExploreScene& city() {
   static std::unique_ptr<ExploreScene> sc;
   if (!sc) {
     TriMesh m = make_scene("city");
-    TriMesh facades;
-    facades.vertices = m.vertices;
-    for (const auto& t : m.triangles) {
-      Vec3 n = (m.vertices[static_cast<std::size_t>(t[1])] - m.vertices[static_cast<std::size_t>(t[0])])
-                   .cross(m.vertices[static_cast<std::size_t>(t[2])] - m.vertices[static_cast<std::size_t>(t[0])]);
-      if (n.norm() > 0 && std::abs(n.normalized().z()) < 0.5) facades.triangles.push_back(t);
-    }
-    PointCloud pc = sample_mesh_points(facades, 0.5, 1, "scene:city");
+    PointCloud pc = sample_facades(m, 0.5, 1, "scene:city");
     PrepareOptions po;
     po.align = false;
     po.clip_percent = 0;

@@ -41,18 +41,9 @@ ExploreScene load_scene(const json& spec, const ExploreSettings& s, bool quiet) 
   po.voxel = s.voxel_m / s.metres_per_unit;
   std::string kind = spec.value("kind", "");
   if (kind == "scene") {
-    // Facade points: the near-vertical faces of the scene, with their normals.
     mesh = make_scene(spec["scene"].get<std::string>(), SceneParams{spec["detail"].get<double>(), spec["seed"].get<std::uint64_t>()});
-    const TriMesh& m = *mesh;
-    TriMesh facades;
-    facades.vertices = m.vertices;
-    for (const auto& t : m.triangles) {
-      Vec3 n = (m.vertices[static_cast<std::size_t>(t[1])] - m.vertices[static_cast<std::size_t>(t[0])])
-                   .cross(m.vertices[static_cast<std::size_t>(t[2])] - m.vertices[static_cast<std::size_t>(t[0])]);
-      if (n.norm() > 0 && std::abs(n.normalized().z()) < 0.5) facades.triangles.push_back(t);
-    }
-    pc = sample_mesh_points(facades, spec["density"].get<double>(), spec["seed"].get<std::uint64_t>(),
-                            "scene:" + spec["scene"].get<std::string>());
+    pc = sample_facades(*mesh, spec["density"].get<double>(), spec["seed"].get<std::uint64_t>(),
+                        "scene:" + spec["scene"].get<std::string>());
     po.align = false;  // already z-up
     po.clip_percent = 0;
   } else if (kind == "bal") {

@@ -109,6 +109,29 @@ bool ExploreScene::can_drive(double x, double y) const {
   return drivable[static_cast<std::size_t>(iy) * static_cast<std::size_t>(map->nx()) + static_cast<std::size_t>(ix)] != 0;
 }
 
+PlannerSettings ground_planner_settings(const ExploreScene& sc, const ExploreSettings& s) {
+  const NavMap& map = *sc.map;
+  PlannerSettings ps;
+  ps.space = TourSpace::Ground;
+  ps.safety_radius = s.robot_radius_m / s.metres_per_unit;
+  ps.bounds.lo = Vec3(map.x0(), map.y0(), sc.floor);
+  ps.bounds.hi = Vec3(map.x0() + map.nx() * map.cell(), map.y0() + map.ny() * map.cell(), sc.floor + 1);
+  ps.roadmap_samples = 800;
+  ps.seed = static_cast<std::uint32_t>(s.seed);
+  return ps;
+}
+
+PointCloud sample_facades(const TriMesh& m, double density, std::uint64_t seed, const std::string& source) {
+  TriMesh facades;
+  facades.vertices = m.vertices;
+  for (const auto& t : m.triangles) {
+    Vec3 n = (m.vertices[static_cast<std::size_t>(t[1])] - m.vertices[static_cast<std::size_t>(t[0])])
+                 .cross(m.vertices[static_cast<std::size_t>(t[2])] - m.vertices[static_cast<std::size_t>(t[0])]);
+    if (n.norm() > 0 && std::abs(n.normalized().z()) < 0.5) facades.triangles.push_back(t);
+  }
+  return sample_mesh_points(facades, density, seed, source);
+}
+
 namespace {
 
 struct Robot {
@@ -144,14 +167,7 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
   const double cam_z = sc.floor + s.camera_height_m / u;
   std::mt19937_64 rng(s.seed);
 
-  PlannerSettings ps;
-  ps.space = TourSpace::Ground;
-  ps.safety_radius = s.robot_radius_m / u;
-  ps.bounds.lo = Vec3(map.x0(), map.y0(), sc.floor);
-  ps.bounds.hi = Vec3(map.x0() + map.nx() * map.cell(), map.y0() + map.ny() * map.cell(), sc.floor + 1);
-  ps.roadmap_samples = 800;
-  ps.seed = static_cast<std::uint32_t>(s.seed);
-  PathPlanner planner(sc.map, ps);
+  PathPlanner planner(sc.map, ground_planner_settings(sc, s));
 
   // The start: given, or the free cell nearest the cloud's centre; robots
   // spawn close to each other on free cells around it.
@@ -178,7 +194,7 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
   std::vector<Robot> robots(static_cast<std::size_t>(nrobots));
   {
     std::vector<Vec3> starts;
-    const double spacing = std::max(2 * ps.safety_radius + map.cell(), 1.0 / u);
+    const double spacing = std::max(2 * s.robot_radius_m / u + map.cell(), 1.0 / u);
     for (const auto& c : free_cells) {
       bool far_enough = std::all_of(starts.begin(), starts.end(), [&](const Vec3& q) { return (q - c).norm() >= spacing; });
       if (far_enough && (starts.empty() || planner.motion_valid(starts[0], c))) starts.push_back(c);

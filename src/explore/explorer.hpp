@@ -16,6 +16,7 @@
 #include "explore/descriptor.hpp"
 #include "explore/pointcloud.hpp"
 #include "tours/nav_map.hpp"
+#include "tours/planner.hpp"
 
 namespace vp {
 
@@ -88,6 +89,12 @@ struct ExploreScene {
 };
 
 ExploreResult explore(const ExploreScene& scene, const ExploreSettings& s, Strategy strategy, int robots);
+
+// The OMPL ground planner on the scene's navigation map (robot radius, map bounds, seed).
+PlannerSettings ground_planner_settings(const ExploreScene& scene, const ExploreSettings& s);
+
+// Points on the near-vertical faces of a mesh (facades), with their normals.
+PointCloud sample_facades(const TriMesh& mesh, double density, std::uint64_t seed, const std::string& source);
 
 nlohmann::json result_json(const ExploreScene& scene, const ExploreSettings& s, const ExploreResult& r);
 nlohmann::json settings_json(const ExploreSettings& s);

@@ -64,14 +64,7 @@ ExploreResult offline_plan(const ExploreScene& sc, const ExploreSettings& s, int
   oo.robots = robots;
   Ordering ord = order_views(d, oo);
   // Drive: each robot observes its poses in order while its budget lasts.
-  PlannerSettings ps;
-  ps.space = TourSpace::Ground;
-  ps.safety_radius = s.robot_radius_m / u;
-  ps.bounds.lo = Vec3(map.x0(), map.y0(), sc.floor);
-  ps.bounds.hi = Vec3(map.x0() + map.nx() * map.cell(), map.y0() + map.ny() * map.cell(), sc.floor + 1);
-  ps.roadmap_samples = 800;
-  ps.seed = static_cast<std::uint32_t>(s.seed);
-  PathPlanner planner(sc.map, ps);
+  PathPlanner planner(sc.map, ground_planner_settings(sc, s));
   ExploreResult out;
   out.strategy = Strategy::Offline;
   out.robots.resize(static_cast<std::size_t>(robots));

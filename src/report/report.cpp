@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <map>
 #include <numeric>
 #include <set>
@@ -187,6 +189,26 @@ ReportSummary write_report(const ReportOptions& opt) {
   for (auto& [k, f] : refs)
     if (f.optimal) f.bound = f.best;
 
+  // A Markdown table, rows solvers, columns instances; rows without any cell are left out.
+  auto solver_table = [&](const std::string& title,
+                          const std::function<std::optional<std::string>(const std::string&, const std::string&)>& cell) {
+    std::string t = title + "\n\n| solver |";
+    for (const auto& i : instances.items) t += " " + i + " |";
+    t += "\n|---|";
+    for (std::size_t k = 0; k < instances.items.size(); ++k) t += "---:|";
+    t += "\n";
+    for (const auto& l : labels.items) {
+      std::string row = "| " + l + " |";
+      bool any = false;
+      for (const auto& i : instances.items) {
+        auto c = cell(i, l);
+        any = any || c.has_value();
+        row += c ? " " + *c + " |" : " |";
+      }
+      if (any) t += row + "\n";
+    }
+    return t + "\n";
+  };
   std::string md = fmt::format("# vpbench report: campaign '{}'\n\n{} records from `{}` (vpbench {}).\n\n", campaign,
                                recs.size(), opt.results, commit);
   md += "Cells give the views used (objective) as *best / mean* over seeds; a single number when one run "
@@ -244,51 +266,25 @@ ReportSummary write_report(const ReportOptions& opt) {
       md += "No optimum or lower bound is known at this rcc (campaigns with ilp-cbc, lp-ipopt or lagrangian give one), "
             "so no gap table.\n\n";
     else {
-    md += fmt::format("### Gap to the optimum (or, *italic*, to the best bound) at rcc = {}, in %\n\n| solver |",
-                      rcc_text(rcc));
-    for (const auto& i : instances.items) md += " " + i + " |";
-    md += "\n|---|";
-    for (std::size_t k = 0; k < instances.items.size(); ++k) md += "---:|";
-    md += "\n";
-    for (const auto& l : labels.items) {
-      std::string row = "| " + l + " |";
-      bool any = false;
-      for (const auto& i : instances.items) {
-        auto it = cells.find({i, l, rcc});
-        auto rf = refs.find({i, rcc});
-        if (it == cells.end() || it->second.objective.empty() || rf == refs.end() || !std::isfinite(rf->second.bound) ||
-            rf->second.bound <= 0) {
-          row += " |";
-          continue;
-        }
-        any = true;
-        double best = *std::min_element(it->second.objective.begin(), it->second.objective.end());
-        double gap = 100.0 * (best - rf->second.bound) / rf->second.bound;
-        row += rf->second.optimal ? fmt::format(" {:.1f} |", gap) : fmt::format(" *{:.1f}* |", gap);
-      }
-      if (any) md += row + "\n";
+    md += solver_table(fmt::format("### Gap to the optimum (or, *italic*, to the best bound) at rcc = {}, in %",
+                                   rcc_text(rcc)),
+                       [&](const std::string& i, const std::string& l) -> std::optional<std::string> {
+                         auto it = cells.find({i, l, rcc});
+                         auto rf = refs.find({i, rcc});
+                         if (it == cells.end() || it->second.objective.empty() || rf == refs.end() ||
+                             !std::isfinite(rf->second.bound) || rf->second.bound <= 0)
+                           return std::nullopt;
+                         double best = *std::min_element(it->second.objective.begin(), it->second.objective.end());
+                         double gap = 100.0 * (best - rf->second.bound) / rf->second.bound;
+                         return rf->second.optimal ? fmt::format("{:.1f}", gap) : fmt::format("*{:.1f}*", gap);
+                       });
     }
-    md += "\n";
-    }
-    md += fmt::format("### Time at rcc = {}: mean seconds to the best answer / in total\n\n| solver |", rcc_text(rcc));
-    for (const auto& i : instances.items) md += " " + i + " |";
-    md += "\n|---|";
-    for (std::size_t k = 0; k < instances.items.size(); ++k) md += "---:|";
-    md += "\n";
-    for (const auto& l : labels.items) {
-      std::string row = "| " + l + " |";
-      bool any = false;
-      for (const auto& i : instances.items) {
-        auto it = cells.find({i, l, rcc});
-        if (it == cells.end() || it->second.time_s.empty()) {
-          row += " |";
-          continue;
-        }
-        any = true;
-        row += fmt::format(" {:.3f} / {:.3f} |", mean(it->second.time_to_best), mean(it->second.time_s));
-      }
-      if (any) md += row + "\n";
-    }
+    md += solver_table(fmt::format("### Time at rcc = {}: mean seconds to the best answer / in total", rcc_text(rcc)),
+                       [&](const std::string& i, const std::string& l) -> std::optional<std::string> {
+                         auto it = cells.find({i, l, rcc});
+                         if (it == cells.end() || it->second.time_s.empty()) return std::nullopt;
+                         return fmt::format("{:.3f} / {:.3f}", mean(it->second.time_to_best), mean(it->second.time_s));
+                       });
     md += "\n";
   }
 
