@@ -34,11 +34,11 @@ int compare(const CompareArgs& a) {
                  r.seed);
     return kExitOk;
   }
-  if (a.output_dir.empty()) throw InputError("", "", "compare needs -o DIR (the result folder)");
-  if (fs::exists(a.output_dir) && !fs::is_directory(a.output_dir))
-    throw InputError(a.output_dir, "", "exists and is not a folder");
+  // Without -o the results go to runs/<campaign name>.
+  const std::string out = a.output_dir.empty() ? (fs::path("runs") / c.name).string() : a.output_dir;
+  if (fs::exists(out) && !fs::is_directory(out)) throw InputError(out, "", "exists and is not a folder");
   CompareOptions opt;
-  opt.output_dir = a.output_dir;
+  opt.output_dir = out;
   opt.self_exe = self_exe();
   opt.version = vpbench_version();
   opt.commit = vpbench_commit();

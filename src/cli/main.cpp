@@ -206,7 +206,8 @@ int main(int argc, char** argv) {
       "compare", "Run a campaign (instances x solvers x rcc x seeds), each run isolated and verified, records appended "
                  "to DIR/results.jsonl; re-running resumes. Or emit the runs as jobs for GNU parallel / Slurm");
   compare_c->add_option("campaign", cmp.campaign, "Campaign file (JSON, docs/formats.md)")->required();
-  compare_c->add_option("-o,--output-dir", cmp.output_dir, "Result folder (records, solutions, logs, instance cache)");
+  compare_c->add_option("-o,--output-dir", cmp.output_dir, "Result folder (records, solutions, logs, instance cache); "
+                                                           "default runs/<campaign name>");
   compare_c->add_option("-j,--jobs", cmp.jobs, "Runs at once (1 gives the fairest timings)")->capture_default_str()->check(CLI::Range(1, 1024));
   compare_c->add_option("--run", cmp.runs, "Execute only this run id (repeatable); records go to DIR/shards/ID.jsonl");
   compare_c->add_option("--emit-jobs", cmp.emit_jobs, "Write one self-contained command per pending run to this file "
