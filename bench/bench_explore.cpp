@@ -59,7 +59,7 @@ void BM_ObserveUpdate(benchmark::State& state) {
   for (auto _ : state) {
     auto vis = sc.sensed->visible_points(sc.camera, h);
     auto vox = sc.sensed->visible_voxels(sc.camera, h);
-    observe(d, *sc.sensed, sc.camera, h, vis, vox);
+    observe(d, *sc.sensed, h, vis, vox);
     pts = vis.size();
   }
   state.counters["visible_points"] = static_cast<double>(pts);

@@ -131,7 +131,7 @@ TEST(Explore, DescriptorCountersOnATwoVoxelScene) {
   auto vis = s.visible_points(cam, h);
   ASSERT_EQ(vis.size(), 4u);
   auto vox = s.visible_voxels(cam, h);
-  observe(d, s, cam, h, vis, vox);
+  observe(d, s, h, vis, vox);
   const auto A = s.grid.index(1, 0, 0), B = s.grid.index(2, 0, 0), C0 = s.grid.index(0, 0, 0);
   int bA = d.bin(h.t - s.grid.centre(A)), bB = d.bin(h.t - s.grid.centre(B));
   EXPECT_EQ(d.F(B, bB), 4u);  // all four seen at once
@@ -142,7 +142,7 @@ TEST(Explore, DescriptorCountersOnATwoVoxelScene) {
   EXPECT_EQ(d.O(A, bA), 1u);
   EXPECT_EQ(d.O(B, bB), 1u);
   // A second observation: O counts up, F stays the maximum.
-  observe(d, s, cam, h, {vis[0]}, vox);
+  observe(d, s, h, {vis[0]}, vox);
   EXPECT_EQ(d.O(B, bB), 2u);
   EXPECT_EQ(d.F(B, bB), 4u);
   EXPECT_DOUBLE_EQ(d.mu_occ(), 4.0);

@@ -159,8 +159,7 @@ struct Active {
 
 }  // namespace
 
-std::string instance_path(const Campaign& c, const CampaignInstance& ci, const std::string& output_dir) {
-  (void)c;
+std::string instance_path(const CampaignInstance& ci, const std::string& output_dir) {
   if (!ci.extract) return fs::absolute(ci.file).string();
   std::string key = ci.key.substr(ci.key.find(':') + 1);
   return fs::absolute(fs::path(output_dir) / "cache" / (ci.name + "-" + key + ".vpi")).string();
@@ -238,7 +237,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
     for (std::size_t i : needed) {
       const auto& ci = c.instances[i];
       if (!ci.extract) continue;
-      std::string path = instance_path(c, ci, opt.output_dir);
+      std::string path = instance_path(ci, opt.output_dir);
       if (fs::exists(path)) continue;
       if (!opt.quiet) fmt::print(stderr, "compare: extracting {} -> {}\n", ci.name, path);
       try {
@@ -258,7 +257,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
   auto solve_args = [&](const Run& r, const std::string& solution) {
     const auto& ci = c.instances[r.instance];
     const auto& cs = c.solvers[r.solver];
-    std::vector<std::string> a{opt.self_exe, "solve", instance_path(c, ci, opt.output_dir), "--format",
+    std::vector<std::string> a{opt.self_exe, "solve", instance_path(ci, opt.output_dir), "--format",
                                ci.extract ? "vpi" : ci.format, "--solver", cs.solver};
     for (const auto& p : cs.params) a.insert(a.end(), {"--param", p});
     a.insert(a.end(), {"--rcc", fmt::format("{}", r.rcc), "--time-limit", fmt::format("{}", c.time_limit), "--seed",
@@ -310,11 +309,11 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
   // The optional tour stage: `vpbench tour` in a child (same isolation), then
   // the coverage-versus-distance evaluation here.
   fs::create_directories(dir / "tours");
-  auto tour_stage = [&](const Active& a, const json& rec) -> json {
+  auto tour_stage = [&](const Active& a) -> json {
     const auto& ci = c.instances[a.run.instance];
     std::string out = (dir / "tours" / (a.run.id + ".json")).string();
     fs::remove(out);
-    std::vector<std::string> args{opt.self_exe, "tour", instance_path(c, ci, opt.output_dir), a.solution, "-o", out,
+    std::vector<std::string> args{opt.self_exe, "tour", instance_path(ci, opt.output_dir), a.solution, "-o", out,
                                   "--seed", std::to_string(a.run.seed), "-q"};
     for (auto& f : tour_flags(c.tour)) args.push_back(f);
     const double limit = c.tour.value("total_time", 600.0) + c.timeout_grace;
@@ -346,7 +345,6 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
       s["status"] = "OK";
       s["file"] = fs::relative(out, dir).string();
       s["planning_s"] = secs;
-      (void)rec;
       return s;
     } catch (const InputError& e) {
       return {{"status", "ERROR"}, {"message", e.what()}, {"planning_s", secs}};
@@ -422,7 +420,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
       try {
         Solution sol = read_solution(a.solution);
         auto& inst = loaded[a.run.instance];
-        if (!inst) inst = std::make_unique<Instance>(read_instance(instance_path(c, ci, opt.output_dir),
+        if (!inst) inst = std::make_unique<Instance>(read_instance(instance_path(ci, opt.output_dir),
                                                                    parse_instance_format(ci.extract ? "vpi" : ci.format)));
         Verdict v = verify(*inst, sol);
         rec["instance_fingerprint"] = inst->fingerprint();
@@ -471,7 +469,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
       }
     }
     if (!c.tour.is_null() && (rec["status"] == "OPTIMAL" || rec["status"] == "FEASIBLE" || rec["status"] == "TIME_LIMIT"))
-      rec["tour"] = tour_stage(a, rec);
+      rec["tour"] = tour_stage(a);
     rec["started"] = iso_now();
     auto& w = writers[record_path(a.run)];
     if (!w) w = std::make_unique<RecordWriter>(record_path(a.run));

@@ -32,6 +32,6 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt);
 
 // Path of the cached instance of `ci` in the output folder (extracted ones) or
 // its own file.
-std::string instance_path(const Campaign& c, const CampaignInstance& ci, const std::string& output_dir);
+std::string instance_path(const CampaignInstance& ci, const std::string& output_dir);
 
 }  // namespace vp

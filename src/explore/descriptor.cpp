@@ -210,9 +210,8 @@ std::vector<std::uint32_t> SensedScene::visible_points(const CameraModel& cam, c
   return out;
 }
 
-void observe(Descriptor& d, const SensedScene& s, const CameraModel& cam, const Pose& h,
+void observe(Descriptor& d, const SensedScene& s, const Pose& h,
              const std::vector<std::uint32_t>& visible_pts, const std::vector<std::int64_t>& visible_vox) {
-  (void)cam;
   const VoxelGrid& g = s.grid;
   for (auto k : visible_vox) d.O(k, d.bin(h.t - g.centre(k)))++;
   // F: the points of each voxel seen now, by the voxel's bin.

@@ -107,7 +107,7 @@ struct SensedScene {
 // The descriptor update of one observation from h (§III-C): O for every
 // visible voxel, F = max(F, points seen in the voxel now), T for the voxels
 // each camera-to-point ray crosses completely before reaching the point.
-void observe(Descriptor& d, const SensedScene& s, const CameraModel& cam, const Pose& h,
+void observe(Descriptor& d, const SensedScene& s, const Pose& h,
              const std::vector<std::uint32_t>& visible_pts, const std::vector<std::int64_t>& visible_vox);
 
 }  // namespace vp

@@ -121,6 +121,46 @@ PlannerSettings ground_planner_settings(const ExploreScene& sc, const ExploreSet
   return ps;
 }
 
+std::vector<Vec3> start_positions(const ExploreScene& sc, const ExploreSettings& s, const PathPlanner& planner,
+                                  int nrobots) {
+  const double u = s.metres_per_unit;
+  const NavMap& map = *sc.map;
+  const double cam_z = sc.floor + s.camera_height_m / u;
+  // The start: given, or the free cell nearest the cloud's centre; robots
+  // spawn close to each other on free cells around it.
+  Vec3 centre = Vec3::Zero();
+  for (const auto& p : sc.cloud.points) centre += p;
+  centre /= static_cast<double>(sc.cloud.points.size());
+  if (!s.start.empty()) {
+    double x = 0, y = 0;
+    if (std::sscanf(s.start.c_str(), "%lf,%lf", &x, &y) != 2) throw InputError("", "--start", "expected x,y");
+    centre = Vec3(x, y, 0);
+  }
+  std::vector<Vec3> free_cells;
+  for (int iy = 0; iy < map.ny(); ++iy)
+    for (int ix = 0; ix < map.nx(); ++ix)
+      if (sc.drivable[static_cast<std::size_t>(iy) * static_cast<std::size_t>(map.nx()) + static_cast<std::size_t>(ix)])
+        free_cells.emplace_back(map.x0() + (ix + 0.5) * map.cell(), map.y0() + (iy + 0.5) * map.cell(), cam_z);
+  if (free_cells.empty()) throw InputError(sc.source, "", "the navigation map has no free cell");
+  std::stable_sort(free_cells.begin(), free_cells.end(), [&](const Vec3& a, const Vec3& b) {
+    return std::hypot(a.x() - centre.x(), a.y() - centre.y()) < std::hypot(b.x() - centre.x(), b.y() - centre.y());
+  });
+  if (!s.start.empty() && std::hypot(free_cells[0].x() - centre.x(), free_cells[0].y() - centre.y()) > 2 * map.cell())
+    throw InputError("", "--start", "is not on a free cell of the navigation map");
+
+  std::vector<Vec3> starts;
+  {
+    const double spacing = std::max(2 * s.robot_radius_m / u + map.cell(), 1.0 / u);
+    for (const auto& c : free_cells) {
+      bool far_enough = std::all_of(starts.begin(), starts.end(), [&](const Vec3& q) { return (q - c).norm() >= spacing; });
+      if (far_enough && (starts.empty() || planner.motion_valid(starts[0], c))) starts.push_back(c);
+      if (static_cast<int>(starts.size()) == nrobots) break;
+    }
+    if (static_cast<int>(starts.size()) < nrobots) throw InputError(sc.source, "", "not enough free room to place the robots");
+  }
+  return starts;
+}
+
 PointCloud sample_facades(const TriMesh& m, double density, std::uint64_t seed, const std::string& source) {
   TriMesh facades;
   facades.vertices = m.vertices;
@@ -169,38 +209,9 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
 
   PathPlanner planner(sc.map, ground_planner_settings(sc, s));
 
-  // The start: given, or the free cell nearest the cloud's centre; robots
-  // spawn close to each other on free cells around it.
-  Vec3 centre = Vec3::Zero();
-  for (const auto& p : sc.cloud.points) centre += p;
-  centre /= static_cast<double>(sc.cloud.points.size());
-  if (!s.start.empty()) {
-    double x = 0, y = 0;
-    if (std::sscanf(s.start.c_str(), "%lf,%lf", &x, &y) != 2) throw InputError("", "--start", "expected x,y");
-    centre = Vec3(x, y, 0);
-  }
-  std::vector<Vec3> free_cells;
-  for (int iy = 0; iy < map.ny(); ++iy)
-    for (int ix = 0; ix < map.nx(); ++ix)
-      if (sc.drivable[static_cast<std::size_t>(iy) * static_cast<std::size_t>(map.nx()) + static_cast<std::size_t>(ix)])
-        free_cells.emplace_back(map.x0() + (ix + 0.5) * map.cell(), map.y0() + (iy + 0.5) * map.cell(), cam_z);
-  if (free_cells.empty()) throw InputError(sc.source, "", "the navigation map has no free cell");
-  std::stable_sort(free_cells.begin(), free_cells.end(), [&](const Vec3& a, const Vec3& b) {
-    return std::hypot(a.x() - centre.x(), a.y() - centre.y()) < std::hypot(b.x() - centre.x(), b.y() - centre.y());
-  });
-  if (!s.start.empty() && std::hypot(free_cells[0].x() - centre.x(), free_cells[0].y() - centre.y()) > 2 * map.cell())
-    throw InputError("", "--start", "is not on a free cell of the navigation map");
-
+  const std::vector<Vec3> starts = start_positions(sc, s, planner, nrobots);
   std::vector<Robot> robots(static_cast<std::size_t>(nrobots));
   {
-    std::vector<Vec3> starts;
-    const double spacing = std::max(2 * s.robot_radius_m / u + map.cell(), 1.0 / u);
-    for (const auto& c : free_cells) {
-      bool far_enough = std::all_of(starts.begin(), starts.end(), [&](const Vec3& q) { return (q - c).norm() >= spacing; });
-      if (far_enough && (starts.empty() || planner.motion_valid(starts[0], c))) starts.push_back(c);
-      if (static_cast<int>(starts.size()) == nrobots) break;
-    }
-    if (static_cast<int>(starts.size()) < nrobots) throw InputError(sc.source, "", "not enough free room to place the robots");
     for (int r = 0; r < nrobots; ++r) {
       robots[static_cast<std::size_t>(r)].pose.t = starts[static_cast<std::size_t>(r)];
       robots[static_cast<std::size_t>(r)].pose.yaw = rad(360.0 * r / nrobots) - kPi;
@@ -230,7 +241,7 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
         seen[i] = 1;
         ++seen_count;
       }
-    if (descriptor_driven) observe(descriptor_of(r), sensed, cam, h, pts, sensed.visible_voxels(cam, h));
+    if (descriptor_driven) observe(descriptor_of(r), sensed, h, pts, sensed.visible_voxels(cam, h));
     res.robots[r].stops.push_back({h, distance, static_cast<double>(seen_count) / total});
     res.curve.push_back({distance, static_cast<double>(seen_count) / total});
   };

@@ -93,6 +93,11 @@ ExploreResult explore(const ExploreScene& scene, const ExploreSettings& s, Strat
 // The OMPL ground planner on the scene's navigation map (robot radius, map bounds, seed).
 PlannerSettings ground_planner_settings(const ExploreScene& scene, const ExploreSettings& s);
 
+// Where the robots start: the free cell of the drivable region nearest the
+// cloud's centre (or `s.start`), and free cells close to it in sight of it.
+std::vector<Vec3> start_positions(const ExploreScene& scene, const ExploreSettings& s, const PathPlanner& planner,
+                                  int robots);
+
 // Points on the near-vertical faces of a mesh (facades), with their normals.
 PointCloud sample_facades(const TriMesh& mesh, double density, std::uint64_t seed, const std::string& source);
 

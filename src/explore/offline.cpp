@@ -46,14 +46,10 @@ ExploreResult offline_plan(const ExploreScene& sc, const ExploreSettings& s, int
   ro.seed = s.seed;
   Solution sol = run_solver(inst, inst.name, ro);
   if (report) *report = {poses.size(), inst.nnz(), sol.selected.size(), solver};
-  // Visit order on straight-line distances from the robots' common start.
-  ExploreResult res = explore(sc, [&] {
-    ExploreSettings z = s;
-    z.budget_m = 0;  // only to get the same start poses as the online runs
-    return z;
-  }(), Strategy::Random, robots);
-  std::vector<Vec3> starts;
-  for (const auto& r : res.robots) starts.push_back(r.stops.front().pose.t);
+  // Visit order on straight-line distances from the robots' common start
+  // (the online runs' start positions).
+  PathPlanner planner(sc.map, ground_planner_settings(sc, s));
+  const std::vector<Vec3> starts = start_positions(sc, s, planner, robots);
   const Vec3 depot = starts.front();
   const std::size_t n = sol.selected.size();
   DistanceMatrix d(n + 1, std::vector<double>(n + 1, 0));
@@ -64,7 +60,6 @@ ExploreResult offline_plan(const ExploreScene& sc, const ExploreSettings& s, int
   oo.robots = robots;
   Ordering ord = order_views(d, oo);
   // Drive: each robot observes its poses in order while its budget lasts.
-  PathPlanner planner(sc.map, ground_planner_settings(sc, s));
   ExploreResult out;
   out.strategy = Strategy::Offline;
   out.robots.resize(static_cast<std::size_t>(robots));

@@ -435,6 +435,7 @@ ReportSummary write_report(const ReportOptions& opt) {
     // Quality versus time per solver (first seed), per instance and rcc.
     for (double rcc : rccs)
       for (const auto& i : instances.items) {
+        const std::string name = fmt::format("quality-{}-rcc{}", i, rcc_text(rcc));
         std::string dat, cmds;
         int idx = 0;
         for (const auto& l : labels.items) {
@@ -449,21 +450,19 @@ ReportSummary write_report(const ReportOptions& opt) {
             if (std::isfinite(tp.objective)) block += fmt::format("{} {}\n", std::max(tp.time_s, 1e-4), tp.objective);
           block += fmt::format("{} {}\n", std::max(sol->time_s, 1e-4), sol->objective);
           dat += "# " + l + "\n" + block + "\n\n";
-          cmds += fmt::format("{}'{{DAT}}' index {} with steps title {}", idx ? ", " : "", idx, gp_quote(l));
+          cmds += fmt::format("{}'{}.dat' index {} with steps title {}", idx ? ", " : "", name, idx, gp_quote(l));
           ++idx;
         }
         if (!idx) continue;
-        std::string name = fmt::format("quality-{}-rcc{}", i, rcc_text(rcc));
         emit("plots/" + name + ".dat", dat);
-        std::string c2 = cmds;
-        for (std::size_t p; (p = c2.find("{DAT}")) != std::string::npos;) c2.replace(p, 5, name + ".dat");
         plots.push_back({name + ".png", fmt::format("set logscale x\nset xlabel 'seconds'\nset ylabel 'best objective'\n"
                                                     "set key outside right\nset title 'Quality versus time: {}, rcc = {}'\n"
-                                                    "plot {}\n", i, rcc_text(rcc), c2)});
+                                                    "plot {}\n", i, rcc_text(rcc), cmds)});
       }
     // Kaba Fig. 6: learning curves of the RL agents (first seed of each).
     for (double rcc : rccs)
       for (const auto& i : instances.items) {
+        const std::string name = fmt::format("learning-{}-rcc{}", i, rcc_text(rcc));
         std::string dat, cmds;
         int idx = 0;
         for (const auto& l : labels.items) {
@@ -478,14 +477,12 @@ ReportSummary write_report(const ReportOptions& opt) {
                 block += fmt::format("{} {}\n", p[0].get<double>(), p[1].get<double>());
             if (block.empty()) break;
             dat += "# " + l + "\n" + block + "\n\n";
-            cmds += fmt::format("{}'{}' index {} with lines title {}", idx ? ", " : "",
-                                fmt::format("learning-{}-rcc{}.dat", i, rcc_text(rcc)), idx, gp_quote(l));
+            cmds += fmt::format("{}'{}.dat' index {} with lines title {}", idx ? ", " : "", name, idx, gp_quote(l));
             ++idx;
             break;
           }
         }
         if (!idx) continue;
-        std::string name = fmt::format("learning-{}-rcc{}", i, rcc_text(rcc));
         emit("plots/" + name + ".dat", dat);
         plots.push_back({name + ".png", fmt::format("set xlabel 'episode'\nset ylabel 'views per episode (mean)'\n"
                                                     "set title 'Learning curves (Kaba Fig. 6): {}, rcc = {}'\nplot {}\n",
