@@ -1,218 +1,251 @@
 #include "solvers/boundary.hpp"
 
+#include <bit>
 #include <cmath>
 
 namespace vp {
 
+namespace {
+constexpr std::size_t words_for(std::size_t bits) { return (bits + 63) / 64; }
+}  // namespace
+
 BoundaryCover::BoundaryCover(const Instance& inst)
     : inst_(inst),
       q_(inst),
+      degree_(inst.num_edges(), 0),
+      gain0_(inst.num_views(), 0),
       selected_(inst.num_views(), 0),
       covered_(inst.num_faces(), 0),
-      edge_count_(inst.num_edges(), 0),
-      degree_(inst.num_edges(), 0),
-      overlap_(inst.num_views(), 0),
-      gain_(inst.num_views(), 0),
+      covered_bits_(words_for(inst.num_faces()), 0),
       d_bnd_(inst.num_views(), 0),
-      uncovered_(inst.num_views(), 0),
-      scratch_(inst.num_edges(), 0),
       edge_mark_(inst.num_edges(), 0),
-      inc_old_(inst.num_views(), 0),
-      inc_new_(inst.num_views(), 0) {
+      inc_(inst.num_views(), 0) {
   for (std::size_t e = 0; e < inst.num_edges(); ++e)
     degree_[e] = static_cast<std::int32_t>(inst.faces_of_edge(EdgeId(static_cast<std::int32_t>(e))).size());
-  // The empty state's boundary gains are instance constants: computed once.
-  empty_d_bnd_.resize(inst.num_views());
-  for (std::size_t j = 0; j < inst.num_views(); ++j) empty_d_bnd_[j] = compute_delta_boundary(j);
+  build_symmetric_differences();
+  // The empty state's boundary gains: every view's own perimeter L(S_j).
+  for (std::size_t e = 0; e < inst.num_edges(); ++e) apply_edge(e, 1.0);
+  d_bnd0_ = d_bnd_;
   reset();
+}
+
+void BoundaryCover::build_symmetric_differences() {
+  sd_offsets_.assign(inst_.num_edges() + 1, 0);
+  // Each face's view set as a bitset; the symmetric difference of an edge's
+  // two faces is then a few word XORs. The same pass sums the empty state's
+  // area gains, every view's own weight (exact sums of quantized weights, so
+  // the order does not matter).
+  const std::size_t w = words_for(inst_.num_views());
+  if (w == 0) return;
+  std::vector<std::uint64_t> bits(inst_.num_faces() * w, 0);
+  for (std::size_t i = 0; i < inst_.num_faces(); ++i) {
+    const double weight = q_.weight[i];
+    std::uint64_t* row = &bits[i * w];
+    std::size_t word = 0;
+    std::uint64_t cur = 0;
+    for (ViewId v : inst_.views_of(FaceId(static_cast<std::int32_t>(i)))) {  // sorted: words fill in order
+      const auto j = static_cast<std::size_t>(v.index());
+      gain0_[j] += weight;
+      if (j / 64 != word) {
+        row[word] = cur;
+        word = j / 64;
+        cur = 0;
+      }
+      cur |= std::uint64_t{1} << (j % 64);
+    }
+    row[word] = cur;
+  }
+  for (std::size_t e = 0; e < inst_.num_edges(); ++e) {
+    if (degree_[e] == 2) {
+      auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
+      const std::uint64_t* a = &bits[fs[0].index() * w];
+      const std::uint64_t* b = &bits[fs[1].index() * w];
+      for (std::size_t k = 0; k < w; ++k)
+        for (std::uint64_t x = a[k] ^ b[k]; x != 0; x &= x - 1)
+          sd_views_.push_back(ViewId(static_cast<std::int32_t>(k * 64 + static_cast<std::size_t>(std::countr_zero(x)))));
+    }
+    sd_offsets_[e + 1] = static_cast<std::int64_t>(sd_views_.size());
+  }
+}
+
+void BoundaryCover::build_view_bits() {
+  words_ = words_for(inst_.num_faces());
+  view_bits_.assign(inst_.num_views() * words_, 0);
+  for (std::size_t j = 0; j < inst_.num_views(); ++j)
+    for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j))))
+      view_bits_[j * words_ + f.index() / 64] |= std::uint64_t{1} << (f.index() % 64);
 }
 
 void BoundaryCover::reset() {
   std::fill(selected_.begin(), selected_.end(), 0);
   std::fill(covered_.begin(), covered_.end(), 0);
-  std::fill(edge_count_.begin(), edge_count_.end(), 0);
-  std::fill(overlap_.begin(), overlap_.end(), 0);
-  d_bnd_ = empty_d_bnd_;
+  std::fill(covered_bits_.begin(), covered_bits_.end(), 0);
+  gain_ = gain0_;
+  d_bnd_ = d_bnd0_;
   stale_ = false;
-  // Area gains in face order, the same arithmetic as greedy_order (so that
-  // NBV(0) reproduces Chvatal's greedy bit for bit).
-  for (std::size_t j = 0; j < inst_.num_views(); ++j) {
-    double g = 0;
-    auto fs = inst_.faces_of(ViewId(static_cast<std::int32_t>(j)));
-    for (FaceId f : fs) g += q_.weight[f.index()];
-    gain_[j] = g;
-    uncovered_[j] = static_cast<std::int32_t>(fs.size());
-  }
   order_.clear();
   area_ = boundary_ = 0;
 }
 
-double BoundaryCover::compute_delta_boundary(std::size_t j) {
-  double dl = 0;
-  touched_.clear();
-  for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j)))) {
-    if (covered_[f.index()]) continue;
-    for (EdgeId e : inst_.edges_of(f))
-      if (scratch_[e.index()]++ == 0) touched_.push_back(e.value());
+void BoundaryCover::apply_edge(std::size_t e, double sign) {
+  const auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
+  const double len = sign * q_.length[e];
+  if (fs.size() == 1) {
+    if (covered_[fs[0].index()] != 1) add_to(inst_.views_of(fs[0]), len);
+  } else if (fs.size() == 2) {
+    const bool c0 = covered_[fs[0].index()] == 1, c1 = covered_[fs[1].index()] == 1;
+    if (!c0 && !c1)
+      add_to({sd_views_.data() + sd_offsets_[e], sd_views_.data() + sd_offsets_[e + 1]}, len);
+    else if (c0 && !c1)
+      add_to(inst_.views_of(fs[1]), -len);
+    else if (!c0 && c1)
+      add_to(inst_.views_of(fs[0]), -len);
+  } else if (fs.size() > 2) {
+    apply_nonmanifold(e, sign, false);
   }
-  for (auto e : touched_) {
-    int c = edge_count_[e];
-    dl += q_.length[e] * (static_cast<int>(on_boundary(e, c + scratch_[e])) - static_cast<int>(on_boundary(e, c)));
-    scratch_[e] = 0;
-  }
-  return dl;
 }
 
-double BoundaryCover::delta_boundary_from_scratch(ViewId v) {
-  return compute_delta_boundary(v.index()) * q_.length_quantum;
+void BoundaryCover::apply_nonmanifold(std::size_t e, double sign, bool with_new) {
+  // A view's change depends on how many of the edge's uncovered faces it sees.
+  const auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
+  const double len = sign * q_.length[e];
+  auto is_covered = [&](FaceId g) { return covered_[g.index()] == 1 || (with_new && covered_[g.index()] == 2); };
+  int c = 0;
+  for (FaceId g : fs) c += is_covered(g);
+  touched_views_.clear();
+  for (FaceId g : fs) {
+    if (is_covered(g)) continue;
+    for (ViewId w : inst_.views_of(g))
+      if (inc_[w.index()]++ == 0) touched_views_.push_back(w.value());
+  }
+  const int before = on_boundary(e, c);
+  for (auto w : touched_views_) {
+    d_bnd_[w] += len * (static_cast<int>(on_boundary(e, c + inc_[w])) - before);
+    inc_[w] = 0;
+  }
 }
 
-double BoundaryCover::gain_q(ViewId v) const { return uncovered_[v.index()] > 0 ? gain_[v.index()] : 0.0; }
-
-double BoundaryCover::delta_area(ViewId v) { return gain_q(v) * q_.area_quantum; }
+void BoundaryCover::transition_edge(std::size_t e) {
+  // covered_: 1 covered before this selection, 2 newly covered by it, 0 not.
+  const auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
+  const double len = q_.length[e];
+  if (fs.size() == 1) {
+    add_to(inst_.views_of(fs[0]), -len);  // its face is newly covered
+  } else if (fs.size() == 2) {
+    const char s0 = covered_[fs[0].index()], s1 = covered_[fs[1].index()];
+    if (s0 != 1 && s1 != 1) {  // neither covered before
+      add_to({sd_views_.data() + sd_offsets_[e], sd_views_.data() + sd_offsets_[e + 1]}, -len);
+      if (s1 == 0) add_to(inst_.views_of(fs[1]), -len);       // now f0 covered, f1 not
+      else if (s0 == 0) add_to(inst_.views_of(fs[0]), -len);  // now f1 covered, f0 not
+    } else if (s0 == 1 && s1 == 2) {
+      add_to(inst_.views_of(fs[1]), len);  // was half covered, now closed
+    } else if (s1 == 1 && s0 == 2) {
+      add_to(inst_.views_of(fs[0]), len);
+    }
+  } else if (fs.size() > 2) {
+    apply_nonmanifold(e, -1.0, false);
+    apply_nonmanifold(e, 1.0, true);
+  }
+}
 
 bool BoundaryCover::meets(double required) const {
   return area_ >= q_.required(required, inst_.num_faces());
 }
 
+double BoundaryCover::boundary() {
+  if (stale_) refresh();
+  return boundary_ * q_.length_quantum;
+}
+
+double BoundaryCover::delta_area(ViewId v) { return gain_q(v) * q_.area_quantum; }
+
 double BoundaryCover::delta_boundary(ViewId v) {
-  ensure_fresh();
+  if (stale_) refresh();
   return d_bnd_[v.index()] * q_.length_quantum;
 }
 
-void BoundaryCover::ensure_fresh() {
-  if (!stale_) return;
+void BoundaryCover::refresh() {
   stale_ = false;
-  for (std::size_t j = 0; j < inst_.num_views(); ++j)
-    if (!selected_[j]) d_bnd_[j] = compute_delta_boundary(j);
+  std::fill(d_bnd_.begin(), d_bnd_.end(), 0.0);
+  boundary_ = 0;
+  for (std::size_t e = 0; e < inst_.num_edges(); ++e) {
+    apply_edge(e, 1.0);
+    int c = 0;
+    for (FaceId g : inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)))) c += covered_[g.index()];
+    if (on_boundary(e, c)) boundary_ += q_.length[e];
+  }
+  // Area gains from the bitsets: only the uncovered faces of each view are
+  // visited, few once most of the surface is covered.
+  if (view_bits_.empty()) build_view_bits();
+  for (std::size_t j = 0; j < inst_.num_views(); ++j) {
+    const std::uint64_t* vb = &view_bits_[j * words_];
+    double g = 0;
+    for (std::size_t k = 0; k < words_; ++k)
+      for (std::uint64_t x = vb[k] & ~covered_bits_[k]; x != 0; x &= x - 1)
+        g += q_.weight[k * 64 + static_cast<std::size_t>(std::countr_zero(x))];
+    gain_[j] = g;
+  }
 }
 
 void BoundaryCover::select_lazy(ViewId v) {
   if (selected_[v.index()]) return;
-  if (!stale_) boundary_ += d_bnd_[v.index()];
-  else boundary_ += compute_delta_boundary(v.index());
-  area_ += gain_q(v);
   selected_[v.index()] = 1;
   order_.push_back(v);
   for (FaceId f : inst_.faces_of(v)) {
     if (covered_[f.index()]) continue;
     covered_[f.index()] = 1;
-    for (EdgeId e : inst_.edges_of(f)) ++edge_count_[e.index()];
-    for (ViewId w : inst_.views_of(f)) {
-      ++overlap_[w.index()];
-      gain_[w.index()] -= q_.weight[f.index()];
-      --uncovered_[w.index()];
-    }
+    covered_bits_[f.index() / 64] |= std::uint64_t{1} << (f.index() % 64);
+    area_ += q_.weight[f.index()];
   }
   stale_ = true;
 }
 
 void BoundaryCover::select(ViewId v) {
   if (selected_[v.index()]) return;
-  ensure_fresh();
+  if (stale_) refresh();
   area_ += gain_q(v);
   boundary_ += d_bnd_[v.index()];
   selected_[v.index()] = 1;
   order_.push_back(v);
+  // The edges around the newly covered faces change state: each moves every
+  // view's boundary gain by its new contribution minus its old one.
   const std::int32_t stamp = ++stamp_;
-  // 1. Edges of the newly covered faces: for each, the views that see one of
-  //    its still-uncovered faces lose their old contribution of that edge.
-  //    Faces are marked covered afterwards, so "uncovered before" is the
-  //    current flag and "uncovered after" excludes v's faces.
   touched_.clear();
   for (FaceId f : inst_.faces_of(v)) {
     if (covered_[f.index()]) continue;
+    covered_[f.index()] = 2;  // newly covered (transition_edge tells old from new)
     for (EdgeId e : inst_.edges_of(f))
       if (edge_mark_[e.index()] != stamp) {
         edge_mark_[e.index()] = stamp;
         touched_.push_back(e.value());
       }
   }
-  // Mark v's faces with a temporary covered flag 2 ("covered by this step").
-  for (FaceId f : inst_.faces_of(v))
-    if (!covered_[f.index()]) covered_[f.index()] = 2;
-  for (auto e : touched_) {
-    const int c_old = edge_count_[e];
-    const auto faces = inst_.faces_of_edge(EdgeId(e));
-    int newly = 0;
-    for (FaceId g : faces) newly += covered_[g.index()] == 2;
-    const int c_new = c_old + newly;
-    const double len = q_.length[e];
-    // Contribution of edge e to a view's boundary gain, given how many of the
-    // edge's faces the view would newly cover before (io) and after (in).
-    auto contrib = [&](int io, int in) {
-      double before = static_cast<int>(on_boundary(e, c_old + io)) - static_cast<int>(on_boundary(e, c_old));
-      double after = static_cast<int>(on_boundary(e, c_new + in)) - static_cast<int>(on_boundary(e, c_new));
-      return len * (after - before);
-    };
-    if (faces.size() <= 2) {
-      // The common case: one or two faces. Views of each face fall in three
-      // classes (this face only, the other only, both) with one change each;
-      // a merge of the two sorted view lists applies them.
-      const char c1 = covered_[faces[0].index()];
-      const char c2 = faces.size() == 2 ? covered_[faces[1].index()] : 1;
-      const int o1 = c1 != 1, n1 = c1 == 0, o2 = c2 != 1, n2 = c2 == 0;
-      const double d1 = o1 ? contrib(o1, n1) : 0, d2 = o2 ? contrib(o2, n2) : 0;
-      const double d12 = (o1 || o2) ? contrib(o1 + o2, n1 + n2) : 0;
-      auto v1 = o1 ? inst_.views_of(faces[0]) : std::span<const ViewId>{};
-      auto v2 = o2 ? inst_.views_of(faces[1]) : std::span<const ViewId>{};
-      std::size_t a = 0, b = 0;
-      while (a < v1.size() && b < v2.size()) {
-        if (v1[a] < v2[b]) d_bnd_[v1[a++].index()] += d1;
-        else if (v2[b] < v1[a]) d_bnd_[v2[b++].index()] += d2;
-        else {
-          d_bnd_[v1[a].index()] += d12;
-          ++a, ++b;
-        }
-      }
-      for (; a < v1.size(); ++a) d_bnd_[v1[a].index()] += d1;
-      for (; b < v2.size(); ++b) d_bnd_[v2[b].index()] += d2;
-    } else {  // non-manifold edge: count per view
-      touched_views_.clear();
-      for (FaceId g : faces) {
-        char cg = covered_[g.index()];
-        if (cg == 1) continue;  // covered before: contributes to no view's increment
-        for (ViewId w : inst_.views_of(g)) {
-          if (inc_old_[w.index()] == 0 && inc_new_[w.index()] == 0) touched_views_.push_back(w.value());
-          ++inc_old_[w.index()];
-          if (cg == 0) ++inc_new_[w.index()];
-        }
-      }
-      for (auto w : touched_views_) {
-        d_bnd_[w] += contrib(inc_old_[w], inc_new_[w]);
-        inc_old_[w] = inc_new_[w] = 0;
-      }
-    }
-    edge_count_[e] = c_new;
-  }
-  // 2. Cover the faces; area gains and overlap counts by decrement.
+  for (auto e : touched_) transition_edge(static_cast<std::size_t>(e));
   for (FaceId f : inst_.faces_of(v)) {
     if (covered_[f.index()] != 2) continue;
     covered_[f.index()] = 1;
-    for (ViewId w : inst_.views_of(f)) {
-      ++overlap_[w.index()];
-      gain_[w.index()] -= q_.weight[f.index()];
-      --uncovered_[w.index()];
-    }
+    covered_bits_[f.index() / 64] |= std::uint64_t{1} << (f.index() % 64);
+    const double w = q_.weight[f.index()];
+    for (ViewId u : inst_.views_of(f)) gain_[u.index()] -= w;
   }
 }
 
 double BoundaryCover::score(ViewId v, double lambda) {
-  ensure_fresh();
   double a = area_ + gain_q(v);  // quanta: the constant scale does not change the argmax
   double l = boundary_ + d_bnd_[v.index()];
-  double s = (lambda == 0 || l <= 0) ? a : a / std::pow(l, lambda);
+  double s = (lambda == 0 || l <= 0) ? a : lambda == 1 ? a / l : a / std::pow(l, lambda);
   return s / inst_.view_cost[v.index()];
 }
 
 ViewId BoundaryCover::nbv(double lambda) {
+  if (stale_) refresh();
   const std::size_t n = inst_.num_views();
   const bool restrict = lambda != 0 && !order_.empty();
   for (int pass = restrict ? 0 : 1; pass < 2; ++pass) {
     ViewId best(-1);
     double best_s = -1;
     for (std::size_t j = 0; j < n; ++j) {
-      if (selected_[j] || (pass == 0 && overlap_[j] == 0)) continue;
+      if (selected_[j] || (pass == 0 && gain_[j] == gain0_[j])) continue;
       ViewId v(static_cast<std::int32_t>(j));
       double da = gain_q(v);
       if (!(da > 0)) continue;
@@ -233,10 +266,34 @@ double BoundaryCover::boundary_from_scratch() const {
   double l = 0;
   for (std::size_t e = 0; e < inst_.num_edges(); ++e) {
     int c = 0;
-    for (FaceId f : inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)))) c += covered_[f.index()];
+    for (FaceId f : inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)))) c += covered_[f.index()] == 1;
     if (on_boundary(e, c)) l += q_.length[e];
   }
   return l * q_.length_quantum;
+}
+
+double BoundaryCover::delta_boundary_from_scratch(ViewId v) {
+  // Every edge around an uncovered face of v, its covered count before and
+  // after adding v, straight from the boundary rule.
+  std::vector<char> in_v(inst_.num_faces(), 0);
+  for (FaceId f : inst_.faces_of(v)) in_v[f.index()] = 1;
+  std::vector<char> seen(inst_.num_edges(), 0);
+  double dl = 0;
+  for (FaceId f : inst_.faces_of(v)) {
+    if (covered_[f.index()] == 1) continue;
+    for (EdgeId e : inst_.edges_of(f)) {
+      if (seen[e.index()]) continue;
+      seen[e.index()] = 1;
+      int before = 0, after = 0;
+      for (FaceId g : inst_.faces_of_edge(e)) {
+        before += covered_[g.index()] == 1;
+        after += covered_[g.index()] == 1 || in_v[g.index()];
+      }
+      dl += q_.length[e.index()] * (static_cast<int>(on_boundary(e.index(), after)) -
+                                    static_cast<int>(on_boundary(e.index(), before)));
+    }
+  }
+  return dl * q_.length_quantum;
 }
 
 }  // namespace vp

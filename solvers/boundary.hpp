@@ -9,7 +9,21 @@
 // a mesh-boundary edge when its face is covered). A non-manifold edge (d > 2)
 // counts as boundary while it is partially covered: the covered sheet has a
 // rim there. Without adjacency (OR-Library) L = 0 and L^lambda is taken as 1.
+//
+// Why the boundary gains are cheap to keep exact. For an interior edge e = (f, g)
+// the change of L when view w is added depends only on e's covered state:
+//   neither face covered: +len for the views that see exactly one of f, g
+//                         (the symmetric difference of their view sets);
+//   f covered, g not:     -len for the views that see g;
+//   both covered:         nothing.
+// (A mesh-boundary edge: +len for the views of its face while it is uncovered.)
+// Neighbouring faces are seen by nearly the same views, so the symmetric
+// differences are short lists, computed once per instance; a selection then
+// costs work in proportion to the perimeter of the newly covered region, not
+// its area. The area gains are kept by decrement (each face-view pair once per
+// run).
 #pragma once
+#include <cstdint>
 #include <vector>
 
 #include "instance/instance.hpp"
@@ -27,20 +41,17 @@ class BoundaryCover {
   // exactly on the quantized weights (solvers/quantize.hpp).
   bool meets(double required) const;
   void select(ViewId v);
-  // Like select, but leaves the boundary gains stale; they are recomputed for
-  // all views on the next use. Cheaper when several views are replayed at once
-  // (the RL environment rebuilding a state).
+  // Like select, but only covers the faces; every gain is recomputed from the
+  // covered state on its next use (one refresh for a batch of selections: the
+  // RL environment rebuilding a state). Same values as select, bit for bit.
   void select_lazy(ViewId v);
   bool selected(ViewId v) const { return selected_[v.index()]; }
   // A(X) and L(X) in true units (the quantized values times their quantum).
   double area() const { return area_ * q_.area_quantum; }
-  double boundary() const { return boundary_ * q_.length_quantum; }
+  double boundary();
   const std::vector<ViewId>& order() const { return order_; }
 
-  // Area and boundary change if v were added now. Both are kept exact for every
-  // view after each selection: the area gain by decrement, the boundary change
-  // by re-evaluating only the edges of newly covered faces for the views that
-  // see a face on them (about two passes over the face-view pairs per run).
+  // Area and boundary change if v were added now, exact for every view.
   double delta_area(ViewId v);
   double delta_boundary(ViewId v);
 
@@ -55,33 +66,56 @@ class BoundaryCover {
   // Returns ViewId(-1) when no view adds area.
   ViewId nbv(double lambda);
 
-  // L(X) and the boundary change of v recomputed from scratch (tests compare
-  // them with the incremental values).
+  // L(X) and the boundary change of v recomputed from scratch, edge by edge
+  // from the definition (tests compare them with the maintained values).
   double boundary_from_scratch() const;
   double delta_boundary_from_scratch(ViewId v);
 
  private:
-  double compute_delta_boundary(std::size_t j);
-  double gain_q(ViewId v) const;
+  void build_symmetric_differences();
+  void build_view_bits();
+  void refresh();  // recompute every gain from the covered state
+  // Adds sign x (edge e's contribution to every view's boundary gain in its
+  // current covered state); covered_ flags 1 count as covered.
+  void apply_edge(std::size_t e, double sign);
+  // Flag 1 counts as covered; flag 2 (newly covered) too when with_new.
+  void apply_nonmanifold(std::size_t e, double sign, bool with_new);
+  // During select: the edge's change from its old state (flags 1 covered) to
+  // its new one (flags 1 and 2 covered), applied to every view's boundary gain.
+  void transition_edge(std::size_t e);
+  void add_to(std::span<const ViewId> views, double d) {
+    for (ViewId w : views) d_bnd_[w.index()] += d;
+  }
+  double gain_q(ViewId v) {
+    if (stale_) refresh();
+    return gain_[v.index()];
+  }
   bool on_boundary(std::size_t e, int covered) const {
     int d = static_cast<int>(degree_[e]);
     return covered >= 1 && (covered < d || d == 1);
   }
+
   const Instance& inst_;
   Quantized q_;
-  std::vector<char> selected_, covered_;
-  std::vector<int> edge_count_;
   std::vector<std::int32_t> degree_;
-  std::vector<int> overlap_;          // |S_j intersect F|
-  std::vector<double> gain_, d_bnd_;    // gain_: exact area gain, maintained by decrement
-  std::vector<std::int32_t> uncovered_;  // uncovered faces per view (exact zero test)
-  std::vector<double> empty_d_bnd_;  // L(S_j): the boundary gains of the empty state
-  std::vector<int> scratch_;          // per-edge increments while evaluating
-  std::vector<std::int32_t> touched_, edge_mark_;
-  std::vector<int> inc_old_, inc_new_;  // per-view scratch while updating an edge
-  std::vector<std::int32_t> touched_views_;
+  // Per degree-2 edge: the views that see exactly one of its faces (CSR).
+  std::vector<std::int64_t> sd_offsets_;
+  std::vector<ViewId> sd_views_;
+  // The empty state's gains: instance constants, computed once.
+  std::vector<double> gain0_, d_bnd0_;
+  // Per-view face bitsets, built on the first lazy refresh only.
+  std::vector<std::uint64_t> view_bits_;
+  std::size_t words_ = 0;
+
+  std::vector<char> selected_, covered_;  // covered_: 0, 1, or 2 while a selection is applied
+  std::vector<std::uint64_t> covered_bits_;
+  // Quantized area gain and boundary change, per view. The gains are exact
+  // integers: zero when nothing of the view is left, and below gain0_ exactly
+  // when the view overlaps the covered part (Alg. 1's restriction).
+  std::vector<double> gain_, d_bnd_;
+  std::vector<std::int32_t> touched_, edge_mark_, touched_views_;
+  std::vector<int> inc_;                 // per-view scratch on non-manifold edges
   std::vector<ViewId> order_;
-  void ensure_fresh();
   double area_ = 0, boundary_ = 0;
   std::int32_t stamp_ = 0;
   bool stale_ = false;

@@ -125,6 +125,58 @@ TEST(LambdaGreedy, IncrementalBoundaryEqualsRecomputationAfterEveryStep) {
   }
 }
 
+// Random adjacency: edges with 1 to 4 faces (mesh-boundary, interior and
+// non-manifold), 70 views and 150 faces so that the bitsets span word borders.
+Instance random_adjacent_instance(std::mt19937& rng) {
+  Instance inst = random_instance(rng, 70, 150, true);
+  Instance out;
+  out.view_cost = inst.view_cost;
+  out.face_weight = inst.face_weight;
+  out.set_offsets = inst.set_offsets;
+  out.set_faces = inst.set_faces;
+  for (int e = 0; e < 260; ++e) {
+    const int d = e % 10 == 0 ? 3 + static_cast<int>(rng() % 2) : e % 7 == 0 ? 1 : 2;
+    std::vector<FaceId> fs;
+    while (static_cast<int>(fs.size()) < d) {
+      FaceId f(static_cast<std::int32_t>(rng() % 150));
+      if (std::find(fs.begin(), fs.end(), f) == fs.end()) fs.push_back(f);
+    }
+    std::sort(fs.begin(), fs.end());
+    out.edge_length.push_back(0.25 + static_cast<double>(rng() % 8));
+    out.edge_faces.insert(out.edge_faces.end(), fs.begin(), fs.end());
+    out.edge_offsets.push_back(static_cast<std::int64_t>(out.edge_faces.size()));
+  }
+  out.finalize("random-adjacent");
+  return out;
+}
+
+TEST(LambdaGreedy, MaintainedGainsEqualTheDefinitionOnRandomAdjacency) {
+  // After every selection the maintained boundary and every view's boundary
+  // gain equal the definition evaluated edge by edge, and a cover rebuilt by
+  // lazy replay (the RL environment's path) holds bit-identical gains.
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 6; ++trial) {
+    Instance inst = random_adjacent_instance(rng);
+    BoundaryCover bc(inst), lazy(inst);
+    for (int step = 0; step < 20; ++step) {
+      ViewId v(static_cast<std::int32_t>(rng() % inst.num_views()));
+      bc.select(v);
+      lazy.reset();
+      for (ViewId u : bc.order()) lazy.select_lazy(u);
+      ASSERT_EQ(bc.boundary(), bc.boundary_from_scratch()) << "trial " << trial << " step " << step;
+      ASSERT_EQ(bc.boundary(), lazy.boundary());
+      for (std::size_t j = 0; j < inst.num_views(); ++j) {
+        ViewId w(static_cast<std::int32_t>(j));
+        if (bc.selected(w)) continue;
+        ASSERT_EQ(bc.delta_boundary(w), bc.delta_boundary_from_scratch(w)) << "view " << j << " step " << step;
+        ASSERT_EQ(bc.delta_boundary(w), lazy.delta_boundary(w));
+        ASSERT_EQ(bc.delta_area(w), lazy.delta_area(w));
+      }
+      for (double lambda : {0.0, 1.0, 2.0}) ASSERT_EQ(bc.nbv(lambda), lazy.nbv(lambda));
+    }
+  }
+}
+
 TEST(LambdaGreedy, LambdaZeroEqualsGreedy) {
   Instance inst = knot_instance();
   for (double rcc : {1.0, 0.99, 0.9}) {
