@@ -7,6 +7,19 @@ namespace vp {
 
 namespace {
 constexpr std::size_t words_for(std::size_t bits) { return (bits + 63) / 64; }
+
+// Transposes a 64 x 64 bit matrix in place (bit c of row r <-> bit r of row c)
+// by swapping ever smaller off-diagonal blocks (Warren, Hacker's Delight,
+// §7-3): 6 rounds of 32 masked swaps instead of 4096 bit moves.
+void transpose64(std::uint64_t a[64]) {
+  std::uint64_t m = 0x00000000FFFFFFFFULL;
+  for (int j = 32; j != 0; j >>= 1, m ^= m << j)
+    for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
+      const std::uint64_t t = ((a[k] >> j) ^ a[k | j]) & m;
+      a[k] ^= t << j;
+      a[k | j] ^= t;
+    }
+}
 }  // namespace
 
 BoundaryCover::BoundaryCover(const Instance& inst)
@@ -18,10 +31,13 @@ BoundaryCover::BoundaryCover(const Instance& inst)
       covered_(inst.num_faces(), 0),
       covered_bits_(words_for(inst.num_faces()), 0),
       d_bnd_(inst.num_views(), 0),
+      fresh_(inst.num_views(), 0),
+      overlaps_(inst.num_views(), 0),
       edge_mark_(inst.num_edges(), 0),
       inc_(inst.num_views(), 0) {
   for (std::size_t e = 0; e < inst.num_edges(); ++e)
     degree_[e] = static_cast<std::int32_t>(inst.faces_of_edge(EdgeId(static_cast<std::int32_t>(e))).size());
+  build_view_bits();
   build_symmetric_differences();
   // The empty state's boundary gains: every view's own perimeter L(S_j).
   for (std::size_t e = 0; e < inst.num_edges(); ++e) apply_edge(e, 1.0);
@@ -31,30 +47,24 @@ BoundaryCover::BoundaryCover(const Instance& inst)
 
 void BoundaryCover::build_symmetric_differences() {
   sd_offsets_.assign(inst_.num_edges() + 1, 0);
-  // Each face's view set as a bitset; the symmetric difference of an edge's
-  // two faces is then a few word XORs. The same pass sums the empty state's
-  // area gains, every view's own weight (exact sums of quantized weights, so
-  // the order does not matter).
+  // Each face's view set as a bitset (the transpose of the view bitsets, in
+  // 64 x 64 blocks); the symmetric difference of an edge's two faces is then a
+  // few word XORs.
   const std::size_t w = words_for(inst_.num_views());
   if (w == 0) return;
   std::vector<std::uint64_t> bits(inst_.num_faces() * w, 0);
-  for (std::size_t i = 0; i < inst_.num_faces(); ++i) {
-    const double weight = q_.weight[i];
-    std::uint64_t* row = &bits[i * w];
-    std::size_t word = 0;
-    std::uint64_t cur = 0;
-    for (ViewId v : inst_.views_of(FaceId(static_cast<std::int32_t>(i)))) {  // sorted: words fill in order
-      const auto j = static_cast<std::size_t>(v.index());
-      gain0_[j] += weight;
-      if (j / 64 != word) {
-        row[word] = cur;
-        word = j / 64;
-        cur = 0;
+  std::uint64_t block[64];
+  for (std::size_t vb = 0; vb < w; ++vb)
+    for (std::size_t fb = 0; fb < words_; ++fb) {
+      for (std::size_t r = 0; r < 64; ++r) {
+        const std::size_t j = vb * 64 + r;
+        block[r] = j < inst_.num_views() ? view_bits_[j * words_ + fb] : 0;
       }
-      cur |= std::uint64_t{1} << (j % 64);
+      transpose64(block);
+      for (std::size_t c = 0; c < 64 && fb * 64 + c < inst_.num_faces(); ++c) bits[(fb * 64 + c) * w + vb] = block[c];
     }
-    row[word] = cur;
-  }
+  std::vector<ViewId> sd;
+  sd.reserve(inst_.num_edges() * 8);
   for (std::size_t e = 0; e < inst_.num_edges(); ++e) {
     if (degree_[e] == 2) {
       auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
@@ -62,25 +72,82 @@ void BoundaryCover::build_symmetric_differences() {
       const std::uint64_t* b = &bits[fs[1].index() * w];
       for (std::size_t k = 0; k < w; ++k)
         for (std::uint64_t x = a[k] ^ b[k]; x != 0; x &= x - 1)
-          sd_views_.push_back(ViewId(static_cast<std::int32_t>(k * 64 + static_cast<std::size_t>(std::countr_zero(x)))));
+          sd.push_back(ViewId(static_cast<std::int32_t>(k * 64 + static_cast<std::size_t>(std::countr_zero(x)))));
     }
-    sd_offsets_[e + 1] = static_cast<std::int64_t>(sd_views_.size());
+    sd_offsets_[e + 1] = static_cast<std::int64_t>(sd.size());
   }
+  sd_views_ = std::move(sd);
 }
 
 void BoundaryCover::build_view_bits() {
+  // Every view's faces as a bitset over the faces, and the empty state's area
+  // gains, every view's own weight, in the same pass (exact sums of quantized
+  // weights, so the order does not matter).
   words_ = words_for(inst_.num_faces());
   view_bits_.assign(inst_.num_views() * words_, 0);
-  for (std::size_t j = 0; j < inst_.num_views(); ++j)
-    for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j))))
-      view_bits_[j * words_ + f.index() / 64] |= std::uint64_t{1} << (f.index() % 64);
+  for (std::size_t j = 0; j < inst_.num_views(); ++j) {
+    std::uint64_t* row = &view_bits_[j * words_];
+    std::int64_t g = 0;  // integer quanta: exact, and no floating-point add chain
+    std::size_t word = 0;
+    std::uint64_t cur = 0;
+    for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j)))) {  // sorted
+      const auto i = static_cast<std::size_t>(f.index());
+      g += static_cast<std::int64_t>(q_.weight[i]);
+      if (i / 64 != word) {
+        row[word] = cur;
+        word = i / 64;
+        cur = 0;
+      }
+      cur |= std::uint64_t{1} << (i % 64);
+    }
+    if (words_ > 0) row[word] = cur;
+    gain0_[j] = static_cast<double>(g);
+  }
+}
+
+double BoundaryCover::exact_gain(std::size_t j) {
+  if (fresh_[j] != epoch_) {
+    if (open_epoch_ != epoch_) {  // drop the words that became fully covered
+      std::erase_if(open_words_, [&](std::int32_t k) { return covered_bits_[k] == ~std::uint64_t{0}; });
+      open_epoch_ = epoch_;
+    }
+    const std::uint64_t* vb = &view_bits_[j * words_];
+    std::int64_t g = 0;
+    for (auto k : open_words_)
+      for (std::uint64_t x = vb[k] & ~covered_bits_[k]; x != 0; x &= x - 1)
+        g += static_cast<std::int64_t>(q_.weight[static_cast<std::size_t>(k) * 64 + static_cast<std::size_t>(std::countr_zero(x))]);
+    gain_[j] = static_cast<double>(g);
+    fresh_[j] = epoch_;
+    if (g < gain0_[j]) overlaps_[j] = 1;
+  }
+  return gain_[j];
+}
+
+bool BoundaryCover::overlaps(std::size_t j) {
+  if (overlaps_[j]) return true;
+  const std::uint64_t* vb = &view_bits_[j * words_];
+  for (std::size_t k = 0; k < words_; ++k)
+    if (vb[k] & covered_bits_[k]) {
+      overlaps_[j] = 1;
+      return true;
+    }
+  return false;
 }
 
 void BoundaryCover::reset() {
   std::fill(selected_.begin(), selected_.end(), 0);
   std::fill(covered_.begin(), covered_.end(), 0);
   std::fill(covered_bits_.begin(), covered_bits_.end(), 0);
+  // Bits past the last face count as covered, so that a word is full exactly
+  // when all its faces are covered.
+  if (inst_.num_faces() % 64 != 0) covered_bits_.back() = ~std::uint64_t{0} << (inst_.num_faces() % 64);
+  open_words_.resize(words_);
+  for (std::size_t k = 0; k < words_; ++k) open_words_[k] = static_cast<std::int32_t>(k);
+  std::fill(overlaps_.begin(), overlaps_.end(), 0);
   gain_ = gain0_;
+  ++epoch_;
+  open_epoch_ = epoch_;
+  std::fill(fresh_.begin(), fresh_.end(), epoch_);
   d_bnd_ = d_bnd0_;
   stale_ = false;
   order_.clear();
@@ -157,7 +224,7 @@ double BoundaryCover::boundary() {
   return boundary_ * q_.length_quantum;
 }
 
-double BoundaryCover::delta_area(ViewId v) { return gain_q(v) * q_.area_quantum; }
+double BoundaryCover::delta_area(ViewId v) { return exact_gain(v.index()) * q_.area_quantum; }
 
 double BoundaryCover::delta_boundary(ViewId v) {
   if (stale_) refresh();
@@ -174,17 +241,6 @@ void BoundaryCover::refresh() {
     for (FaceId g : inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)))) c += covered_[g.index()];
     if (on_boundary(e, c)) boundary_ += q_.length[e];
   }
-  // Area gains from the bitsets: only the uncovered faces of each view are
-  // visited, few once most of the surface is covered.
-  if (view_bits_.empty()) build_view_bits();
-  for (std::size_t j = 0; j < inst_.num_views(); ++j) {
-    const std::uint64_t* vb = &view_bits_[j * words_];
-    double g = 0;
-    for (std::size_t k = 0; k < words_; ++k)
-      for (std::uint64_t x = vb[k] & ~covered_bits_[k]; x != 0; x &= x - 1)
-        g += q_.weight[k * 64 + static_cast<std::size_t>(std::countr_zero(x))];
-    gain_[j] = g;
-  }
 }
 
 void BoundaryCover::select_lazy(ViewId v) {
@@ -197,13 +253,14 @@ void BoundaryCover::select_lazy(ViewId v) {
     covered_bits_[f.index() / 64] |= std::uint64_t{1} << (f.index() % 64);
     area_ += q_.weight[f.index()];
   }
+  ++epoch_;
   stale_ = true;
 }
 
 void BoundaryCover::select(ViewId v) {
   if (selected_[v.index()]) return;
   if (stale_) refresh();
-  area_ += gain_q(v);
+  area_ += exact_gain(v.index());
   boundary_ += d_bnd_[v.index()];
   selected_[v.index()] = 1;
   order_.push_back(v);
@@ -225,39 +282,56 @@ void BoundaryCover::select(ViewId v) {
     if (covered_[f.index()] != 2) continue;
     covered_[f.index()] = 1;
     covered_bits_[f.index() / 64] |= std::uint64_t{1} << (f.index() % 64);
-    const double w = q_.weight[f.index()];
-    for (ViewId u : inst_.views_of(f)) gain_[u.index()] -= w;
   }
+  ++epoch_;
+}
+
+double BoundaryCover::score_with(std::size_t j, double gain, double lambda) const {
+  // lambda = 0: the greedy score (gain per cost), without the constant A so
+  // that ties and rounding match Chvatal's greedy exactly. Otherwise eq. 3 in
+  // quanta (the constant scale does not change the argmax). Non-decreasing in
+  // the gain, so a stale (larger) gain gives an upper bound of the score.
+  if (lambda == 0) return gain / inst_.view_cost[j];
+  const double a = area_ + gain, l = boundary_ + d_bnd_[j];
+  const double s = l <= 0 ? a : lambda == 1 ? a / l : a / std::pow(l, lambda);
+  return s / inst_.view_cost[j];
 }
 
 double BoundaryCover::score(ViewId v, double lambda) {
-  double a = area_ + gain_q(v);  // quanta: the constant scale does not change the argmax
-  double l = boundary_ + d_bnd_[v.index()];
-  double s = (lambda == 0 || l <= 0) ? a : lambda == 1 ? a / l : a / std::pow(l, lambda);
-  return s / inst_.view_cost[v.index()];
+  if (stale_) refresh();
+  return score_with(v.index(), exact_gain(v.index()), lambda);
 }
 
 ViewId BoundaryCover::nbv(double lambda) {
   if (stale_) refresh();
   const std::size_t n = inst_.num_views();
   const bool restrict = lambda != 0 && !order_.empty();
+  // Lazy evaluation (Minoux's accelerated greedy): area gains only shrink as
+  // coverage grows, so each view's last exact gain bounds its score from
+  // above. Candidates come off a max-heap ordered by (score, lowest id);
+  // a stale top is re-evaluated and pushed back, a fresh top is the exact
+  // argmax, ties to the lowest id, as a full scan would find.
+  auto later = [](const Candidate& x, const Candidate& y) {
+    return x.score < y.score || (x.score == y.score && x.view > y.view);
+  };
   for (int pass = restrict ? 0 : 1; pass < 2; ++pass) {
-    ViewId best(-1);
-    double best_s = -1;
+    heap_.clear();
     for (std::size_t j = 0; j < n; ++j) {
-      if (selected_[j] || (pass == 0 && gain_[j] == gain0_[j])) continue;
-      ViewId v(static_cast<std::int32_t>(j));
-      double da = gain_q(v);
-      if (!(da > 0)) continue;
-      // lambda = 0: the greedy score (gain per cost), compared without the
-      // constant A so that ties and rounding match Chvatal's greedy exactly.
-      double s = lambda == 0 ? da / inst_.view_cost[j] : score(v, lambda);
-      if (s > best_s) {
-        best_s = s;
-        best = v;
-      }
+      if (selected_[j] || !(gain_[j] > 0) || (pass == 0 && !overlaps(j))) continue;
+      heap_.push_back({score_with(j, gain_[j], lambda), static_cast<std::int32_t>(j)});
     }
-    if (best.value() >= 0) return best;
+    std::make_heap(heap_.begin(), heap_.end(), later);
+    while (!heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end(), later);
+      const Candidate top = heap_.back();
+      heap_.pop_back();
+      const auto j = static_cast<std::size_t>(top.view);
+      if (fresh_[j] == epoch_) return ViewId(top.view);
+      const double g = exact_gain(j);
+      if (!(g > 0)) continue;
+      heap_.push_back({score_with(j, g, lambda), top.view});
+      std::push_heap(heap_.begin(), heap_.end(), later);
+    }
   }
   return ViewId(-1);
 }

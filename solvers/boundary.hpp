@@ -74,7 +74,7 @@ class BoundaryCover {
  private:
   void build_symmetric_differences();
   void build_view_bits();
-  void refresh();  // recompute every gain from the covered state
+  void refresh();  // recompute every boundary gain from the covered state
   // Adds sign x (edge e's contribution to every view's boundary gain in its
   // current covered state); covered_ flags 1 count as covered.
   void apply_edge(std::size_t e, double sign);
@@ -86,10 +86,9 @@ class BoundaryCover {
   void add_to(std::span<const ViewId> views, double d) {
     for (ViewId w : views) d_bnd_[w.index()] += d;
   }
-  double gain_q(ViewId v) {
-    if (stale_) refresh();
-    return gain_[v.index()];
-  }
+  double exact_gain(std::size_t j);  // quantized, from the bitsets unless fresh
+  bool overlaps(std::size_t j);       // does view j see a covered face?
+  double score_with(std::size_t j, double gain, double lambda) const;
   bool on_boundary(std::size_t e, int covered) const {
     int d = static_cast<int>(degree_[e]);
     return covered >= 1 && (covered < d || d == 1);
@@ -103,16 +102,26 @@ class BoundaryCover {
   std::vector<ViewId> sd_views_;
   // The empty state's gains: instance constants, computed once.
   std::vector<double> gain0_, d_bnd0_;
-  // Per-view face bitsets, built on the first lazy refresh only.
+  // Per-view face bitsets: exact area gains visit only a view's uncovered faces.
   std::vector<std::uint64_t> view_bits_;
   std::size_t words_ = 0;
 
   std::vector<char> selected_, covered_;  // covered_: 0, 1, or 2 while a selection is applied
   std::vector<std::uint64_t> covered_bits_;
-  // Quantized area gain and boundary change, per view. The gains are exact
-  // integers: zero when nothing of the view is left, and below gain0_ exactly
-  // when the view overlaps the covered part (Alg. 1's restriction).
+  std::vector<std::int32_t> open_words_;  // words of covered_bits_ with an uncovered face
+  std::uint32_t open_epoch_ = 0;
+  // Quantized boundary change per view, exact after every selection; area
+  // gains exact when fresh_ == epoch_ (evaluated since the last coverage
+  // change), else an upper bound. Both are integers in quanta.
   std::vector<double> gain_, d_bnd_;
+  std::vector<std::uint32_t> fresh_;
+  std::uint32_t epoch_ = 0;
+  std::vector<char> overlaps_;  // known to see a covered face (monotone until reset)
+  struct Candidate {
+    double score;
+    std::int32_t view;
+  };
+  std::vector<Candidate> heap_;
   std::vector<std::int32_t> touched_, edge_mark_, touched_views_;
   std::vector<int> inc_;                 // per-view scratch on non-manifold edges
   std::vector<ViewId> order_;

@@ -364,13 +364,13 @@ class RlSolver final : public Solver {
     r.extra["best_during_training"] = best_train.empty() ? nlohmann::json(nullptr) : answer_json(inst, best_train);
     r.extra["training"] = {{"episodes", done},
                            {"episodes_total", agent.episodes_trained()},
-                           {"seconds", agent.seconds()},
-                           {"seconds_per_episode", done ? agent.seconds() / static_cast<double>(done) : 0.0},
-                           {"nbv_seconds", env.nbv_seconds()},
                            {"nbv_cache_states", env.cache_size()},
                            {"nbv_cache_misses", env.misses()},
                            {"plan_initial_view", start},
                            {"plan_length", plan_seq.size()}};
+    r.extra["timing"] = {{"training_s", agent.seconds()},
+                         {"seconds_per_episode", done ? agent.seconds() / static_cast<double>(done) : 0.0},
+                         {"nbv_s", env.nbv_seconds()}};
     if (!plan_ok) {
       r.status = SolveStatus::Infeasible;
       return r;

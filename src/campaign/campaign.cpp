@@ -151,7 +151,7 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
   json j = parse_json(text_in, path);
   check_keys(c, j, "top level",
              {"format", "name", "description", "instances", "solvers", "rcc", "seeds", "time_limit",
-              "timeout_grace", "memory_limit_mb", "tour"});
+              "iteration_limit", "timeout_grace", "memory_limit_mb", "tour"});
   if (!j.contains("format") || j["format"] != "vpbench-campaign/1")
     c.fail("format", "expected \"format\": \"vpbench-campaign/1\"");
   Campaign camp;
@@ -177,6 +177,8 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
       c.fail("seeds", "expected a count or a non-empty array of seeds");
   }
   if (j.contains("time_limit")) camp.time_limit = number(c, j["time_limit"], "time_limit", 1e-3, 1e7);
+  if (j.contains("iteration_limit"))
+    camp.iteration_limit = static_cast<std::int64_t>(number(c, j["iteration_limit"], "iteration_limit", 1, 1e15));
   if (j.contains("timeout_grace")) camp.timeout_grace = number(c, j["timeout_grace"], "timeout_grace", 0, 1e6);
   if (j.contains("memory_limit_mb") && !j["memory_limit_mb"].is_null())
     camp.memory_limit_mb = number(c, j["memory_limit_mb"], "memory_limit_mb", 1, 1e9);

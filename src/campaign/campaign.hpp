@@ -47,6 +47,7 @@ struct Campaign {
   std::vector<double> rcc{1.0};
   std::vector<std::uint64_t> seeds{1};
   double time_limit = 60;
+  std::int64_t iteration_limit = -1;  // per run, -1 = none (`vpbench solve --iteration-limit`)
   double timeout_grace = 10;        // a run is killed at time_limit * 1.1 + grace
   std::optional<double> memory_limit_mb;
   nlohmann::json tour;              // optional tour stage after each run (docs/formats.md; null: none)

@@ -134,11 +134,16 @@ std::vector<json> merge_records(const std::vector<std::string>& inputs) {
         throw InputError(f, "", fmt::format("records of campaign {} mixed with {} from {}", h, campaign, campaign_file));
       out.push_back(std::move(r));
     }
-  std::stable_sort(out.begin(), out.end(), [](const json& a, const json& b) {
-    return std::make_tuple(a.value("instance", ""), a.value("label", ""), a.value("rcc", 0.0), a.value("seed", 0)) <
-           std::make_tuple(b.value("instance", ""), b.value("label", ""), b.value("rcc", 0.0), b.value("seed", 0));
-  });
+  sort_records(out);
   return out;
+}
+
+void sort_records(std::vector<json>& records) {
+  auto key = [](const json& r) {
+    return std::make_tuple(r.value("instance", ""), r.value("label", ""), r.value("rcc", 0.0), r.value("seed", 0),
+                           r.value("run_id", ""));
+  };
+  std::sort(records.begin(), records.end(), [&](const json& a, const json& b) { return key(a) < key(b); });
 }
 
 void write_records(const std::vector<json>& records, const std::string& path) {

@@ -263,6 +263,8 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
     a.insert(a.end(), {"--rcc", fmt::format("{}", r.rcc), "--time-limit", fmt::format("{}", c.time_limit), "--seed",
                        std::to_string(r.seed), "-o", solution});
     if (cs.improve) a.push_back("--improve");
+    if (c.iteration_limit > 0) a.insert(a.end(), {"--iteration-limit", std::to_string(c.iteration_limit)});
+    if (opt.reproducible) a.push_back("--reproducible");
     return a;
   };
 
@@ -273,7 +275,8 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
     if (!opt.emit_jobs.empty())
       write_file_atomic(opt.emit_jobs, [&](std::ostream& o) {
         for (const auto& r : pending)
-          o << quote(self) << " compare " << quote(camp) << " -o " << quote(out) << " --run " << r.id << " -q\n";
+          o << quote(self) << " compare " << quote(camp) << " -o " << quote(out) << " --run " << r.id
+            << (opt.reproducible ? " --reproducible" : "") << " -q\n";
       });
     if (!opt.emit_slurm.empty()) {
       double minutes = std::ceil((c.time_limit * 1.1 + c.timeout_grace + 120) / 60.0);
@@ -287,7 +290,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
           << "M\n#SBATCH --output=" << out << "/logs/slurm-%A_%a.out\nset -euo pipefail\nRUNS=(";
         for (const auto& r : pending) o << "\n  " << r.id;
         o << "\n)\nexec " << quote(self) << " compare " << quote(camp) << " -o " << quote(out)
-          << " --run \"${RUNS[$SLURM_ARRAY_TASK_ID]}\" -q\n";
+          << " --run \"${RUNS[$SLURM_ARRAY_TASK_ID]}\"" << (opt.reproducible ? " --reproducible" : "") << " -q\n";
       });
       fs::permissions(opt.emit_slurm, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
     }
@@ -316,6 +319,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
     std::vector<std::string> args{opt.self_exe, "tour", instance_path(ci, opt.output_dir), a.solution, "-o", out,
                                   "--seed", std::to_string(a.run.seed), "-q"};
     for (auto& f : tour_flags(c.tour)) args.push_back(f);
+    if (opt.reproducible) args.push_back("--reproducible");
     const double limit = c.tour.value("total_time", 600.0) + c.timeout_grace;
     pid_t pid = spawn(args, a.log, true);
     const auto t0 = Clock::now();
@@ -471,6 +475,14 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
     if (!c.tour.is_null() && (rec["status"] == "OPTIMAL" || rec["status"] == "FEASIBLE" || rec["status"] == "TIME_LIMIT"))
       rec["tour"] = tour_stage(a);
     rec["started"] = iso_now();
+    if (opt.reproducible) {
+      // What measures the execution, not the outcome (outcome_fields keeps the rest).
+      for (const char* k : {"time_s", "time_to_best_s", "wall_s", "memory_peak_mb"})
+        if (!rec[k].is_null()) rec[k] = 0;
+      rec["host"] = "";
+      rec["started"] = "";
+      if (rec.contains("tour") && rec["tour"].contains("planning_s")) rec["tour"]["planning_s"] = 0;
+    }
     auto& w = writers[record_path(a.run)];
     if (!w) w = std::make_unique<RecordWriter>(record_path(a.run));
     w->append(rec);
@@ -566,6 +578,15 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);
   sum.done = finished;
+  if (!sharded) {
+    // Complete: the records in their canonical order (they were appended in
+    // completion order, which depends on -j), replaced atomically.
+    writers.clear();
+    const std::string path = (dir / "results.jsonl").string();
+    std::vector<json> all = read_records(path, false).records;
+    sort_records(all);
+    write_records(all, path);
+  }
   if (!opt.quiet)
     fmt::print(stderr, "compare: {} runs done, {} failed, {} skipped (already recorded); results in {}\n", finished,
                sum.failed, sum.skipped, sharded ? (dir / "shards").string() : (dir / "results.jsonl").string());

@@ -20,6 +20,9 @@ struct CompareOptions {
   std::string emit_jobs;           // write one command per pending run here instead of running
   std::string emit_slurm;          // write a Slurm array script here instead of running
   bool quiet = false;
+  // Records and solution files without timings, host or dates, and in run-id
+  // order: the same campaign gives byte-identical files for any -j.
+  bool reproducible = false;
 };
 
 struct CompareSummary {

@@ -63,6 +63,7 @@ struct SolveArgs {
   bool no_reduce = false;
   std::string load_model, save_model, learning_log;
   bool improve = false;
+  bool reproducible = false;
 };
 int solve(const SolveArgs& a);
 int solvers(bool json);
@@ -91,7 +92,7 @@ struct CompareArgs {
   std::string campaign, output_dir, emit_jobs, emit_slurm;
   std::vector<std::string> runs;
   int jobs = 1;
-  bool quiet = false, list = false;
+  bool quiet = false, list = false, reproducible = false;
 };
 int compare(const CompareArgs& a);
 
@@ -116,6 +117,7 @@ struct TourArgs {
   double cell = 0, height_limit = -1, step = -1;
   std::size_t samples = 1500;
   std::uint32_t seed = 1;
+  bool reproducible = false;
 };
 int tour(const TourArgs& a);
 

@@ -47,6 +47,7 @@ int compare(const CompareArgs& a) {
   opt.emit_jobs = a.emit_jobs;
   opt.emit_slurm = a.emit_slurm;
   opt.quiet = a.quiet;
+  opt.reproducible = a.reproducible;
   CompareSummary s = run_campaign(c, opt);
   if (s.interrupted) return 130;
   return kExitOk;

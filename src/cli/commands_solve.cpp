@@ -111,6 +111,8 @@ int solve(const SolveArgs& a) {
   std::signal(SIGINT, previous);
   if (const char* env = std::getenv("VPBENCH_FAULT"); env && std::string(env) == "invalid:" + a.solver && !sol.selected.empty())
     sol.selected.pop_back();  // a solver whose answer misses what it claims (fault injection, docs/reliability.md)
+  const double seconds = sol.time_s;
+  if (a.reproducible) drop_measurements(sol);
   write_solution(sol, a.output);
   if (!a.learning_log.empty()) {
     // Kaba Fig. 6 as a typed log: one CSV row per block of episodes.
@@ -122,7 +124,7 @@ int solve(const SolveArgs& a) {
   if (!a.quiet) {
     std::string lb = sol.lower_bound ? fmt::format("{}", *sol.lower_bound) : "none";
     fmt::print(stderr, "{}: status {}, {} views, objective {}, coverage {:.6f}, lower bound {}, {:.3f} s -> {}\n",
-               sol.solver, to_string(sol.status), sol.selected.size(), sol.objective, sol.coverage, lb, sol.time_s,
+               sol.solver, to_string(sol.status), sol.selected.size(), sol.objective, sol.coverage, lb, seconds,
                a.output);
     if (sol.extra.contains("verification"))
       for (const auto& p : sol.extra["verification"]) fmt::print(stderr, "verification failed: {}\n", p.get<std::string>());

@@ -42,12 +42,14 @@ int tour(const TourArgs& a) {
   s.verbose = !a.quiet;
   TourPlan plan = plan_tours(inst, sol, fs::absolute(a.instance).string(), fs::absolute(a.solution).string(), s);
   json summary = evaluate_tour(inst, to_json(plan, nullptr), EvalOptions{}).summary;
+  const double planning_s = plan.planning_s;
+  if (a.reproducible) plan.planning_s = 0;
   write_tour(plan, summary, a.output);
   if (!a.quiet) {
     fmt::print(stderr, "tour: {} views, {} robot(s), total length {:.3f}, longest {:.3f} (nearest neighbour alone {:.3f}); "
                        "{} queries: {} straight, {} planned, {} via the start; {:.2f} s -> {}\n",
                summary["views"].get<std::size_t>(), plan.tours.size(), plan.total_length, plan.max_length, plan.nn_length,
-               plan.queries, plan.straight, plan.planned, plan.via_start, plan.planning_s, a.output);
+               plan.queries, plan.straight, plan.planned, plan.via_start, planning_s, a.output);
     for (ViewId v : plan.unreachable) fmt::print(stderr, "tour: view {} is unreachable (no collision-free path)\n", v.value());
   }
   return kExitOk;

@@ -95,6 +95,8 @@ int main(int argc, char** argv) {
   solve_c->add_option("--format", sv.format, "auto, vpi, orlib, rail")->capture_default_str();
   solve_c->add_flag("--no-reduce", sv.no_reduce, "Skip the exact instance reductions");
   solve_c->add_flag("--improve", sv.improve, "Afterwards: remove redundant views, then 2-for-1 swaps (any solver)");
+  solve_c->add_flag("--reproducible", sv.reproducible,
+                    "Write times as 0 (time_s, trace, timing): same seed and --iteration-limit -> byte-identical file");
   solve_c->add_option("--load-model", sv.load_model, "RL agents: start from these trained weights (resumes training)");
   solve_c->add_option("--save-model", sv.save_model, "RL agents: save the trained weights here");
   solve_c->add_option("--learning-log", sv.learning_log, "RL agents: write the learning curve (episode, mean views; "
@@ -134,6 +136,7 @@ int main(int argc, char** argv) {
   tour_c->add_option("--robots", tr.robots, "Number of robots")->check(CLI::Range(1, 1000))->capture_default_str();
   tour_c->add_option("--start", tr.start, "auto (a take-off point outside the scene), x,y,z, or view:ID")->capture_default_str();
   tour_c->add_flag("--closed", tr.closed, "Return to the start (closed tours)");
+  tour_c->add_flag("--reproducible", tr.reproducible, "Write planning_s as 0: the same command and seed give a byte-identical file");
   tour_c->add_option("--objective", tr.objective, "K robots: minmax (the longest tour) or sum")
       ->check(CLI::IsMember({"minmax", "sum"}))->capture_default_str();
   tour_c->add_option("--planner", tr.planner, "OMPL planner: prmstar, prm (roadmap reused), rrtconnect, rrtstar")
@@ -214,6 +217,9 @@ int main(int argc, char** argv) {
                                                       "(for GNU parallel), extract the instances, and stop");
   compare_c->add_option("--emit-slurm", cmp.emit_slurm, "Write a Slurm array script for the pending runs, and stop");
   compare_c->add_flag("--list", cmp.list, "Print the run ids and what they are, and stop");
+  compare_c->add_flag("--reproducible", cmp.reproducible,
+                      "Records and files without times, memory, host or dates (for runs bounded by iteration_limit: "
+                      "byte-identical results for any -j)");
   compare_c->add_flag("-q,--quiet", cmp.quiet, "No progress on stderr");
 
   MergeArgs mg;

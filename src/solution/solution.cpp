@@ -59,6 +59,12 @@ nlohmann::json to_json(const Solution& s) {
   return j;
 }
 
+void drop_measurements(Solution& s) {
+  s.time_s = 0;
+  for (auto& p : s.trace) p.time_s = 0;
+  s.extra.erase("timing");
+}
+
 Solution solution_from_json(const nlohmann::json& j, const std::string& src) {
   auto bad = [&](const std::string& field, const std::string& why) { throw InputError(src, "field \"" + field + "\"", why); };
   if (!j.is_object()) throw InputError(src, "", "a solution must be a JSON object");
