@@ -184,10 +184,12 @@ class IlpCbc final : public Solver {
         proven = pr == 1;
       }
     }
-    if (bound < 0) bound = 0;
-    if (integral_costs(inst))
-      bound = std::ceil(bound - 1e-6);  // integral objective
-    if (bound <= 0) bound = 0.0;          // no bound reported before the deadline
+    // With positive costs and rcc > 0 the optimum is positive: a bound <= 0
+    // means CBC reported none before the deadline (its root LP unfinished on
+    // large partial-cover models). Then there is no bound, rather than a
+    // vacuous 0.
+    const bool have_bound = bound > 0;
+    if (have_bound && integral_costs(inst)) bound = std::ceil(bound - 1e-6);  // integral objective
     // Keep the better of CBC's incumbent and the warm start (CBC may return
     // none when stopped before it accepted one).
     CoverState check(inst);
@@ -199,12 +201,14 @@ class IlpCbc final : public Solver {
     }
     double cost = 0;
     for (ViewId v : chosen) cost += inst.view_cost[v.index()];
-    bound = std::min(bound, cost);
     progress.improved(cost, "cbc");
-    progress.bound(bound, "cbc bound");
     r.selected = chosen;
-    r.lower_bound = bound;
-    proven = proven || cost <= bound + 1e-9;
+    if (have_bound) {
+      bound = std::min(bound, cost);
+      progress.bound(bound, "cbc bound");
+      r.lower_bound = bound;
+      proven = proven || cost <= bound + 1e-9;
+    }
     r.status = proven ? SolveStatus::Optimal : SolveStatus::TimeLimit;
     r.extra["cbc_nodes"] = nodes;
     return r;

@@ -19,11 +19,17 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 RecordFile read_records(const std::string& path, bool repair) {
+  if (!fs::exists(path)) return RecordFile{path, {}, 0};
+  if (!fs::is_regular_file(path)) throw InputError(path, "", "is not a regular file");
+  std::size_t good_end = 0;
+  RecordFile rf = parse_records(read_file(path), path, &good_end);
+  if (rf.dropped_partial && repair) fs::resize_file(path, good_end);
+  return rf;
+}
+
+RecordFile parse_records(std::string_view text, const std::string& path, std::size_t* good_end_out) {
   RecordFile rf;
   rf.path = path;
-  if (!fs::exists(path)) return rf;
-  if (!fs::is_regular_file(path)) throw InputError(path, "", "is not a regular file");
-  std::string text = read_file(path);
   std::size_t pos = 0, line = 0, good_end = 0;
   while (pos < text.size()) {
     ++line;
@@ -48,7 +54,7 @@ RecordFile read_records(const std::string& path, bool repair) {
     pos = nl + 1;
     good_end = pos;
   }
-  if (rf.dropped_partial && repair) fs::resize_file(path, good_end);
+  if (good_end_out) *good_end_out = good_end;
   return rf;
 }
 

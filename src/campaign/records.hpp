@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace vp {
@@ -20,6 +21,8 @@ struct RecordFile {
 // kill: it is dropped and, with `repair`, cut off the file so appends stay
 // line-aligned. Any other unparsable line is an InputError (file, line, reason).
 RecordFile read_records(const std::string& path, bool repair);
+// The same from text; *good_end (optional) receives the length of the complete lines.
+RecordFile parse_records(std::string_view text, const std::string& path, std::size_t* good_end = nullptr);
 
 // Appends one record as a line and makes it durable before returning.
 class RecordWriter {

@@ -260,22 +260,29 @@ void write_tour(const TourPlan& t, const json& summary, const std::string& path)
   write_file_atomic(path, [&](std::ostream& o) { o << j.dump(1) << '\n'; });
 }
 
-json read_tour(const std::string& path) {
-  json j = parse_json(read_file(path), path);
+json read_tour(const std::string& path) { return parse_tour(read_file(path), path); }
+
+json parse_tour(const std::string& text, const std::string& path) {
+  json j = parse_json(text, path);
   if (!j.is_object() || j.value("format", "") != "vpbench-tour/1")
     throw InputError(path, "format", "not a vpbench-tour/1 file");
   for (const char* k : {"instance", "instance_fingerprint", "tours", "total_length", "max_length", "unreachable"})
     if (!j.contains(k)) throw InputError(path, k, std::string("missing \"") + k + "\"");
+  auto distance = [](const json& v) { return v.is_number() && std::isfinite(v.get<double>()) && v.get<double>() >= 0; };
+  if (!j["instance_fingerprint"].is_string()) throw InputError(path, "instance_fingerprint", "expected a string");
+  for (const char* k : {"total_length", "max_length"})
+    if (!distance(j[k])) throw InputError(path, k, "expected a finite distance >= 0");
+  if (!j["unreachable"].is_array()) throw InputError(path, "unreachable", "expected an array");
   if (!j["tours"].is_array()) throw InputError(path, "tours", "expected an array");
   for (std::size_t r = 0; r < j["tours"].size(); ++r) {
     const json& t = j["tours"][r];
     std::string w = fmt::format("tours[{}]", r);
     if (!t.is_object() || !t.contains("views") || !t["views"].is_array() || !t.contains("arrival") ||
         !t["arrival"].is_array() || t["views"].size() != t["arrival"].size() || !t.contains("length") ||
-        !t["length"].is_number())
-      throw InputError(path, w, "needs views, arrival (same length) and length");
+        !distance(t["length"]))
+      throw InputError(path, w, "needs views, arrival (same length) and a finite length >= 0");
     for (std::size_t k = 0; k < t["views"].size(); ++k)
-      if (!t["views"][k].is_number_integer() || !t["arrival"][k].is_number())
+      if (!t["views"][k].is_number_integer() || !distance(t["arrival"][k]))
         throw InputError(path, fmt::format("{}.views[{}]", w, k), "expected a view id and its arrival distance");
   }
   return j;

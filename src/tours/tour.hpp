@@ -84,5 +84,6 @@ struct Evaluation {
 // `tour` is a parsed vpbench-tour/1 file.
 Evaluation evaluate_tour(const Instance& inst, const nlohmann::json& tour, const EvalOptions& opt);
 nlohmann::json read_tour(const std::string& path);
+nlohmann::json parse_tour(const std::string& text, const std::string& path);  // read_tour's checks, from text
 
 }  // namespace vp

@@ -10,12 +10,31 @@
 
 #include "core/error.hpp"
 #include "campaign/campaign.hpp"
+#include "campaign/records.hpp"
 #include "core/json.hpp"
 #include "explore/pointcloud.hpp"
 #include "instance/formats.hpp"
 #include "solution/solution.hpp"
 #include "solvers/rl/network.hpp"
+#include "tours/tour.hpp"
 #include "views/views.hpp"
+
+namespace {
+// The tour target evaluates what parses against this instance: 3 views over
+// 4 unit faces.
+const vp::Instance& tiny_instance() {
+  static const vp::Instance inst = [] {
+    vp::Instance i;
+    i.view_cost = {1, 1, 1};
+    i.face_weight = {1, 1, 1, 1};
+    i.set_offsets = {0, 2, 3, 5};
+    i.set_faces = {vp::FaceId(0), vp::FaceId(1), vp::FaceId(2), vp::FaceId(2), vp::FaceId(3)};
+    i.finalize("fuzz-tiny");
+    return i;
+  }();
+  return inst;
+}
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -40,6 +59,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)vp::parse_campaign(text, "fuzz/campaign.json");
 #elif VPBENCH_FUZZ_TARGET == 9
     (void)vp::parse_bal(text, "fuzz.bal");
+#elif VPBENCH_FUZZ_TARGET == 10
+    vp::RecordFile rf = vp::parse_records(text, "fuzz/results.jsonl");
+    for (const auto& r : rf.records) (void)vp::outcome_fields(r);
+    vp::sort_records(rf.records);
+#elif VPBENCH_FUZZ_TARGET == 11
+    nlohmann::json t = vp::parse_tour(text, "fuzz-tour.json");
+    t["instance_fingerprint"] = tiny_instance().fingerprint();  // reach the evaluation
+    vp::EvalOptions opt;
+    opt.budget = 2;
+    (void)vp::evaluate_tour(tiny_instance(), t, opt);
 #else
 #error "unknown VPBENCH_FUZZ_TARGET"
 #endif
