@@ -1,6 +1,9 @@
-// Solver speed on a ~300-view knot instance: greedy and lambda-greedy full runs
-// beside one pass over the instance's nonzeros (the floor any constructive
-// heuristic pays), measured in the same binary.
+// Solver speed on the ~300-view instances of bench_common.hpp (arg 0: the
+// knot, arg 1: the ~50k-face mesh): greedy and lambda-greedy full runs beside
+// one pass over the instance's nonzeros (the floor any constructive heuristic
+// pays), measured in the same binary; lambda-greedy split into its
+// per-instance set-up and its selection loop; the LP relaxation (Ipopt) and
+// the exact ILP (CBC, time to proven optimum within 60 s).
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -12,22 +15,31 @@
 namespace {
 using namespace vp;
 
-const Instance& knot() { return bench::knot_instance(); }
+const Instance& instance(std::int64_t which) { return which == 0 ? bench::knot_instance() : bench::mesh_instance(); }
+
+double required_for(const Instance& inst, std::int64_t percent) {
+  return static_cast<double>(percent) / 100.0 * inst.coverable_weight() * (1 - 1e-9);
+}
+
+void label(benchmark::State& state, const Instance& inst) {
+  state.SetLabel(inst.name + ", " + std::to_string(inst.num_faces()) + " faces, " + std::to_string(inst.nnz()) +
+                 " nonzeros");
+}
 
 void BM_NonzeroPass(benchmark::State& state) {
-  const Instance& inst = knot();
+  const Instance& inst = instance(state.range(0));
   for (auto _ : state) {
     double s = 0;
     for (std::size_t j = 0; j < inst.num_views(); ++j)
       for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) s += inst.face_weight[f.index()];
     benchmark::DoNotOptimize(s);
   }
-  state.SetLabel(std::to_string(inst.nnz()) + " nonzeros");
+  label(state, inst);
 }
 
 void BM_Greedy(benchmark::State& state) {
-  const Instance& inst = knot();
-  double required = state.range(0) / 100.0 * inst.coverable_weight() * (1 - 1e-9);
+  const Instance& inst = instance(state.range(0));
+  const double required = required_for(inst, state.range(1));
   std::size_t views = 0;
   for (auto _ : state) {
     CoverState s(inst);
@@ -36,57 +48,84 @@ void BM_Greedy(benchmark::State& state) {
     views = s.order().size();
   }
   state.counters["views"] = static_cast<double>(views);
+  label(state, inst);
 }
 
+std::size_t lambda_greedy(BoundaryCover& bc, double required) {
+  while (!bc.meets(required)) {
+    ViewId v = bc.nbv(1.0);
+    if (v.value() < 0) break;
+    bc.select(v);
+  }
+  return bc.order().size();
+}
+
+// A full lambda-greedy run (lambda = 1), set-up included.
 void BM_LambdaGreedy(benchmark::State& state) {
-  const Instance& inst = knot();
-  double required = state.range(0) / 100.0 * inst.coverable_weight() * (1 - 1e-9);
+  const Instance& inst = instance(state.range(0));
+  const double required = required_for(inst, state.range(1));
   std::size_t views = 0;
   for (auto _ : state) {
     BoundaryCover bc(inst);
-    while (!bc.meets(required)) {
-      ViewId v = bc.nbv(1.0);
-      if (v.value() < 0) break;
-      bc.select(v);
-    }
-    views = bc.order().size();
+    views = lambda_greedy(bc, required);
   }
   state.counters["views"] = static_cast<double>(views);
+  label(state, inst);
 }
 
-// The two halves of a lambda-greedy run: the per-instance set-up (symmetric
-// differences, the empty state's gains; paid once by the RL agents) and the
-// selection loop from a reset state.
+// The per-instance set-up alone (bitsets, symmetric differences, the empty
+// state's gains), which the RL agents pay once per training.
 void BM_LambdaGreedySetup(benchmark::State& state) {
-  const Instance& inst = knot();
+  const Instance& inst = instance(state.range(0));
   for (auto _ : state) {
     BoundaryCover bc(inst);
     benchmark::DoNotOptimize(bc.order().data());
   }
+  label(state, inst);
 }
 
+// The selection loop alone, from a reset state.
 void BM_LambdaGreedyLoop(benchmark::State& state) {
-  const Instance& inst = knot();
-  double required = state.range(0) / 100.0 * inst.coverable_weight() * (1 - 1e-9);
+  const Instance& inst = instance(state.range(0));
+  const double required = required_for(inst, state.range(1));
   BoundaryCover bc(inst);
   std::size_t views = 0;
   for (auto _ : state) {
     bc.reset();
-    while (!bc.meets(required)) {
-      ViewId v = bc.nbv(1.0);
-      if (v.value() < 0) break;
-      bc.select(v);
-    }
-    views = bc.order().size();
+    views = lambda_greedy(bc, required);
   }
   state.counters["views"] = static_cast<double>(views);
+  label(state, inst);
 }
 
-BENCHMARK(BM_NonzeroPass)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Greedy)->Arg(100)->Arg(99)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_LambdaGreedy)->Arg(100)->Arg(99)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_LambdaGreedySetup)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_LambdaGreedyLoop)->Arg(100)->Arg(99)->Unit(benchmark::kMicrosecond);
+// Whole solver runs through the framework (reductions, verification), once.
+void solver_run(benchmark::State& state, const char* solver) {
+  const Instance& inst = instance(state.range(0));
+  RunOptions o;
+  o.solver = solver;
+  o.rcc = static_cast<double>(state.range(1)) / 100.0;
+  o.time_limit = 60;
+  Solution s;
+  for (auto _ : state) s = run_solver(inst, inst.name, o);
+  state.counters["views"] = static_cast<double>(s.selected.size());
+  state.counters["bound"] = s.lower_bound ? *s.lower_bound : -1;
+  state.counters["proven"] = s.status == SolveStatus::Optimal ? 1 : 0;
+  state.counters["seconds"] = s.time_s;
+  if (s.extra.contains("lp_objective") && s.extra["lp_objective"].is_number())
+    state.counters["lp"] = s.extra["lp_objective"].get<double>();
+  label(state, inst);
+}
+
+void BM_LpIpopt(benchmark::State& state) { solver_run(state, "lp-ipopt"); }
+void BM_IlpCbc(benchmark::State& state) { solver_run(state, "ilp-cbc"); }
+
+BENCHMARK(BM_NonzeroPass)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Greedy)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LambdaGreedy)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LambdaGreedySetup)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LambdaGreedyLoop)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LpIpopt)->ArgsProduct({{0, 1}, {100, 99}})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_IlpCbc)->ArgsProduct({{0, 1}, {100, 99}})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 }  // namespace
 
 BENCHMARK_MAIN();

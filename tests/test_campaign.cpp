@@ -313,7 +313,10 @@ TEST(Campaign, EmittedJobsThroughParallelMergeToTheDirectRun) {
 
 TEST(Campaign, MergeRejectsDuplicatesAndMixedVersions) {
   auto d = temp_dir();
-  json a = {{"format", "vpbench-record/1"}, {"run_id", "aaaa"}, {"commit", "c1"}, {"campaign_hash", "h"}};
+  json a = {{"format", "vpbench-record/1"}, {"run_id", "aaaa"}, {"commit", "c1"}, {"campaign_hash", "h"},
+            {"instance", "cube"}, {"solver", "greedy"}, {"label", "greedy"}, {"status", "FEASIBLE"}, {"rcc", 1.0},
+            {"seed", 1}, {"objective", 5.0}, {"views", 5}, {"coverage", 1.0}, {"lower_bound", nullptr},
+            {"time_s", 0.1}, {"time_to_best_s", 0.1}, {"wall_s", 0.2}, {"solution", "solutions/aaaa.json"}};
   json b = a;
   b["run_id"] = "bbbb";
   write_text(d / "1.jsonl", a.dump() + "\n");
@@ -339,6 +342,18 @@ TEST(Campaign, MergeRejectsDuplicatesAndMixedVersions) {
   EXPECT_EQ(read_text(d / "torn.jsonl"), a.dump() + "\n");
   write_text(d / "garbage.jsonl", "{\"x\": 1}\n");
   EXPECT_THROW(read_records((d / "garbage.jsonl").string(), false), InputError);
+  // Fields of the wrong type are errors at their line (a fuzz finding: a
+  // numeric "instance" used to escape as a JSON type error from the sort).
+  json wrong = a;
+  wrong["instance"] = 7.0;
+  write_text(d / "wrong.jsonl", a.dump() + "\n" + wrong.dump() + "\n");
+  try {
+    read_records((d / "wrong.jsonl").string(), false);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("\"instance\""), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <numeric>
 #include <random>
+#include <regex>
 
 #include "instance/formats.hpp"
 #include "solution/verify.hpp"
 #include "solvers/solver.hpp"
+#include "core/error.hpp"
 #include "test_util.hpp"
 #include "tours/nav_map.hpp"
 #include "tours/order.hpp"
@@ -256,6 +258,26 @@ TEST(Tours, SameSeedGivesIdenticalToursThroughTheCli) {
   }
   EXPECT_EQ(tours[0]["tours"], tours[1]["tours"]);
   EXPECT_EQ(tours[0]["planning"], tours[1]["planning"]);
+  // --reproducible: byte-identical files (planning_s written as 0).
+  std::string r1 = (d / "r1.json").string(), r2 = (d / "r2.json").string();
+  for (const auto& o : {r1, r2})
+    ASSERT_EQ(std::system((bin + " tour " + inst + " " + sol + " --robots 2 --seed 7 --reproducible -q -o " + o).c_str()), 0);
+  EXPECT_EQ(test::read_text(r1), test::read_text(r2));
+  // Tour files that break the format are InputErrors (fuzz findings among them:
+  // a numeric "format", distances that are not finite).
+  json good = tours[0];
+  for (auto [key, value] : std::vector<std::pair<std::string, json>>{
+           {"format", 64342}, {"total_length", -1.0}, {"instance_fingerprint", 3}, {"unreachable", "none"}}) {
+    json t = good;
+    t[key] = value;
+    EXPECT_THROW(parse_tour(t.dump(), "t.json"), InputError) << key;
+  }
+  json t = good;
+  t["tours"][0]["length"] = "far";
+  EXPECT_THROW(parse_tour(t.dump(), "t.json"), InputError);
+  const std::string huge = std::regex_replace(good.dump(), std::regex("\"total_length\":[-0-9.e+]+"), "\"total_length\":1e999");
+  ASSERT_NE(huge, good.dump());
+  EXPECT_THROW(parse_tour(huge, "t.json"), InputError);
   // Bad input: a solution of another instance, exit 2, no file.
   std::string other = (d / "other.json").string(), out = (d / "bad.tour.json").string();
   ASSERT_EQ(std::system((bin + " solve " + std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi --solver greedy -q -o " + other).c_str()), 0);

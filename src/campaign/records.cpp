@@ -18,6 +18,47 @@ namespace vp {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+namespace {
+// The record schema (docs/formats.md) as far as readers rely on it: field
+// types, and the fields every record has. A record that breaks it is an
+// InputError at its line, never a crash in the report or the merge.
+void check_record(const json& j, const std::string& path, std::size_t line) {
+  auto bad = [&](const std::string& field, const std::string& why) {
+    throw InputError(path, fmt::format("line {}", line), fmt::format("field \"{}\": {}", field, why));
+  };
+  if (!j.is_object() || !j.contains("format") || j["format"] != "vpbench-record/1")
+    throw InputError(path, fmt::format("line {}", line), "not a vpbench-record/1 object");
+  for (const char* k : {"run_id", "instance", "solver", "label", "status", "rcc", "seed", "objective", "views",
+                        "coverage", "lower_bound", "time_s", "time_to_best_s", "wall_s", "solution"})
+    if (!j.contains(k)) bad(k, "missing");
+  for (const char* k : {"run_id", "campaign", "campaign_hash", "instance", "instance_key", "solver", "label", "status",
+                        "commit", "vpbench_version", "host", "message"})
+    if (j.contains(k) && !j[k].is_string()) bad(k, "expected a string");
+  for (const char* k : {"instance_fingerprint", "started", "solution", "log"})
+    if (j.contains(k) && !j[k].is_string() && !j[k].is_null()) bad(k, "expected a string or null");
+  for (const char* k : {"objective", "coverage", "lower_bound", "time_s", "time_to_best_s", "wall_s", "memory_peak_mb",
+                        "time_limit"})
+    if (j.contains(k) && !j[k].is_number() && !j[k].is_null()) bad(k, "expected a number or null");
+  if (!j["rcc"].is_number()) bad("rcc", "expected a number");
+  if (!j["seed"].is_number_unsigned()) bad("seed", "expected a non-negative integer");
+  if (j.contains("views") && !j["views"].is_number_unsigned() && !j["views"].is_null())
+    bad("views", "expected a count or null");
+  if (j.contains("improve") && !j["improve"].is_boolean()) bad("improve", "expected true or false");
+  if (j.contains("params") && !j["params"].is_object()) bad("params", "expected an object");
+  if (j.contains("best_during_training") && !j["best_during_training"].is_null()) {
+    const json& b = j["best_during_training"];
+    if (!b.is_object() || !b.contains("objective") || !b["objective"].is_number() || !b.contains("verified") ||
+        !b["verified"].is_boolean())
+      bad("best_during_training", "expected {objective, views, coverage, verified}");
+  }
+  if (j.contains("tour") && !j["tour"].is_null()) {
+    const json& t = j["tour"];
+    if (!t.is_object() || (t.contains("status") && !t["status"].is_string()))
+      bad("tour", "expected an object with a status string");
+  }
+}
+}  // namespace
+
 RecordFile read_records(const std::string& path, bool repair) {
   if (!fs::exists(path)) return RecordFile{path, {}, 0};
   if (!fs::is_regular_file(path)) throw InputError(path, "", "is not a regular file");
@@ -46,9 +87,7 @@ RecordFile parse_records(std::string_view text, const std::string& path, std::si
       } catch (const std::exception& e) {
         throw InputError(path, fmt::format("line {}", line), std::string("not a JSON record: ") + e.what());
       }
-      if (!j.is_object() || !j.contains("format") || j["format"] != "vpbench-record/1" || !j.contains("run_id") ||
-          !j["run_id"].is_string())
-        throw InputError(path, fmt::format("line {}", line), "not a vpbench-record/1 object with a run_id");
+      check_record(j, path, line);
       rf.records.push_back(std::move(j));
     }
     pos = nl + 1;

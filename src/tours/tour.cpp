@@ -264,7 +264,7 @@ json read_tour(const std::string& path) { return parse_tour(read_file(path), pat
 
 json parse_tour(const std::string& text, const std::string& path) {
   json j = parse_json(text, path);
-  if (!j.is_object() || j.value("format", "") != "vpbench-tour/1")
+  if (!j.is_object() || !j.contains("format") || j["format"] != "vpbench-tour/1")
     throw InputError(path, "format", "not a vpbench-tour/1 file");
   for (const char* k : {"instance", "instance_fingerprint", "tours", "total_length", "max_length", "unreachable"})
     if (!j.contains(k)) throw InputError(path, k, std::string("missing \"") + k + "\"");
