@@ -39,8 +39,10 @@ BoundaryCover::BoundaryCover(const Instance& inst)
     degree_[e] = static_cast<std::int32_t>(inst.faces_of_edge(EdgeId(static_cast<std::int32_t>(e))).size());
   build_view_bits();
   build_symmetric_differences();
-  // The empty state's boundary gains: every view's own perimeter L(S_j).
-  for (std::size_t e = 0; e < inst.num_edges(); ++e) apply_edge(e, 1.0);
+  // The empty state's boundary gains: every view's own perimeter L(S_j) (the
+  // degree-2 edges were added while their symmetric differences were built).
+  for (std::size_t e = 0; e < inst.num_edges(); ++e)
+    if (degree_[e] != 2) apply_edge(e, 1.0);
   d_bnd0_ = d_bnd_;
   reset();
 }
@@ -70,9 +72,13 @@ void BoundaryCover::build_symmetric_differences() {
       auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
       const std::uint64_t* a = &bits[fs[0].index() * w];
       const std::uint64_t* b = &bits[fs[1].index() * w];
+      const double len = q_.length[e];
       for (std::size_t k = 0; k < w; ++k)
-        for (std::uint64_t x = a[k] ^ b[k]; x != 0; x &= x - 1)
-          sd.push_back(ViewId(static_cast<std::int32_t>(k * 64 + static_cast<std::size_t>(std::countr_zero(x)))));
+        for (std::uint64_t x = a[k] ^ b[k]; x != 0; x &= x - 1) {
+          const std::size_t v = k * 64 + static_cast<std::size_t>(std::countr_zero(x));
+          sd.push_back(ViewId(static_cast<std::int32_t>(v)));
+          d_bnd_[v] += len;  // the empty state: every view sees exactly one side or none
+        }
     }
     sd_offsets_[e + 1] = static_cast<std::int64_t>(sd.size());
   }
