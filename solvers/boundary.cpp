@@ -35,8 +35,10 @@ BoundaryCover::BoundaryCover(const Instance& inst)
       overlaps_(inst.num_views(), 0),
       edge_mark_(inst.num_edges(), 0),
       inc_(inst.num_views(), 0) {
-  for (std::size_t e = 0; e < inst.num_edges(); ++e)
+  for (std::size_t e = 0; e < inst.num_edges(); ++e) {
     degree_[e] = static_cast<std::int32_t>(inst.faces_of_edge(EdgeId(static_cast<std::int32_t>(e))).size());
+    if (degree_[e] == 1) rim_edges_.push_back(static_cast<std::int32_t>(e));
+  }
   build_view_bits();
   build_symmetric_differences();
   // The empty state's boundary gains: every view's own perimeter L(S_j) (the
@@ -113,10 +115,7 @@ void BoundaryCover::build_view_bits() {
 
 double BoundaryCover::exact_gain(std::size_t j) {
   if (fresh_[j] != epoch_) {
-    if (open_epoch_ != epoch_) {  // drop the words that became fully covered
-      std::erase_if(open_words_, [&](std::int32_t k) { return covered_bits_[k] == ~std::uint64_t{0}; });
-      open_epoch_ = epoch_;
-    }
+    update_open_words();
     const std::uint64_t* vb = &view_bits_[j * words_];
     std::int64_t g = 0;
     for (auto k : open_words_)
@@ -237,16 +236,36 @@ double BoundaryCover::delta_boundary(ViewId v) {
   return d_bnd_[v.index()] * q_.length_quantum;
 }
 
+void BoundaryCover::update_open_words() {
+  if (open_epoch_ == epoch_) return;
+  std::erase_if(open_words_, [&](std::int32_t k) { return covered_bits_[k] == ~std::uint64_t{0}; });
+  open_epoch_ = epoch_;
+}
+
 void BoundaryCover::refresh() {
+  // Only edges with an uncovered face contribute to a view's boundary gain,
+  // and every boundary edge has one, except a covered mesh-boundary edge: so
+  // the edges around the uncovered faces, and the mesh-boundary edges, are
+  // all there is to visit (few, once most of the surface is covered).
   stale_ = false;
   std::fill(d_bnd_.begin(), d_bnd_.end(), 0.0);
   boundary_ = 0;
-  for (std::size_t e = 0; e < inst_.num_edges(); ++e) {
+  const std::int32_t stamp = ++stamp_;
+  auto visit = [&](std::size_t e) {
+    if (edge_mark_[e] == stamp) return;
+    edge_mark_[e] = stamp;
     apply_edge(e, 1.0);
     int c = 0;
     for (FaceId g : inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)))) c += covered_[g.index()];
     if (on_boundary(e, c)) boundary_ += q_.length[e];
-  }
+  };
+  update_open_words();
+  for (auto k : open_words_)
+    for (std::uint64_t x = ~covered_bits_[k]; x != 0; x &= x - 1) {
+      FaceId f(static_cast<std::int32_t>(static_cast<std::size_t>(k) * 64 + static_cast<std::size_t>(std::countr_zero(x))));
+      for (EdgeId e : inst_.edges_of(f)) visit(e.index());
+    }
+  for (auto e : rim_edges_) visit(static_cast<std::size_t>(e));
 }
 
 void BoundaryCover::select_lazy(ViewId v) {

@@ -75,6 +75,7 @@ class BoundaryCover {
   void build_symmetric_differences();
   void build_view_bits();
   void refresh();  // recompute every boundary gain from the covered state
+  void update_open_words();
   // Adds sign x (edge e's contribution to every view's boundary gain in its
   // current covered state); covered_ flags 1 count as covered.
   void apply_edge(std::size_t e, double sign);
@@ -97,6 +98,7 @@ class BoundaryCover {
   const Instance& inst_;
   Quantized q_;
   std::vector<std::int32_t> degree_;
+  std::vector<std::int32_t> rim_edges_;  // mesh-boundary edges (one face)
   // Per degree-2 edge: the views that see exactly one of its faces (CSR).
   std::vector<std::int64_t> sd_offsets_;
   std::vector<ViewId> sd_views_;

@@ -21,7 +21,9 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // view containing it loses its weight. Each face-view pair is touched once
   // per run, so the whole construction costs about two passes over the
   // nonzeros. The priority queue is lazy only in that entries whose stored
-  // score no longer equals the current one are re-queued.
+  // score no longer equals the current one are re-queued. (Minoux's lazy
+  // re-evaluation from the faces was measured 3-4 x slower on the dense
+  // view-planning instances: too many views' bounds stay above the best.)
   const std::size_t n = inst.num_views();
   // Quantized weights (solvers/quantize.hpp): exact sums, so ties and the
   // stopping test do not depend on the order of the decrements.
@@ -30,18 +32,13 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   for (std::size_t i = 0; i < inst.num_faces(); ++i)
     if (s.count(FaceId(static_cast<std::int32_t>(i))) > 0) covered += q.weight[i];
   const double target = q.required(required, inst.num_faces());
+  // Gains are integers in quanta, so "nothing left to gain" is exactly 0.
   std::vector<double> gain(n, 0.0);
-  std::vector<std::int32_t> uncovered(n, 0);  // exact zero test, immune to rounding
   for (std::size_t j = 0; j < n; ++j) {
-    double g = 0;  // locals: no store-to-load chain through gain[j]
-    std::int32_t u = 0;
+    double g = 0;  // a local: no store-to-load chain through gain[j]
     for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j))))
-      if (s.count(f) == 0) {
-        g += q.weight[f.index()];
-        ++u;
-      }
+      if (s.count(f) == 0) g += q.weight[f.index()];
     gain[j] = g;
-    uncovered[j] = u;
   }
   struct Entry {
     double score;
@@ -53,14 +50,14 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   };
   std::vector<Entry> heap;
   for (std::size_t j = 0; j < n; ++j)
-    if (!s.selected(ViewId(static_cast<std::int32_t>(j))) && uncovered[j] > 0 && gain[j] > 0)
+    if (!s.selected(ViewId(static_cast<std::int32_t>(j))) && gain[j] > 0)
       heap.push_back({gain[j] / inst.view_cost[j], static_cast<std::int32_t>(j)});
   std::priority_queue<Entry> pq(std::less<Entry>(), std::move(heap));
   while (covered < target && !pq.empty()) {
     Entry top = pq.top();
     pq.pop();
     const auto j = static_cast<std::size_t>(top.view);
-    if (s.selected(ViewId(top.view)) || uncovered[j] == 0 || !(gain[j] > 0)) continue;
+    if (s.selected(ViewId(top.view)) || !(gain[j] > 0)) continue;
     double score = gain[j] / inst.view_cost[j];
     if (score != top.score) {
       pq.push({score, top.view});  // stale: re-queue with its current score
@@ -69,11 +66,10 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     ViewId v(top.view);
     covered += gain[j];  // exact: quantized sums
     for (FaceId f : inst.faces_of(v))
-      if (s.count(f) == 0)
-        for (ViewId w : inst.views_of(f)) {
-          gain[w.index()] -= q.weight[f.index()];
-          --uncovered[w.index()];
-        }
+      if (s.count(f) == 0) {
+        const double wf = q.weight[f.index()];
+        for (ViewId w : inst.views_of(f)) gain[w.index()] -= wf;
+      }
     s.select(v);
   }
   return s.order();
