@@ -151,7 +151,7 @@ void BoundaryCover::reset() {
   std::fill(overlaps_.begin(), overlaps_.end(), 0);
   gain_ = gain0_;
   ++epoch_;
-  open_epoch_ = epoch_;
+  open_epoch_ = ++cover_epoch_;
   std::fill(fresh_.begin(), fresh_.end(), epoch_);
   d_bnd_ = d_bnd0_;
   stale_ = false;
@@ -237,9 +237,9 @@ double BoundaryCover::delta_boundary(ViewId v) {
 }
 
 void BoundaryCover::update_open_words() {
-  if (open_epoch_ == epoch_) return;
+  if (open_epoch_ == cover_epoch_) return;
   std::erase_if(open_words_, [&](std::int32_t k) { return covered_bits_[k] == ~std::uint64_t{0}; });
-  open_epoch_ = epoch_;
+  open_epoch_ = cover_epoch_;
 }
 
 void BoundaryCover::refresh() {
@@ -279,6 +279,7 @@ void BoundaryCover::select_lazy(ViewId v) {
     area_ += q_.weight[f.index()];
   }
   ++epoch_;
+  ++cover_epoch_;
   stale_ = true;
 }
 
@@ -293,9 +294,11 @@ void BoundaryCover::select(ViewId v) {
   // view's boundary gain by its new contribution minus its old one.
   const std::int32_t stamp = ++stamp_;
   touched_.clear();
+  std::size_t pairs = 0;  // face-view pairs of the newly covered faces
   for (FaceId f : inst_.faces_of(v)) {
     if (covered_[f.index()]) continue;
     covered_[f.index()] = 2;  // newly covered (transition_edge tells old from new)
+    pairs += inst_.views_of(f).size();
     for (EdgeId e : inst_.edges_of(f))
       if (edge_mark_[e.index()] != stamp) {
         edge_mark_[e.index()] = stamp;
@@ -303,12 +306,27 @@ void BoundaryCover::select(ViewId v) {
       }
   }
   for (auto e : touched_) transition_edge(static_cast<std::size_t>(e));
+  // Area gains: when the new faces are few (late in a run) subtract their
+  // weights from the views that see them, which keeps exact gains exact and
+  // upper bounds valid; when they are many, mark every gain stale instead
+  // (re-evaluated lazily, a view at a time, by exact_gain). The crossover is
+  // the cost of re-evaluating every view once.
+  update_open_words();
+  const bool decrement = pairs <= inst_.num_views() * std::max<std::size_t>(open_words_.size(), 1);
   for (FaceId f : inst_.faces_of(v)) {
     if (covered_[f.index()] != 2) continue;
     covered_[f.index()] = 1;
     covered_bits_[f.index() / 64] |= std::uint64_t{1} << (f.index() % 64);
+    if (decrement) {
+      const double w = q_.weight[f.index()];
+      for (ViewId u : inst_.views_of(f)) {
+        gain_[u.index()] -= w;
+        overlaps_[u.index()] = 1;
+      }
+    }
   }
-  ++epoch_;
+  ++cover_epoch_;
+  if (!decrement) ++epoch_;
 }
 
 double BoundaryCover::score_with(std::size_t j, double gain, double lambda) const {

@@ -111,7 +111,7 @@ class BoundaryCover {
   std::vector<char> selected_, covered_;  // covered_: 0, 1, or 2 while a selection is applied
   std::vector<std::uint64_t> covered_bits_;
   std::vector<std::int32_t> open_words_;  // words of covered_bits_ with an uncovered face
-  std::uint32_t open_epoch_ = 0;
+  std::uint32_t open_epoch_ = 0, cover_epoch_ = 0;  // open_words_ is current when equal
   // Quantized boundary change per view, exact after every selection; area
   // gains exact when fresh_ == epoch_ (evaluated since the last coverage
   // change), else an upper bound. Both are integers in quanta.

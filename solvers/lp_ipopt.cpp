@@ -186,6 +186,7 @@ class LpIpopt final : public Solver {
     // Ipopt runs in a child process (solvers/child.hpp): its first
     // factorisation on a large LP cannot be interrupted from a callback.
     const double deadline = term.time_limit() - 2 * round_cost - 0.02;
+    const double lp_start = term.elapsed();
     ChildResult child = run_in_child(term, deadline, [&](const std::function<void(const std::string&)>& send) {
       Ipopt::SmartPtr<CoverLp> lp = new CoverLp(p, term);
       lp->set_reserve(2 * round_cost + 0.02);
@@ -216,9 +217,12 @@ class LpIpopt final : public Solver {
       bound = in[2];
       x.assign(in.begin() + 3, in.end());
     }
-    if (integral_costs(inst)) bound = std::ceil(bound - 1e-6);
-    if (bound <= 0) bound = 0.0;
-    progress.bound(bound, fmt::format("LP (Ipopt status {}, objective {:.6g})", ipopt_status, lp_objective));
+    r.extra["timing"] = {{"lp_s", term.elapsed() - lp_start}};
+    // The optimum is positive (positive costs, rcc > 0): a bound <= 0 means
+    // Ipopt gave none in time, reported as no bound rather than a vacuous 0.
+    const bool have_bound = bound > 0;
+    if (have_bound && integral_costs(inst)) bound = std::ceil(bound - 1e-6);
+    if (have_bound) progress.bound(bound, fmt::format("LP (Ipopt status {}, objective {:.6g})", ipopt_status, lp_objective));
     r.extra["lp_objective"] = std::isfinite(lp_objective) ? nlohmann::json(lp_objective) : nlohmann::json(nullptr);
     r.extra["ipopt_status"] = ipopt_status;
     x.resize(inst.num_views(), 0.0);  // no LP point (stopped early): rounding is plain greedy
@@ -255,7 +259,7 @@ class LpIpopt final : public Solver {
       return r;
     }
     r.selected = best;
-    r.lower_bound = std::min(bound, best_cost);
+    if (have_bound) r.lower_bound = std::min(bound, best_cost);
     r.status = best_cost <= bound + 1e-9 ? SolveStatus::Optimal
                : term.timed_out()        ? SolveStatus::TimeLimit
                                          : SolveStatus::Feasible;
