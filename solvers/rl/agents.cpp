@@ -20,7 +20,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <random>
+#include <unordered_set>
 
 #include "core/error.hpp"
 #include "core/io.hpp"
@@ -278,11 +280,23 @@ class RlSolver final : public Solver {
       return r;
     }
 
+    // The best answer met during training: every new episode's views, pruned.
+    // Episodes repeat (the MDP is deterministic and policies settle), and a
+    // repeated sequence prunes to the same answer, so each distinct sequence
+    // (an order-dependent 64-bit hash) is pruned once.
+    CoverState prune_state(inst);
     auto pruned = [&](const std::vector<std::int32_t>& seq) {
-      CoverState s(inst);
-      for (auto v : seq) s.select(ViewId(v));
-      if (prune) remove_redundant(s, p.required);
-      return std::make_pair(s.order(), s.covered() >= p.required);
+      prune_state.clear();
+      for (auto v : seq) prune_state.select(ViewId(v));
+      if (prune) remove_redundant(prune_state, p.required);
+      return std::make_pair(prune_state.order(), prune_state.covered() >= p.required);
+    };
+    std::unordered_set<std::uint64_t> pruned_sequences;
+    auto pruned_if_new = [&](const std::vector<std::int32_t>& seq) -> std::optional<std::pair<std::vector<ViewId>, bool>> {
+      std::uint64_t h = 0xcbf29ce484222325ULL;
+      for (auto v : seq) h = (h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(v))) * 0x100000001b3ULL;
+      if (!pruned_sequences.insert(h).second) return std::nullopt;
+      return pruned(seq);
     };
     std::vector<ViewId> best_train;
     double best_train_cost = std::numeric_limits<double>::infinity();
@@ -315,13 +329,15 @@ class RlSolver final : public Solver {
       agent.count_episode();
       ++done;
       slowest_episode = std::max(slowest_episode, term.elapsed() - episode_start);
-      auto [sel, ok] = pruned(env.active());
-      double cost = 0;
-      for (ViewId v : sel) cost += inst.view_cost[v.index()];
-      if (ok && cost < best_train_cost) {
-        best_train_cost = cost;
-        best_train = sel;
-        progress.improved(cost, fmt::format("training episode {}", e));
+      if (auto answer = pruned_if_new(env.active())) {
+        const auto& [sel, ok] = *answer;
+        double cost = 0;
+        for (ViewId v : sel) cost += inst.view_cost[v.index()];
+        if (ok && cost < best_train_cost) {
+          best_train_cost = cost;
+          best_train = sel;
+          progress.improved(cost, fmt::format("training episode {}", e));
+        }
       }
       block_sum += static_cast<double>(views);
       moving = done == 1 ? static_cast<double>(views) : 0.99 * moving + 0.01 * static_cast<double>(views);
