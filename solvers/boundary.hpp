@@ -20,8 +20,11 @@
 // Neighbouring faces are seen by nearly the same views, so the symmetric
 // differences are short lists, computed once per instance; a selection then
 // costs work in proportion to the perimeter of the newly covered region, not
-// its area. The area gains are kept by decrement (each face-view pair once per
-// run).
+// its area. Area gains only shrink, so each view's last exact gain is an upper
+// bound: NBV re-evaluates (from per-view face bitsets, over the words that
+// still hold an uncovered face) only the views whose bound could beat the
+// best, and a selection that covers few faces subtracts their weights from
+// the views that see them instead (docs/performance.md has the figures).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -41,9 +44,10 @@ class BoundaryCover {
   // exactly on the quantized weights (solvers/quantize.hpp).
   bool meets(double required) const;
   void select(ViewId v);
-  // Like select, but only covers the faces; every gain is recomputed from the
-  // covered state on its next use (one refresh for a batch of selections: the
-  // RL environment rebuilding a state). Same values as select, bit for bit.
+  // Like select, but only covers the faces; the boundary gains are recomputed
+  // from the covered state on next use and the area gains become bounds (one
+  // refresh for a batch of selections: the RL environment rebuilding a
+  // state). Same values as select, bit for bit.
   void select_lazy(ViewId v);
   bool selected(ViewId v) const { return selected_[v.index()]; }
   // A(X) and L(X) in true units (the quantized values times their quantum).
