@@ -44,7 +44,7 @@ void BM_RlEpisodes(benchmark::State& state) {
 }
 
 BENCHMARK(BM_RlEpisodes)
-    ->ArgsProduct({{0, 1, 2}, {2000, 20000}})
+    ->ArgsProduct({{0, 1, 2}, {2000, 20000, 100000}})  // 100 000: the §6 run length
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
