@@ -393,11 +393,17 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
       auto eq = p.find('=');
       rec["params"][p.substr(0, eq)] = p.substr(eq + 1);
     }
+    const double peak_mb = rec["memory_peak_mb"].get<double>();
     if (!a.killed.empty()) {
       rec["status"] = a.killed;
       rec["message"] = a.killed == "TIMEOUT"
                            ? fmt::format("killed after {:.1f} s (limit {} s + grace)", wall, c.time_limit)
                            : fmt::format("killed at {:.0f} MB resident (limit {} MB)", a.peak_mb, *c.memory_limit_mb);
+    } else if (c.memory_limit_mb && peak_mb > *c.memory_limit_mb) {
+      // Over the limit, but finished between two polls: the peak wait4
+      // reports decides, so the outcome does not depend on polling luck.
+      rec["status"] = "MEMORY";
+      rec["message"] = fmt::format("peak {:.0f} MB resident (limit {} MB)", peak_mb, *c.memory_limit_mb);
     } else if (WIFSIGNALED(wstatus)) {
       rec["status"] = "CRASH";
       rec["message"] = fmt::format("terminated by signal {} ({})", WTERMSIG(wstatus), ::strsignal(WTERMSIG(wstatus)));
