@@ -1,6 +1,8 @@
 #include "solvers/boundary.hpp"
 
+#include <algorithm>
 #include <bit>
+#include <iterator>
 #include <cmath>
 
 namespace vp {
@@ -55,7 +57,23 @@ void BoundaryCover::build_symmetric_differences() {
   // 64 x 64 blocks); the symmetric difference of an edge's two faces is then a
   // few word XORs.
   const std::size_t w = words_for(inst_.num_views());
-  if (w == 0) return;
+  if (w == 0 || inst_.num_edges() == 0) return;
+  if (!use_bits_) {
+    // Sets too sparse for bitsets: merge the two faces' sorted view lists.
+    std::vector<ViewId> sd;
+    for (std::size_t e = 0; e < inst_.num_edges(); ++e) {
+      if (degree_[e] == 2) {
+        auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
+        auto a = inst_.views_of(fs[0]), b = inst_.views_of(fs[1]);
+        std::size_t i = sd.size();
+        std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(sd));
+        for (; i < sd.size(); ++i) d_bnd_[sd[i].index()] += q_.length[e];
+      }
+      sd_offsets_[e + 1] = static_cast<std::int64_t>(sd.size());
+    }
+    sd_views_ = std::move(sd);
+    return;
+  }
   std::vector<std::uint64_t> bits(inst_.num_faces() * w, 0);
   std::uint64_t block[64];
   for (std::size_t vb = 0; vb < w; ++vb)
@@ -92,6 +110,19 @@ void BoundaryCover::build_view_bits() {
   // gains, every view's own weight, in the same pass (exact sums of quantized
   // weights, so the order does not matter).
   words_ = words_for(inst_.num_faces());
+  // Bitsets only where they are at most twice the size of the sets (4 bytes
+  // per nonzero): dense view-planning instances use them, an OR-Library file
+  // with a million sparse columns keeps its lists.
+  use_bits_ = static_cast<double>(inst_.num_views()) * static_cast<double>(words_) * 8.0 <=
+              8.0 * static_cast<double>(inst_.nnz());
+  if (!use_bits_) {
+    for (std::size_t j = 0; j < inst_.num_views(); ++j) {
+      std::int64_t g = 0;
+      for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j)))) g += static_cast<std::int64_t>(q_.weight[f.index()]);
+      gain0_[j] = static_cast<double>(g);
+    }
+    return;
+  }
   view_bits_.assign(inst_.num_views() * words_, 0);
   for (std::size_t j = 0; j < inst_.num_views(); ++j) {
     std::uint64_t* row = &view_bits_[j * words_];
@@ -115,12 +146,17 @@ void BoundaryCover::build_view_bits() {
 
 double BoundaryCover::exact_gain(std::size_t j) {
   if (fresh_[j] != epoch_) {
-    update_open_words();
-    const std::uint64_t* vb = &view_bits_[j * words_];
     std::int64_t g = 0;
-    for (auto k : open_words_)
-      for (std::uint64_t x = vb[k] & ~covered_bits_[k]; x != 0; x &= x - 1)
-        g += static_cast<std::int64_t>(q_.weight[static_cast<std::size_t>(k) * 64 + static_cast<std::size_t>(std::countr_zero(x))]);
+    if (use_bits_) {
+      update_open_words();
+      const std::uint64_t* vb = &view_bits_[j * words_];
+      for (auto k : open_words_)
+        for (std::uint64_t x = vb[k] & ~covered_bits_[k]; x != 0; x &= x - 1)
+          g += static_cast<std::int64_t>(q_.weight[static_cast<std::size_t>(k) * 64 + static_cast<std::size_t>(std::countr_zero(x))]);
+    } else {
+      for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j))))
+        if (covered_[f.index()] == 0) g += static_cast<std::int64_t>(q_.weight[f.index()]);
+    }
     gain_[j] = static_cast<double>(g);
     fresh_[j] = epoch_;
     if (g < gain0_[j]) overlaps_[j] = 1;
@@ -130,13 +166,19 @@ double BoundaryCover::exact_gain(std::size_t j) {
 
 bool BoundaryCover::overlaps(std::size_t j) {
   if (overlaps_[j]) return true;
-  const std::uint64_t* vb = &view_bits_[j * words_];
-  for (std::size_t k = 0; k < words_; ++k)
-    if (vb[k] & covered_bits_[k]) {
-      overlaps_[j] = 1;
-      return true;
-    }
-  return false;
+  bool any = false;
+  if (use_bits_) {
+    const std::uint64_t* vb = &view_bits_[j * words_];
+    for (std::size_t k = 0; k < words_ && !any; ++k) any = (vb[k] & covered_bits_[k]) != 0;
+  } else {
+    for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j))))
+      if (covered_[f.index()] != 0) {
+        any = true;
+        break;
+      }
+  }
+  if (any) overlaps_[j] = 1;
+  return any;
 }
 
 void BoundaryCover::reset() {

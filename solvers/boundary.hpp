@@ -110,7 +110,8 @@ class BoundaryCover {
   std::vector<double> gain0_, d_bnd0_;
   // Per-view face bitsets: exact area gains visit only a view's uncovered faces.
   std::vector<std::uint64_t> view_bits_;
-  std::size_t words_ = 0;
+  std::size_t words_ = 0;   // of a face bitset (covered_bits_, a row of view_bits_)
+  bool use_bits_ = true;    // else exact gains and overlaps from the face lists
 
   std::vector<char> selected_, covered_;  // covered_: 0, 1, or 2 while a selection is applied
   std::vector<std::uint64_t> covered_bits_;

@@ -126,9 +126,11 @@ TEST(LambdaGreedy, IncrementalBoundaryEqualsRecomputationAfterEveryStep) {
 }
 
 // Random adjacency: edges with 1 to 4 faces (mesh-boundary, interior and
-// non-manifold), 70 views and 150 faces so that the bitsets span word borders.
-Instance random_adjacent_instance(std::mt19937& rng) {
-  Instance inst = random_instance(rng, 70, 150, true);
+// non-manifold). 70 views over 150 faces: dense enough for BoundaryCover's
+// bitsets, which then span word borders; 400 views over 150 faces: sparse
+// sets, kept as lists.
+Instance random_adjacent_instance(std::mt19937& rng, int views = 70) {
+  Instance inst = random_instance(rng, views, 150, true);
   Instance out;
   out.view_cost = inst.view_cost;
   out.face_weight = inst.face_weight;
@@ -155,8 +157,8 @@ TEST(LambdaGreedy, MaintainedGainsEqualTheDefinitionOnRandomAdjacency) {
   // gain equal the definition evaluated edge by edge, and a cover rebuilt by
   // lazy replay (the RL environment's path) holds bit-identical gains.
   std::mt19937 rng(11);
-  for (int trial = 0; trial < 6; ++trial) {
-    Instance inst = random_adjacent_instance(rng);
+  for (int trial = 0; trial < 8; ++trial) {
+    Instance inst = random_adjacent_instance(rng, trial < 6 ? 70 : 400);
     BoundaryCover bc(inst), lazy(inst);
     for (int step = 0; step < 20; ++step) {
       ViewId v(static_cast<std::int32_t>(rng() % inst.num_views()));
