@@ -36,9 +36,10 @@ void ViewPlanningEnv::materialise() {
     bc_.reset();
     synced_ = 0;
   }
-  // Many views at once: cover them and recompute the boundary gains once
-  // (select_lazy, ~2 passes over the nonzeros); a few: the exact incremental
-  // update, whose cost shrinks with each view (measured crossover ~4 views).
+  // Many views at once: cover their faces, then recompute the boundary gains
+  // once from the edges of the uncovered faces (select_lazy); a few: the
+  // incremental update, whose cost shrinks with each view (the crossover of ~4
+  // views was measured before both became cheaper, docs/performance.md).
   const bool many = state_.size() - synced_ > 4;
   for (; synced_ < state_.size(); ++synced_) {
     if (many) bc_.select_lazy(ViewId(state_[synced_]));
