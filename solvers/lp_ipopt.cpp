@@ -260,7 +260,7 @@ class LpIpopt final : public Solver {
     }
     r.selected = best;
     if (have_bound) r.lower_bound = std::min(bound, best_cost);
-    r.status = best_cost <= bound + 1e-9 ? SolveStatus::Optimal
+    r.status = have_bound && best_cost <= bound + 1e-9 ? SolveStatus::Optimal
                : term.timed_out()        ? SolveStatus::TimeLimit
                                          : SolveStatus::Feasible;
     return r;

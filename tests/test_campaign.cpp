@@ -29,12 +29,8 @@ using test::read_text;
 using test::temp_dir;
 using test::write_text;
 
-int run_cmd(const std::string& cmd) {
-  int st = std::system((cmd + " 2>>" + (temp_dir() / "stderr.log").string()).c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-std::string vpbench() { return VPBENCH_BINARY; }
+using test::run_cmd;
+using test::vpbench;
 
 // Two instances (an extracted scene and a shipped file) x three solvers x two seeds.
 std::string tiny_campaign(const std::string& extra = "") {

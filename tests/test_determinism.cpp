@@ -3,7 +3,6 @@
 // writes the wall-clock fields as 0), CBC with 1 and with 2 threads, and a
 // campaign gives byte-identical records and solutions with -j 1 and -j 2.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <filesystem>
 #include <map>
@@ -20,12 +19,8 @@ using test::read_text;
 using test::temp_dir;
 using test::write_text;
 
-int run_cmd(const std::string& cmd) {
-  int st = std::system((cmd + " 2>>" + (temp_dir() / "stderr.log").string()).c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-std::string vpbench() { return VPBENCH_BINARY; }
+using test::run_cmd;
+using test::vpbench;
 std::string shipped(const char* name) { return std::string(VPBENCH_SOURCE_DIR) + "/instances/" + name; }
 
 std::vector<std::string> solver_names() {

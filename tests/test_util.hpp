@@ -1,5 +1,6 @@
 #pragma once
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -33,6 +34,14 @@ inline double time_scale() {
   const char* env = std::getenv("VPBENCH_TEST_TIME_SCALE");
   double s = env ? std::atof(env) : 1.0;
   return s >= 1.0 ? s : 1.0;
+}
+
+// The vpbench binary under test, and a shell command's exit status (its
+// stderr appended to the test's stderr.log).
+inline std::string vpbench() { return VPBENCH_BINARY; }
+inline int run_cmd(const std::string& cmd) {
+  int st = std::system((cmd + " 2>>" + (temp_dir() / "stderr.log").string()).c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
 inline std::string shared_data() {

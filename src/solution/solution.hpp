@@ -41,11 +41,11 @@ struct Solution {
 nlohmann::json to_json(const Solution& s);
 Solution solution_from_json(const nlohmann::json& j, const std::string& source);
 void write_solution(const Solution& s, const std::string& path);
+Solution read_solution(const std::string& path);
 
 // Zeroes what measures the run rather than the answer: time_s, the trace's
 // times and the solver's `timing` object (docs/formats.md). Two runs with the
 // same seed and an iteration (not time) limit then write byte-identical files.
 void drop_measurements(Solution& s);
-Solution read_solution(const std::string& path);
 
 }  // namespace vp
