@@ -15,6 +15,7 @@
 
 #include "campaign/campaign.hpp"
 #include "campaign/records.hpp"
+#include "campaign/runner.hpp"
 #include "core/error.hpp"
 #include "instance/formats.hpp"
 #include "solution/verify.hpp"
@@ -117,6 +118,10 @@ TEST(Campaign, BadFilesGiveClearErrors) {
        "duplicated seed"},
       {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}], "solvers": [{"solver": "greedy"}], "time_limit": -1})",
        "time_limit"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube", "costs": "unit"}], "solvers": [{"solver": "greedy"}]})",
+       "instances[0].costs"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"file": "a.vpi", "costs": "free"}], "solvers": [{"solver": "greedy"}]})",
+       "instances[0].costs"},
   };
   for (const auto& c : cases) {
     write_text(d / "bad.json", c.text);
@@ -193,6 +198,43 @@ TEST(Campaign, TinyCampaignEndToEnd) {
   } else {
     EXPECT_TRUE(fs::exists(d / "rep" / "plots" / "views-rcc1.gp"));
   }
+}
+
+// "costs": "unit" solves a file with every view cost 1 (OR-Library's unicost
+// variant), named <stem>_unicost as in OPTIMA.tsv, from a copy in cache/; the
+// file itself is not touched. Here the weighted optimum takes the three cheap
+// columns (3) and the unicost optimum the one expensive column (1).
+TEST(Campaign, UnitCostsSolveACopyWithEveryCostOne) {
+  auto d = temp_dir();
+  fs::remove_all(d / "out");
+  const std::string scp = "3 4\n5 1 1 1\n2 1 2\n2 1 3\n2 1 4\n";
+  write_text(d / "tiny.txt", scp);
+  write_text(d / "c.json", R"({"format": "vpbench-campaign/1", "name": "unit",
+    "instances": [{"orlib": "tiny.txt", "name": "weighted"}, {"orlib": "tiny.txt", "costs": "unit"}],
+    "solvers": [{"solver": "ilp-cbc"}, {"solver": "greedy"}], "time_limit": 20})");
+  Campaign c = read_campaign((d / "c.json").string());
+  ASSERT_EQ(c.instances.size(), 2u);
+  EXPECT_EQ(c.instances[1].name, "tiny_unicost");
+  EXPECT_NE(c.instances[0].key, c.instances[1].key);
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "out").string() + " -q"), 0);
+  std::map<std::pair<std::string, std::string>, json> rec;
+  for (const auto& r : read_records((d / "out" / "results.jsonl").string(), false).records)
+    rec[{r["instance"].get<std::string>(), r["solver"].get<std::string>()}] = r;
+  ASSERT_EQ(rec.size(), 4u);
+  auto at = [&](const std::string& instance, const std::string& solver) { return rec[{instance, solver}]; };
+  EXPECT_EQ(at("weighted", "ilp-cbc")["status"], "OPTIMAL");
+  EXPECT_DOUBLE_EQ(at("weighted", "ilp-cbc")["objective"].get<double>(), 3);
+  EXPECT_EQ(at("tiny_unicost", "ilp-cbc")["status"], "OPTIMAL");
+  EXPECT_DOUBLE_EQ(at("tiny_unicost", "ilp-cbc")["objective"].get<double>(), 1);
+  EXPECT_DOUBLE_EQ(at("tiny_unicost", "greedy")["objective"].get<double>(), 1);
+  // The copy in cache/ is what was solved and verified; the source is unchanged.
+  const std::string copy = instance_path(c.instances[1], (d / "out").string());
+  ASSERT_TRUE(fs::exists(copy));
+  Instance unit = read_instance(copy);
+  for (double cost : unit.view_cost) EXPECT_EQ(cost, 1.0);
+  EXPECT_EQ(at("tiny_unicost", "ilp-cbc")["instance_fingerprint"], unit.fingerprint());
+  EXPECT_EQ(at("weighted", "ilp-cbc")["instance_fingerprint"], read_instance((d / "tiny.txt").string()).fingerprint());
+  EXPECT_EQ(read_text(d / "tiny.txt"), scp);
 }
 
 TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {

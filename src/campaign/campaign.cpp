@@ -209,13 +209,21 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
     const json& e = j["instances"][i];
     std::string w = fmt::format("instances[{}]", i);
     check_keys(c, e, w,
-               {"file", "orlib", "mesh", "scene", "name", "prefix", "format", "optional", "rcc", "views", "camera", "sampling",
-                "samples", "min_fraction", "min_hits", "min_clearance", "keep_inside", "detail", "seed"});
+               {"file", "orlib", "mesh", "scene", "name", "prefix", "format", "costs", "optional", "rcc", "views", "camera",
+                "sampling", "samples", "min_fraction", "min_hits", "min_clearance", "keep_inside", "detail", "seed"});
     int kinds = int(e.contains("file")) + int(e.contains("orlib")) + int(e.contains("mesh")) + int(e.contains("scene"));
     if (kinds != 1) c.fail(w, "give exactly one of \"file\", \"orlib\", \"mesh\", \"scene\"");
     bool optional = e.contains("optional") && e["optional"].is_boolean() && e["optional"].get<bool>();
     std::optional<std::vector<double>> rcc;
     if (e.contains("rcc")) rcc = rcc_list(c, e["rcc"], w + ".rcc");
+    bool unit_costs = false;
+    if (e.contains("costs")) {
+      const std::string costs = text(c, e["costs"], w + ".costs");
+      if (costs != "given" && costs != "unit") c.fail(w + ".costs", "\"given\" or \"unit\"");
+      if (e.contains("scene") || e.contains("mesh"))
+        c.fail(w + ".costs", "applies to \"file\" and \"orlib\" sources (extracted views cost 1 already)");
+      unit_costs = costs == "unit";
+    }
     std::vector<CampaignInstance> found;
     if (e.contains("scene")) {
       CampaignInstance ci;
@@ -234,6 +242,7 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
           read_extract_options(c, e, w, ci.spec);
         } else {
           ci.file = f;
+          ci.unit_costs = unit_costs;
           if (e.contains("format")) ci.format = text(c, e["format"], w + ".format");
           try {
             parse_instance_format(ci.format);
@@ -252,6 +261,8 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
       else {
         fs::path p(ci.extract ? ci.spec.mesh : ci.file);
         ci.name = p.extension() == ".gz" ? p.stem().stem().string() : p.stem().string();
+        // OR-Library's name for the unit-cost variant (OPTIMA.tsv rows).
+        if (ci.unit_costs) ci.name += "_unicost";
       }
       if (e.contains("prefix")) ci.name = text(c, e["prefix"], w + ".prefix") + ci.name;
       if (ci.extract) ci.spec.name = ci.name;
@@ -260,6 +271,7 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
       // The key is what the instance is, not where it lives: its settings and
       // the bytes of its source.
       ci.key = ci.extract ? "extract:" + spec_hash(ci.spec) : "file:" + hash_hex(read_file(ci.file)) + ":" + ci.format;
+      if (ci.unit_costs) ci.key = "unit-costs:" + hash_hex(ci.key);
       camp.instances.push_back(std::move(ci));
     }
   }

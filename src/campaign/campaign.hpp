@@ -26,7 +26,11 @@ struct CampaignInstance {
   std::string file;                 // instance file (Kind::File); resolved path
   std::string format = "auto";      // for files
   bool extract = false;             // true: build from `spec` (mesh or scene)
+  bool unit_costs = false;          // files: every view cost 1 (OR-Library "unicost")
   ExtractSpec spec;
+  // Extracted and unit-cost instances are written once to the output
+  // folder's cache/ (instance_path), files are read where they are.
+  bool cached() const { return extract || unit_costs; }
   std::optional<std::vector<double>> rcc;  // per-instance coverage targets
 };
 

@@ -160,7 +160,7 @@ struct Active {
 }  // namespace
 
 std::string instance_path(const CampaignInstance& ci, const std::string& output_dir) {
-  if (!ci.extract) return fs::absolute(ci.file).string();
+  if (!ci.cached()) return fs::absolute(ci.file).string();
   std::string key = ci.key.substr(ci.key.find(':') + 1);
   return fs::absolute(fs::path(output_dir) / "cache" / (ci.name + "-" + key + ".vpi")).string();
 }
@@ -229,16 +229,31 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
                sum.skipped, pending.size());
   }
 
-  // Extraction once per distinct instance, cached by content hash.
+  // Extraction (and the unit-cost copy of a file) once per distinct
+  // instance, cached by content hash.
   std::map<std::size_t, std::string> failed_instances;  // index -> reason
   {
     std::set<std::size_t> needed;
     for (const auto& r : pending) needed.insert(r.instance);
     for (std::size_t i : needed) {
       const auto& ci = c.instances[i];
-      if (!ci.extract) continue;
+      if (!ci.cached()) continue;
       std::string path = instance_path(ci, opt.output_dir);
       if (fs::exists(path)) continue;
+      if (!ci.extract) {
+        if (!opt.quiet) fmt::print(stderr, "compare: {} with every cost 1 -> {}\n", ci.file, path);
+        try {
+          Instance inst = read_instance(ci.file, parse_instance_format(ci.format));
+          std::fill(inst.view_cost.begin(), inst.view_cost.end(), 1.0);
+          inst.name = ci.name;
+          inst.meta.emplace_back("costs", "unit (every view cost set to 1 from " + ci.file + ")");
+          write_vpi(inst, path);
+        } catch (const InputError& e) {
+          failed_instances[i] = e.what();
+          if (!opt.quiet) fmt::print(stderr, "compare: cannot read {}: {}\n", ci.file, e.what());
+        }
+        continue;
+      }
       if (!opt.quiet) fmt::print(stderr, "compare: extracting {} -> {}\n", ci.name, path);
       try {
         BuildReport rep;
@@ -258,7 +273,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
     const auto& ci = c.instances[r.instance];
     const auto& cs = c.solvers[r.solver];
     std::vector<std::string> a{opt.self_exe, "solve", instance_path(ci, opt.output_dir), "--format",
-                               ci.extract ? "vpi" : ci.format, "--solver", cs.solver};
+                               ci.cached() ? "vpi" : ci.format, "--solver", cs.solver};
     for (const auto& p : cs.params) a.insert(a.end(), {"--param", p});
     a.insert(a.end(), {"--rcc", fmt::format("{}", r.rcc), "--time-limit", fmt::format("{}", c.time_limit), "--seed",
                        std::to_string(r.seed), "-o", solution});
@@ -431,7 +446,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
         Solution sol = read_solution(a.solution);
         auto& inst = loaded[a.run.instance];
         if (!inst) inst = std::make_unique<Instance>(read_instance(instance_path(ci, opt.output_dir),
-                                                                   parse_instance_format(ci.extract ? "vpi" : ci.format)));
+                                                                   parse_instance_format(ci.cached() ? "vpi" : ci.format)));
         Verdict v = verify(*inst, sol);
         rec["instance_fingerprint"] = inst->fingerprint();
         rec["solution"] = fs::relative(a.solution, dir).string();
