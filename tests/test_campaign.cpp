@@ -237,6 +237,29 @@ TEST(Campaign, UnitCostsSolveACopyWithEveryCostOne) {
   EXPECT_EQ(read_text(d / "tiny.txt"), scp);
 }
 
+// Every campaign the project ships parses: known keys, registered solvers,
+// valid parameters. One whose sources are all under an absent ../shared is
+// reported and skipped, as compare would say.
+TEST(Campaign, ShippedCampaignFilesParse) {
+  std::size_t parsed = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(VPBENCH_SOURCE_DIR) / "bench" / "campaigns")) {
+    if (e.path().extension() != ".json") continue;
+    try {
+      Campaign c = read_campaign(e.path().string());
+      EXPECT_FALSE(c.instances.empty()) << e.path();
+      EXPECT_FALSE(c.solvers.empty()) << e.path();
+      ++parsed;
+    } catch (const InputError& err) {
+      const std::string what = err.what();
+      if (what.find("every source optional and absent") != std::string::npos)
+        std::printf("skipped %s: its data (../shared) is absent\n", e.path().filename().c_str());
+      else
+        ADD_FAILURE() << what;
+    }
+  }
+  EXPECT_GT(parsed, 0u);
+}
+
 TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
   auto d = temp_dir();
   fs::remove_all(d / "out");
