@@ -6,5 +6,5 @@ add_library(vpsolvers STATIC
   rl/network.cpp rl/environment.cpp rl/agents.cpp
 )
 target_include_directories(vpsolvers PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(vpsolvers PUBLIC vpcore PRIVATE PkgConfig::CBC PkgConfig::IPOPT vpbench_suitesparse)
+target_link_libraries(vpsolvers PUBLIC vpcore PRIVATE PkgConfig::CBC PkgConfig::IPOPT vpbench_suitesparse TBB::tbb)
 target_compile_options(vpsolvers PRIVATE -Wall -Wextra)

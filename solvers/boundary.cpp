@@ -5,6 +5,9 @@
 #include <cmath>
 #include <iterator>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace vp {
 
 namespace {
@@ -74,35 +77,61 @@ void BoundaryCover::build_symmetric_differences() {
     sd_views_ = std::move(sd);
     return;
   }
+  // Both passes are split over the cores (TBB) into pieces fixed by the
+  // instance alone, and joined in order: the lists are the same for any
+  // thread count, and the sums are exact in quanta.
   std::vector<std::uint64_t> bits(inst_.num_faces() * w, 0);
-  std::uint64_t block[64];
-  for (std::size_t vb = 0; vb < w; ++vb)
-    for (std::size_t fb = 0; fb < words_; ++fb) {
-      for (std::size_t r = 0; r < 64; ++r) {
-        const std::size_t j = vb * 64 + r;
-        block[r] = j < inst_.num_views() ? view_bits_[j * words_ + fb] : 0;
-      }
-      transpose64(block);
-      for (std::size_t c = 0; c < 64 && fb * 64 + c < inst_.num_faces(); ++c) bits[(fb * 64 + c) * w + vb] = block[c];
-    }
-  std::vector<ViewId> sd;
-  sd.reserve(inst_.num_edges() * 8);
-  for (std::size_t e = 0; e < inst_.num_edges(); ++e) {
-    if (degree_[e] == 2) {
-      auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
-      const std::uint64_t* a = &bits[fs[0].index() * w];
-      const std::uint64_t* b = &bits[fs[1].index() * w];
-      const double len = q_.length[e];
-      for (std::size_t k = 0; k < w; ++k)
-        for (std::uint64_t x = a[k] ^ b[k]; x != 0; x &= x - 1) {
-          const std::size_t v = k * 64 + static_cast<std::size_t>(std::countr_zero(x));
-          sd.push_back(ViewId(static_cast<std::int32_t>(v)));
-          d_bnd_[v] += len;  // the empty state: every view sees exactly one side or none
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, words_, 16), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::uint64_t block[64];
+    for (std::size_t fb = r.begin(); fb != r.end(); ++fb)
+      for (std::size_t vb = 0; vb < w; ++vb) {
+        for (std::size_t k = 0; k < 64; ++k) {
+          const std::size_t j = vb * 64 + k;
+          block[k] = j < inst_.num_views() ? view_bits_[j * words_ + fb] : 0;
         }
+        transpose64(block);
+        for (std::size_t c = 0; c < 64 && fb * 64 + c < inst_.num_faces(); ++c) bits[(fb * 64 + c) * w + vb] = block[c];
+      }
+  });
+  constexpr std::size_t kEdgesPerPiece = 2048;
+  const std::size_t pieces = (inst_.num_edges() + kEdgesPerPiece - 1) / kEdgesPerPiece;
+  struct Piece {
+    std::vector<ViewId> views;
+    std::vector<double> perimeter;  // the empty state: each view sees exactly one side or none
+  };
+  std::vector<Piece> piece(pieces);
+  tbb::parallel_for(std::size_t(0), pieces, [&](std::size_t p) {
+    Piece& out = piece[p];
+    out.perimeter.assign(inst_.num_views(), 0.0);
+    const std::size_t end = std::min(inst_.num_edges(), (p + 1) * kEdgesPerPiece);
+    for (std::size_t e = p * kEdgesPerPiece; e < end; ++e) {
+      if (degree_[e] == 2) {
+        auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
+        const std::uint64_t* a = &bits[fs[0].index() * w];
+        const std::uint64_t* b = &bits[fs[1].index() * w];
+        const double len = q_.length[e];
+        for (std::size_t k = 0; k < w; ++k)
+          for (std::uint64_t x = a[k] ^ b[k]; x != 0; x &= x - 1) {
+            const std::size_t v = k * 64 + static_cast<std::size_t>(std::countr_zero(x));
+            out.views.push_back(ViewId(static_cast<std::int32_t>(v)));
+            out.perimeter[v] += len;
+          }
+      }
+      sd_offsets_[e + 1] = static_cast<std::int64_t>(out.views.size());  // within the piece, for now
     }
-    sd_offsets_[e + 1] = static_cast<std::int64_t>(sd.size());
+  });
+  std::size_t total = 0;
+  for (std::size_t p = 0; p < pieces; ++p) {
+    const std::size_t end = std::min(inst_.num_edges(), (p + 1) * kEdgesPerPiece);
+    for (std::size_t e = p * kEdgesPerPiece; e < end; ++e) sd_offsets_[e + 1] += static_cast<std::int64_t>(total);
+    total += piece[p].views.size();
+    for (std::size_t j = 0; j < inst_.num_views(); ++j) d_bnd_[j] += piece[p].perimeter[j];
   }
-  sd_views_ = std::move(sd);
+  sd_views_.resize(total);
+  tbb::parallel_for(std::size_t(0), pieces, [&](std::size_t p) {
+    std::copy(piece[p].views.begin(), piece[p].views.end(),
+              sd_views_.begin() + sd_offsets_[std::min(inst_.num_edges(), p * kEdgesPerPiece)]);
+  });
 }
 
 void BoundaryCover::build_view_bits() {
@@ -124,7 +153,7 @@ void BoundaryCover::build_view_bits() {
     return;
   }
   view_bits_.assign(inst_.num_views() * words_, 0);
-  for (std::size_t j = 0; j < inst_.num_views(); ++j) {
+  tbb::parallel_for(std::size_t(0), inst_.num_views(), [&](std::size_t j) {
     std::uint64_t* row = &view_bits_[j * words_];
     std::int64_t g = 0;  // integer quanta: exact, and no floating-point add chain
     std::size_t word = 0;
@@ -141,7 +170,7 @@ void BoundaryCover::build_view_bits() {
     }
     if (words_ > 0) row[word] = cur;
     gain0_[j] = static_cast<double>(g);
-  }
+  });
 }
 
 double BoundaryCover::exact_gain(std::size_t j) {

@@ -5,6 +5,8 @@
 #include <thread>
 #include <sstream>
 
+#include <tbb/task_arena.h>
+
 #include "core/error.hpp"
 #include "instance/formats.hpp"
 #include "mesh/scenes.hpp"
@@ -122,6 +124,40 @@ TEST(LambdaGreedy, IncrementalBoundaryEqualsRecomputationAfterEveryStep) {
         EXPECT_NEAR(bc.delta_boundary(w), bc.delta_boundary_from_scratch(w), 1e-9 * (1 + bc.boundary()));
       }
     }
+  }
+}
+
+// The per-instance set-up runs on the cores in pieces fixed by the instance:
+// the same gains, bit for bit, on one thread and on two, and equal to the
+// definition (100 views: two words of view bits; 38 400 edges: many pieces).
+TEST(LambdaGreedy, SetUpIsTheSameOnOneAndTwoThreads) {
+  const TriMesh knot = make_scene("knot");
+  Camera c;
+  c.near = -1;
+  resolve_camera_limits(c, knot.bounds());
+  const Instance inst = extract_instance(knot, generate_views("sphere:100", knot), c, {});
+  ASSERT_GT(inst.num_views(), 64u);
+  ASSERT_GT(inst.num_edges(), 4096u);
+  auto built = [&](int threads) {
+    tbb::task_arena arena(threads);
+    return arena.execute([&] { return std::make_unique<BoundaryCover>(inst); });
+  };
+  auto one = built(1), two = built(2);
+  std::mt19937 rng(5);
+  for (int step = 0; step < 6; ++step) {
+    for (std::size_t j = 0; j < inst.num_views(); ++j) {
+      ViewId w(static_cast<std::int32_t>(j));
+      if (one->selected(w)) continue;
+      ASSERT_EQ(one->delta_boundary(w), two->delta_boundary(w)) << "view " << j << " step " << step;
+      ASSERT_EQ(one->delta_area(w), two->delta_area(w)) << "view " << j << " step " << step;
+      if (step == 0 && j % 9 == 0)
+        EXPECT_NEAR(two->delta_boundary(w), two->delta_boundary_from_scratch(w), 1e-9 * (1 + two->boundary()));
+    }
+    ASSERT_EQ(one->nbv(1.0), two->nbv(1.0));
+    const ViewId v(static_cast<std::int32_t>(rng() % inst.num_views()));
+    one->select(v);
+    two->select(v);
+    ASSERT_EQ(one->boundary(), two->boundary());
   }
 }
 
