@@ -5,7 +5,8 @@ target_link_libraries(bench_extract PRIVATE vpcore benchmark::benchmark embree T
 target_compile_definitions(bench_extract PRIVATE VPBENCH_SHARED_DATA="${VPBENCH_SHARED_DATA}")
 add_executable(bench_solvers bench_solvers.cpp)
 target_link_libraries(bench_solvers PRIVATE vpsolvers vpcore benchmark::benchmark)
-target_compile_definitions(bench_solvers PRIVATE VPBENCH_SHARED_DATA="${VPBENCH_SHARED_DATA}")
+target_compile_definitions(bench_solvers PRIVATE VPBENCH_SHARED_DATA="${VPBENCH_SHARED_DATA}"
+                                                 VPBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(bench_rl bench_rl.cpp)
 target_link_libraries(bench_rl PRIVATE vpsolvers vpcore benchmark::benchmark)
 add_executable(bench_tours bench_tours.cpp)

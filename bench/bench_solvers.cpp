@@ -3,19 +3,30 @@
 // one pass over the instance's nonzeros (the floor any constructive heuristic
 // pays), measured in the same binary; lambda-greedy split into its
 // per-instance set-up and its selection loop; the LP relaxation (Ipopt) and
-// the exact ILP (CBC, time to proven optimum within 60 s).
+// the exact ILP (CBC, time to proven optimum within 60 s), also on the
+// shipped 40-view knot (arg 2), where CBC does prove it.
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
 #include "bench_common.hpp"
+#include "instance/formats.hpp"
 #include "solvers/boundary.hpp"
 #include "solvers/solvers.hpp"
 
 namespace {
 using namespace vp;
 
-const Instance& instance(std::int64_t which) { return which == 0 ? bench::knot_instance() : bench::mesh_instance(); }
+// Arg 2: the shipped 40-view knot (instances/, optima in instances/OPTIMA.tsv),
+// small enough for CBC to prove its optimum: the ILP's time to a proof.
+const Instance& small_knot() {
+  static const Instance inst = read_instance(std::string(VPBENCH_SOURCE_DIR) + "/instances/knot-small-sphere40.vpi");
+  return inst;
+}
+
+const Instance& instance(std::int64_t which) {
+  return which == 0 ? bench::knot_instance() : which == 1 ? bench::mesh_instance() : small_knot();
+}
 
 double required_for(const Instance& inst, std::int64_t percent) {
   return static_cast<double>(percent) / 100.0 * inst.coverable_weight() * (1 - 1e-9);
@@ -124,8 +135,8 @@ BENCHMARK(BM_Greedy)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrose
 BENCHMARK(BM_LambdaGreedy)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LambdaGreedySetup)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LambdaGreedyLoop)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_LpIpopt)->ArgsProduct({{0, 1}, {100, 99}})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
-BENCHMARK(BM_IlpCbc)->ArgsProduct({{0, 1}, {100, 99}})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_LpIpopt)->ArgsProduct({{0, 1, 2}, {100, 99}})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_IlpCbc)->ArgsProduct({{0, 1, 2}, {100, 99}})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 }  // namespace
 
 BENCHMARK_MAIN();
