@@ -61,6 +61,15 @@ std::map<std::string, json> by_run(const std::vector<json>& recs) {
   return m;
 }
 
+// Writes `text` as d/c.json, runs `vpbench compare` into d/out and returns
+// the records it wrote.
+std::vector<json> compare_records(const fs::path& d, const std::string& text) {
+  fs::remove_all(d / "out");
+  write_text(d / "c.json", text);
+  EXPECT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "out").string() + " -q"), 0);
+  return read_records((d / "out" / "results.jsonl").string(), false).records;
+}
+
 TEST(Campaign, ExpandsSweepsAndSeeds) {
   auto d = temp_dir();
   write_text(d / "c.json", tiny_campaign());
@@ -206,19 +215,17 @@ TEST(Campaign, TinyCampaignEndToEnd) {
 // columns (3) and the unicost optimum the one expensive column (1).
 TEST(Campaign, UnitCostsSolveACopyWithEveryCostOne) {
   auto d = temp_dir();
-  fs::remove_all(d / "out");
   const std::string scp = "3 4\n5 1 1 1\n2 1 2\n2 1 3\n2 1 4\n";
   write_text(d / "tiny.txt", scp);
-  write_text(d / "c.json", R"({"format": "vpbench-campaign/1", "name": "unit",
+  const auto recs = compare_records(d, R"({"format": "vpbench-campaign/1", "name": "unit",
     "instances": [{"orlib": "tiny.txt", "name": "weighted"}, {"orlib": "tiny.txt", "costs": "unit"}],
     "solvers": [{"solver": "ilp-cbc"}, {"solver": "greedy"}], "time_limit": 20})");
   Campaign c = read_campaign((d / "c.json").string());
   ASSERT_EQ(c.instances.size(), 2u);
   EXPECT_EQ(c.instances[1].name, "tiny_unicost");
   EXPECT_NE(c.instances[0].key, c.instances[1].key);
-  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "out").string() + " -q"), 0);
   std::map<std::pair<std::string, std::string>, json> rec;
-  for (const auto& r : read_records((d / "out" / "results.jsonl").string(), false).records)
+  for (const auto& r : recs)
     rec[{r["instance"].get<std::string>(), r["solver"].get<std::string>()}] = r;
   ASSERT_EQ(rec.size(), 4u);
   auto at = [&](const std::string& instance, const std::string& solver) { return rec[{instance, solver}]; };
@@ -271,20 +278,20 @@ TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
   ASSERT_EQ(run_cmd("VPBENCH_FAULT=hang:lambda-greedy " + vpbench() + " compare " + (d / "c.json").string() + " -o " +
                     (d / "out2").string()),
             0);
-  std::map<std::string, std::string> status;
+  std::map<std::string, json> rec;  // the whole record, printed when a check fails
   for (const auto& r : read_records((d / "out" / "results.jsonl").string(), false).records)
-    status[r["instance"].get<std::string>() + "/" + r["solver"].get<std::string>()] = r["status"];
-  EXPECT_EQ(status["cube/greedy"], "CRASH");
-  EXPECT_EQ(status["cube12/greedy"], "CRASH");
-  EXPECT_EQ(status["cube/lambda-greedy"], "FEASIBLE");
+    rec[r["instance"].get<std::string>() + "/" + r["solver"].get<std::string>()] = r;
+  EXPECT_EQ(rec["cube/greedy"]["status"], "CRASH") << rec["cube/greedy"].dump();
+  EXPECT_EQ(rec["cube12/greedy"]["status"], "CRASH") << rec["cube12/greedy"].dump();
+  EXPECT_EQ(rec["cube/lambda-greedy"]["status"], "FEASIBLE") << rec["cube/lambda-greedy"].dump();
   auto recs2 = read_records((d / "out2" / "results.jsonl").string(), false).records;
   ASSERT_EQ(recs2.size(), 8u);
   for (const auto& r : recs2) {
     if (r["solver"] == "lambda-greedy") {
-      EXPECT_EQ(r["status"], "TIMEOUT");
-      EXPECT_LT(r["wall_s"].get<double>(), 0.3 * 1.1 + 1 + 2 * test::time_scale());
+      EXPECT_EQ(r["status"], "TIMEOUT") << r.dump();
+      EXPECT_LT(r["wall_s"].get<double>(), 0.3 * 1.1 + 1 + 2 * test::time_scale()) << r.dump();
     } else {
-      EXPECT_NE(r["status"], "TIMEOUT");
+      EXPECT_NE(r["status"], "TIMEOUT") << r.dump();
     }
   }
   // An answer that does not hold what it claims: the campaign's verifier says INVALID.
@@ -425,13 +432,10 @@ namespace {
 
 TEST(Campaign, TourStageRecordsLengthAndCoveragePerMetre) {
   auto d = test::temp_dir();
-  fs::remove_all(d / "out");
-  test::write_text(d / "c.json", std::string(R"({"format": "vpbench-campaign/1", "name": "tours",
+  auto recs = compare_records(d, std::string(R"({"format": "vpbench-campaign/1", "name": "tours",
     "instances": [{"file": ")") + VPBENCH_SOURCE_DIR + R"(/instances/knot-small-sphere40.vpi", "name": "knot40"}],
     "solvers": [{"solver": "greedy"}, {"solver": "lambda-greedy"}], "rcc": 0.95, "time_limit": 5,
     "tour": {"robots": 2, "budget": 30, "metres_per_unit": 1}})");
-  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "out").string() + " -q"), 0);
-  auto recs = read_records((d / "out" / "results.jsonl").string(), false).records;
   ASSERT_EQ(recs.size(), 2u);
   for (const auto& r : recs) {
     ASSERT_TRUE(r.contains("tour")) << r.dump();
@@ -461,13 +465,11 @@ namespace {
 
 TEST(Campaign, RlBestDuringTrainingIsVerifiedAndReported) {
   auto d = test::temp_dir();
-  fs::remove_all(d / "out");
-  test::write_text(d / "c.json", std::string(R"({"format": "vpbench-campaign/1", "name": "rl",
+  const auto recs = compare_records(d, std::string(R"({"format": "vpbench-campaign/1", "name": "rl",
     "instances": [{"file": ")") + VPBENCH_SOURCE_DIR + R"(/instances/knot-small-sphere40.vpi", "name": "knot40"}],
     "solvers": [{"solver": "greedy"}, {"solver": "rl-sarsa", "params": {"episodes": 300}}], "rcc": 0.99, "time_limit": 10})");
-  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "out").string() + " -q"), 0);
   double greedy = 0, best = 0;
-  for (const auto& r : read_records((d / "out" / "results.jsonl").string(), false).records) {
+  for (const auto& r : recs) {
     if (r["solver"] == "greedy") greedy = r["objective"].get<double>();
     if (r["solver"] != "rl-sarsa") continue;
     ASSERT_TRUE(r.contains("best_during_training")) << r.dump();
