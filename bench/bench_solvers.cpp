@@ -48,6 +48,24 @@ void BM_NonzeroPass(benchmark::State& state) {
   label(state, inst);
 }
 
+// The same pass with four independent sums, as greedy's first pass does it:
+// what one pass costs when it is not bound by one add chain.
+void BM_NonzeroPassFourSums(benchmark::State& state) {
+  const Instance& inst = instance(state.range(0));
+  for (auto _ : state) {
+    double s[4] = {0, 0, 0, 0};
+    for (std::size_t j = 0; j < inst.num_views(); ++j) {
+      const auto faces = inst.faces_of(ViewId(static_cast<std::int32_t>(j)));
+      std::size_t k = 0;
+      for (; k + 4 <= faces.size(); k += 4)
+        for (std::size_t u = 0; u < 4; ++u) s[u] += inst.face_weight[faces[k + u].index()];
+      for (; k < faces.size(); ++k) s[0] += inst.face_weight[faces[k].index()];
+    }
+    benchmark::DoNotOptimize(s);
+  }
+  label(state, inst);
+}
+
 void BM_Greedy(benchmark::State& state) {
   const Instance& inst = instance(state.range(0));
   const double required = required_for(inst, state.range(1));
@@ -131,6 +149,7 @@ void BM_LpIpopt(benchmark::State& state) { solver_run(state, "lp-ipopt"); }
 void BM_IlpCbc(benchmark::State& state) { solver_run(state, "ilp-cbc"); }
 
 BENCHMARK(BM_NonzeroPass)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NonzeroPassFourSums)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Greedy)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LambdaGreedy)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LambdaGreedySetup)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
