@@ -12,6 +12,7 @@
 #include "bench_common.hpp"
 #include "instance/formats.hpp"
 #include "solvers/boundary.hpp"
+#include "solvers/quantize.hpp"
 #include "solvers/solvers.hpp"
 
 namespace {
@@ -53,14 +54,9 @@ void BM_NonzeroPass(benchmark::State& state) {
 void BM_NonzeroPassFourSums(benchmark::State& state) {
   const Instance& inst = instance(state.range(0));
   for (auto _ : state) {
-    double s[4] = {0, 0, 0, 0};
-    for (std::size_t j = 0; j < inst.num_views(); ++j) {
-      const auto faces = inst.faces_of(ViewId(static_cast<std::int32_t>(j)));
-      std::size_t k = 0;
-      for (; k + 4 <= faces.size(); k += 4)
-        for (std::size_t u = 0; u < 4; ++u) s[u] += inst.face_weight[faces[k + u].index()];
-      for (; k < faces.size(); ++k) s[0] += inst.face_weight[faces[k].index()];
-    }
+    double s = 0;
+    for (std::size_t j = 0; j < inst.num_views(); ++j)
+      s += weight_sum(inst.faces_of(ViewId(static_cast<std::int32_t>(j))), inst.face_weight);
     benchmark::DoNotOptimize(s);
   }
   label(state, inst);

@@ -145,11 +145,8 @@ void BoundaryCover::build_view_bits() {
   use_bits_ = static_cast<double>(inst_.num_views()) * static_cast<double>(words_) * 8.0 <=
               8.0 * static_cast<double>(inst_.nnz());
   if (!use_bits_) {
-    for (std::size_t j = 0; j < inst_.num_views(); ++j) {
-      std::int64_t g = 0;
-      for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j)))) g += static_cast<std::int64_t>(q_.weight[f.index()]);
-      gain0_[j] = static_cast<double>(g);
-    }
+    for (std::size_t j = 0; j < inst_.num_views(); ++j)
+      gain0_[j] = weight_sum(inst_.faces_of(ViewId(static_cast<std::int32_t>(j))), q_.weight);
     return;
   }
   view_bits_.assign(inst_.num_views() * words_, 0);

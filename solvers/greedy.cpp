@@ -28,8 +28,11 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // Quantized weights (solvers/quantize.hpp): exact sums, so ties and the
   // stopping test do not depend on the order of the decrements.
   const Quantized q(inst);
+  // Nothing covered yet (the usual case): each view's whole weight, without
+  // a coverage test per nonzero.
+  const bool empty = s.order().empty();
   double covered = 0;
-  if (!s.order().empty())
+  if (!empty)
     for (std::size_t i = 0; i < inst.num_faces(); ++i)
       if (s.count(FaceId(static_cast<std::int32_t>(i))) > 0) covered += q.weight[i];
   const double target = q.required(required, inst.num_faces());
@@ -37,16 +40,8 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   std::vector<double> gain(n, 0.0);
   for (std::size_t j = 0; j < n; ++j) {
     const auto faces = inst.faces_of(ViewId(static_cast<std::int32_t>(j)));
-    if (s.order().empty()) {
-      // Nothing covered yet: the view's whole weight. Four independent sums
-      // (exact in quanta, so their order does not matter) instead of one
-      // floating-point add chain: this pass runs at load throughput.
-      double g[4] = {0, 0, 0, 0};
-      std::size_t k = 0;
-      for (; k + 4 <= faces.size(); k += 4)
-        for (std::size_t u = 0; u < 4; ++u) g[u] += q.weight[faces[k + u].index()];
-      for (; k < faces.size(); ++k) g[0] += q.weight[faces[k].index()];
-      gain[j] = (g[0] + g[1]) + (g[2] + g[3]);
+    if (empty) {
+      gain[j] = weight_sum(faces, q.weight);
     } else {
       double g = 0;  // a local: no store-to-load chain through gain[j]
       for (FaceId f : faces)

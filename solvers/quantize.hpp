@@ -9,11 +9,25 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "instance/instance.hpp"
 
 namespace vp {
+
+// Sum of weights[f] over `faces` in four independent accumulators rather than
+// one floating-point add chain (bench_solvers: 0.44 against 0.94 ms over the
+// knot's nonzeros). Exact, and so independent of the order, when the weights
+// are quantized (below).
+inline double weight_sum(std::span<const FaceId> faces, const std::vector<double>& weights) {
+  double g[4] = {0, 0, 0, 0};
+  std::size_t k = 0;
+  for (; k + 4 <= faces.size(); k += 4)
+    for (std::size_t u = 0; u < 4; ++u) g[u] += weights[faces[k + u].index()];
+  for (; k < faces.size(); ++k) g[0] += weights[faces[k].index()];
+  return (g[0] + g[1]) + (g[2] + g[3]);
+}
 
 struct Quantized {
   double area_quantum = 1, length_quantum = 1;

@@ -283,7 +283,7 @@ class RlSolver final : public Solver {
     // The best answer met during training: every new episode's views, pruned.
     // Episodes repeat (the MDP is deterministic and policies settle), and a
     // repeated sequence prunes to the same answer, so each distinct sequence
-    // (an order-dependent 64-bit hash) is pruned once.
+    // (its 64-bit FNV-1a hash, core/io.hpp) is pruned once.
     CoverState prune_state(inst);
     auto pruned = [&](const std::vector<std::int32_t>& seq) {
       prune_state.clear();
@@ -293,9 +293,9 @@ class RlSolver final : public Solver {
     };
     std::unordered_set<std::uint64_t> pruned_sequences;
     auto pruned_if_new = [&](const std::vector<std::int32_t>& seq) -> std::optional<std::pair<std::vector<ViewId>, bool>> {
-      std::uint64_t h = 0xcbf29ce484222325ULL;
-      for (auto v : seq) h = (h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(v))) * 0x100000001b3ULL;
-      if (!pruned_sequences.insert(h).second) return std::nullopt;
+      Fnv1a h;
+      h.bytes(seq.data(), seq.size() * sizeof(seq[0]));
+      if (!pruned_sequences.insert(h.digest()).second) return std::nullopt;
       return pruned(seq);
     };
     std::vector<ViewId> best_train;

@@ -159,6 +159,8 @@ struct Active {
 
 }  // namespace
 
+std::string instance_format(const CampaignInstance& ci) { return ci.cached() ? "vpi" : ci.format; }
+
 std::string instance_path(const CampaignInstance& ci, const std::string& output_dir) {
   if (!ci.cached()) return fs::absolute(ci.file).string();
   std::string key = ci.key.substr(ci.key.find(':') + 1);
@@ -273,7 +275,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
     const auto& ci = c.instances[r.instance];
     const auto& cs = c.solvers[r.solver];
     std::vector<std::string> a{opt.self_exe, "solve", instance_path(ci, opt.output_dir), "--format",
-                               ci.cached() ? "vpi" : ci.format, "--solver", cs.solver};
+                               instance_format(ci), "--solver", cs.solver};
     for (const auto& p : cs.params) a.insert(a.end(), {"--param", p});
     a.insert(a.end(), {"--rcc", fmt::format("{}", r.rcc), "--time-limit", fmt::format("{}", c.time_limit), "--seed",
                        std::to_string(r.seed), "-o", solution});
@@ -446,7 +448,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
         Solution sol = read_solution(a.solution);
         auto& inst = loaded[a.run.instance];
         if (!inst) inst = std::make_unique<Instance>(read_instance(instance_path(ci, opt.output_dir),
-                                                                   parse_instance_format(ci.cached() ? "vpi" : ci.format)));
+                                                                   parse_instance_format(instance_format(ci))));
         Verdict v = verify(*inst, sol);
         rec["instance_fingerprint"] = inst->fingerprint();
         rec["solution"] = fs::relative(a.solution, dir).string();

@@ -33,8 +33,9 @@ struct CompareSummary {
 // Runs (or emits) the campaign's pending runs; returns what happened.
 CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt);
 
-// Path of the cached instance of `ci` in the output folder (extracted ones) or
-// its own file.
+// Path of the cached instance of `ci` in the output folder (extracted and
+// unit-cost ones) or its own file, and the format to read it in.
 std::string instance_path(const CampaignInstance& ci, const std::string& output_dir);
+std::string instance_format(const CampaignInstance& ci);
 
 }  // namespace vp
