@@ -13,8 +13,22 @@ void CoverState::select(ViewId v) {
   if (selected_[v.index()]) return;
   selected_[v.index()] = 1;
   cost_ += inst_.view_cost[v.index()];
-  for (FaceId f : inst_.faces_of(v))
-    if (count_[f.index()]++ == 0) covered_ += inst_.face_weight[f.index()];
+  // Branch-free, with four sums: whether a face is new is unpredictable where
+  // views overlap, and one add chain would bind the loop.
+  const auto faces = inst_.faces_of(v);
+  const auto& w = inst_.face_weight;
+  double a[4] = {0, 0, 0, 0};
+  std::size_t k = 0;
+  for (; k + 4 <= faces.size(); k += 4)
+    for (std::size_t u = 0; u < 4; ++u) {
+      const auto i = faces[k + u].index();
+      a[u] += count_[i]++ == 0 ? w[i] : 0.0;
+    }
+  for (; k < faces.size(); ++k) {
+    const auto i = faces[k].index();
+    a[0] += count_[i]++ == 0 ? w[i] : 0.0;
+  }
+  covered_ += (a[0] + a[1]) + (a[2] + a[3]);
   order_.push_back(v);
 }
 
@@ -34,19 +48,26 @@ void CoverState::clear() {
   covered_ = cost_ = 0;
 }
 
-double CoverState::gain(ViewId v) const {
-  double g = 0;
-  for (FaceId f : inst_.faces_of(v))
-    if (count_[f.index()] == 0) g += inst_.face_weight[f.index()];
-  return g;
+// Weight of v's faces whose cover count is `count`, branch-free in four sums.
+double CoverState::weight_with_count(ViewId v, int count) const {
+  const auto faces = inst_.faces_of(v);
+  const auto& w = inst_.face_weight;
+  double a[4] = {0, 0, 0, 0};
+  std::size_t k = 0;
+  for (; k + 4 <= faces.size(); k += 4)
+    for (std::size_t u = 0; u < 4; ++u) {
+      const auto i = faces[k + u].index();
+      a[u] += count_[i] == count ? w[i] : 0.0;
+    }
+  for (; k < faces.size(); ++k) {
+    const auto i = faces[k].index();
+    a[0] += count_[i] == count ? w[i] : 0.0;
+  }
+  return (a[0] + a[1]) + (a[2] + a[3]);
 }
 
-double CoverState::loss(ViewId v) const {
-  double l = 0;
-  for (FaceId f : inst_.faces_of(v))
-    if (count_[f.index()] == 1) l += inst_.face_weight[f.index()];
-  return l;
-}
+double CoverState::gain(ViewId v) const { return weight_with_count(v, 0); }
+double CoverState::loss(ViewId v) const { return weight_with_count(v, 1); }
 
 void remove_redundant(CoverState& s, double required) {
   std::vector<ViewId> order = s.order();

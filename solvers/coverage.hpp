@@ -26,6 +26,8 @@ class CoverState {
   double loss(ViewId v) const;  // weight only v covers (lost if removed)
 
  private:
+  double weight_with_count(ViewId v, int count) const;
+
   const Instance& inst_;
   std::vector<char> selected_;
   std::vector<int> count_;

@@ -7,7 +7,13 @@
 // "Purely Greedy" baseline of Kaba et al. 2017, Table 1.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <queue>
+#include <span>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "solvers/quantize.hpp"
 
@@ -23,32 +29,64 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // nonzeros. The priority queue is lazy only in that entries whose stored
   // score no longer equals the current one are re-queued. (Minoux's lazy
   // re-evaluation from the faces was measured 3-4 x slower on the dense
-  // view-planning instances: too many views' bounds stay above the best.)
-  const std::size_t n = inst.num_views();
-  // Quantized weights (solvers/quantize.hpp): exact sums, so ties and the
-  // stopping test do not depend on the order of the decrements.
-  const Quantized q(inst);
-  // Nothing covered yet (the usual case): each view's whole weight, without
-  // a coverage test per nonzero.
+  // view-planning instances: too many views' bounds stay above the best;
+  // so was a lazy re-evaluation from view bitsets, 1 641 of them on the knot.)
+  const std::size_t n = inst.num_views(), m = inst.num_faces();
+  // Quantized weights (solvers/quantize.hpp) held as integers: exact sums, so
+  // ties and the stopping test do not depend on the order of the decrements,
+  // and an integer decrement has a third of the latency of a floating one
+  // (the decrements are chains through memory: neighbouring faces share views).
+  const QuantizedWeights q(inst);
+  std::vector<std::uint8_t> done(m, 0);  // covered, by face
+  std::int64_t covered = 0;
   const bool empty = s.order().empty();
-  double covered = 0;
   if (!empty)
-    for (std::size_t i = 0; i < inst.num_faces(); ++i)
-      if (s.count(FaceId(static_cast<std::int32_t>(i))) > 0) covered += q.weight[i];
-  const double target = q.required(required, inst.num_faces());
+    for (std::size_t i = 0; i < m; ++i)
+      if (s.count(FaceId(static_cast<std::int32_t>(i))) > 0) {
+        done[i] = 1;
+        covered += static_cast<std::int64_t>(q.weight[i]);
+      }
+  const auto target = static_cast<std::int64_t>(q.required(required, m));
   // Gains are integers in quanta, so "nothing left to gain" is exactly 0.
-  std::vector<double> gain(n, 0.0);
-  for (std::size_t j = 0; j < n; ++j) {
+  // On large instances the passes run on all cores (integer sums: the same
+  // result for any thread count); below ~2^18 nonzeros the threads cost more
+  // than they save.
+  const std::size_t parts = inst.nnz() >= (std::size_t{1} << 18)
+                                ? static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()))
+                                : 1;
+  std::vector<std::int64_t> gain(n, 0);
+  auto gains = [&](std::size_t j) {
     const auto faces = inst.faces_of(ViewId(static_cast<std::int32_t>(j)));
     if (empty) {
-      gain[j] = weight_sum(faces, q.weight);
+      // Nothing covered yet (the usual case): the view's whole weight, without
+      // a coverage test per nonzero.
+      gain[j] = static_cast<std::int64_t>(weight_sum(faces, q.weight));
     } else {
-      double g = 0;  // a local: no store-to-load chain through gain[j]
+      std::int64_t g = 0;  // a local: no store-to-load chain through gain[j]
       for (FaceId f : faces)
-        if (s.count(f) == 0) g += q.weight[f.index()];
+        if (!done[f.index()]) g += static_cast<std::int64_t>(q.weight[f.index()]);
       gain[j] = g;
     }
-  }
+  };
+  if (parts > 1)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t j = r.begin(); j != r.end(); ++j) gains(j);
+    });
+  else
+    for (std::size_t j = 0; j < n; ++j) gains(j);
+  // Covering a view's new faces: each part takes a slice of its faces (they
+  // are distinct, so the slices' coverage flags never collide) and sums the
+  // weight every view loses into its own array; the arrays are then
+  // subtracted, exactly, in part order.
+  std::vector<std::vector<std::int64_t>> lost(parts, std::vector<std::int64_t>(n, 0));
+  auto cover = [&](std::span<const FaceId> faces, std::vector<std::int64_t>& loss) {
+    for (FaceId f : faces) {
+      if (done[f.index()]) continue;
+      done[f.index()] = 1;
+      const auto wf = static_cast<std::int64_t>(q.weight[f.index()]);
+      for (ViewId w : inst.views_of(f)) loss[w.index()] += wf;
+    }
+  };
   struct Entry {
     double score;
     std::int32_t view;
@@ -57,30 +95,40 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
       return view > o.view;
     }
   };
+  auto score = [&](std::size_t j) { return static_cast<double>(gain[j]) / inst.view_cost[j]; };
   std::vector<Entry> heap;
   for (std::size_t j = 0; j < n; ++j)
     if (!s.selected(ViewId(static_cast<std::int32_t>(j))) && gain[j] > 0)
-      heap.push_back({gain[j] / inst.view_cost[j], static_cast<std::int32_t>(j)});
+      heap.push_back({score(j), static_cast<std::int32_t>(j)});
   std::priority_queue<Entry> pq(std::less<Entry>(), std::move(heap));
+  std::vector<ViewId> chosen;
   while (covered < target && !pq.empty()) {
     Entry top = pq.top();
     pq.pop();
     const auto j = static_cast<std::size_t>(top.view);
-    if (s.selected(ViewId(top.view)) || !(gain[j] > 0)) continue;
-    double score = gain[j] / inst.view_cost[j];
-    if (score != top.score) {
-      pq.push({score, top.view});  // stale: re-queue with its current score
+    if (gain[j] <= 0) continue;  // a chosen view has nothing left to gain
+    if (score(j) != top.score) {
+      pq.push({score(j), top.view});  // stale: re-queue with its current score
       continue;
     }
-    ViewId v(top.view);
-    covered += gain[j];  // exact: quantized sums
-    for (FaceId f : inst.faces_of(v))
-      if (s.count(f) == 0) {
-        const double wf = q.weight[f.index()];
-        for (ViewId w : inst.views_of(f)) gain[w.index()] -= wf;
+    covered += gain[j];
+    const auto faces = inst.faces_of(ViewId(top.view));
+    if (parts > 1) {
+      tbb::parallel_for(std::size_t(0), parts, [&](std::size_t p) {
+        cover(faces.subspan(faces.size() * p / parts, faces.size() * (p + 1) / parts - faces.size() * p / parts),
+              lost[p]);
+      });
+    } else {
+      cover(faces, lost[0]);
+    }
+    for (auto& loss : lost)
+      for (std::size_t k = 0; k < n; ++k) {
+        gain[k] -= loss[k];
+        loss[k] = 0;
       }
-    s.select(v);
+    chosen.push_back(ViewId(top.view));
   }
+  for (ViewId v : chosen) s.select(v);
   return s.order();
 }
 

@@ -1,6 +1,6 @@
 // Exact, order-independent arithmetic for the constructive solvers. Face
 // weights and edge lengths are rounded to integer multiples of a quantum
-// (2^-30 of the largest), so every sum of them is an integer below 2^53 and
+// (a power of two, 2^-30 to 2^-29 of the largest), so every sum of them is an integer below 2^53 and
 // double arithmetic on it is exact: gains maintained by decrement, areas and
 // boundary lengths reached by different selection orders are bit-identical.
 // That makes Kaba's MDP transitions a function of the set of chosen views (the
@@ -29,25 +29,35 @@ inline double weight_sum(std::span<const FaceId> faces, const std::vector<double
   return (g[0] + g[1]) + (g[2] + g[3]);
 }
 
-struct Quantized {
-  double area_quantum = 1, length_quantum = 1;
+// x rounded to the nearest integer, for 0 <= x < 2^51: adding and removing
+// 2^52 leaves no fraction bits. std::round is a libm call on baseline x86-64
+// (no SSE4.1), which made quantizing the knot's 25 600 weights and 38 400
+// edge lengths cost 0.3 ms, a tenth of a greedy run.
+inline double round_quantum(double x) {
+  constexpr double shift = 0x1p52;
+  return (x + shift) - shift;
+}
+
+// The quantum for values up to vmax: the power of two that puts vmax in
+// [2^29, 2^30) quanta, so that dividing by it is exact scaling.
+inline double quantum_for(double vmax) { return vmax > 0 ? std::ldexp(1.0, std::ilogb(vmax) - 29) : 1.0; }
+
+// Face weights only: what the covering solvers (greedy) need.
+struct QuantizedWeights {
+  double area_quantum = 1;
   std::vector<double> weight;  // integer-valued, by face
-  std::vector<double> length;  // integer-valued, by edge
   double coverable = 0;        // quantized weight of the coverable faces
 
-  explicit Quantized(const Instance& inst) {
-    double wmax = 0, lmax = 0;
+  explicit QuantizedWeights(const Instance& inst) {
+    double wmax = 0;
     for (double w : inst.face_weight) wmax = std::max(wmax, w);
-    for (double l : inst.edge_length) lmax = std::max(lmax, l);
-    if (wmax > 0) area_quantum = std::ldexp(wmax, -30);
-    if (lmax > 0) length_quantum = std::ldexp(lmax, -30);
+    area_quantum = quantum_for(wmax);
+    const double scale = 1.0 / area_quantum;  // a power of two: exact
     weight.resize(inst.num_faces());
     for (std::size_t i = 0; i < weight.size(); ++i) {
-      weight[i] = std::round(inst.face_weight[i] / area_quantum);
+      weight[i] = round_quantum(inst.face_weight[i] * scale);
       if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) coverable += weight[i];
     }
-    length.resize(inst.num_edges());
-    for (std::size_t e = 0; e < length.size(); ++e) length[e] = std::round(inst.edge_length[e] / length_quantum);
   }
 
   // The target in quanta, with a margin of one quantum per face so that
@@ -55,6 +65,21 @@ struct Quantized {
   // never more than all coverable faces.
   double required(double required_weight, std::size_t faces) const {
     return std::min(std::ceil(required_weight / area_quantum) + static_cast<double>(faces), coverable);
+  }
+};
+
+// Weights and edge lengths: what the boundary-aware solvers (Kaba eq. 3-4) need.
+struct Quantized : QuantizedWeights {
+  double length_quantum = 1;
+  std::vector<double> length;  // integer-valued, by edge
+
+  explicit Quantized(const Instance& inst) : QuantizedWeights(inst) {
+    double lmax = 0;
+    for (double l : inst.edge_length) lmax = std::max(lmax, l);
+    length_quantum = quantum_for(lmax);
+    const double scale = 1.0 / length_quantum;
+    length.resize(inst.num_edges());
+    for (std::size_t e = 0; e < length.size(); ++e) length[e] = round_quantum(inst.edge_length[e] * scale);
   }
 };
 

@@ -12,6 +12,8 @@
 #include "mesh/scenes.hpp"
 #include "solution/verify.hpp"
 #include "solvers/boundary.hpp"
+#include "solvers/coverage.hpp"
+#include "solvers/quantize.hpp"
 #include "solvers/solvers.hpp"
 #include "test_util.hpp"
 #include "visibility/extract.hpp"
@@ -158,6 +160,64 @@ TEST(LambdaGreedy, SetUpIsTheSameOnOneAndTwoThreads) {
     one->select(v);
     two->select(v);
     ASSERT_EQ(one->boundary(), two->boundary());
+  }
+}
+
+// Greedy's passes run on the cores on large instances (the 100-view knot has
+// 5 x 10^5 nonzeros, above the threshold): the same order on one thread and on
+// two, from nothing and from a partial cover, and that order is the
+// definition's: the view with the most uncovered quantized weight per unit
+// cost, ties to the lowest id, until the target is met.
+TEST(Greedy, SameOnOneAndTwoThreadsAndEqualsTheDefinition) {
+  const TriMesh knot = make_scene("knot");
+  Camera c;
+  c.near = -1;
+  resolve_camera_limits(c, knot.bounds());
+  Instance inst = extract_instance(knot, generate_views("sphere:100", knot), c, {});
+  ASSERT_GT(inst.nnz(), std::size_t{1} << 18);
+  for (std::size_t j = 0; j < inst.num_views(); ++j) inst.view_cost[j] = 1.0 + static_cast<double>(j % 3);
+  const QuantizedWeights q(inst);
+  for (double rcc : {1.0, 0.95}) {
+    const double required = rcc * inst.coverable_weight() * (1 - kCoverageTolerance);
+    for (std::vector<std::int32_t> start : {std::vector<std::int32_t>{}, std::vector<std::int32_t>{7, 40}}) {
+      auto greedy = [&](int threads) {
+        tbb::task_arena arena(threads);
+        return arena.execute([&] {
+          CoverState s(inst);
+          for (auto v : start) s.select(ViewId(v));
+          return greedy_order(inst, required, s);
+        });
+      };
+      const auto one = greedy(1), two = greedy(2);
+      ASSERT_EQ(one, two) << "rcc " << rcc << ", " << start.size() << " views to start from";
+      std::vector<char> covered(inst.num_faces(), 0);
+      std::vector<ViewId> expected;
+      for (auto v : start) {
+        expected.push_back(ViewId(v));
+        for (FaceId f : inst.faces_of(ViewId(v))) covered[f.index()] = 1;
+      }
+      auto quantized_covered = [&] {
+        double a = 0;
+        for (std::size_t i = 0; i < covered.size(); ++i) a += covered[i] ? q.weight[i] : 0.0;
+        return a;
+      };
+      while (quantized_covered() < q.required(required, inst.num_faces())) {
+        double best = 0;
+        std::size_t pick = inst.num_views();
+        for (std::size_t j = 0; j < inst.num_views(); ++j) {
+          double g = 0;
+          for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) g += covered[f.index()] ? 0.0 : q.weight[f.index()];
+          if (g / inst.view_cost[j] > best) {
+            best = g / inst.view_cost[j];
+            pick = j;
+          }
+        }
+        ASSERT_LT(pick, inst.num_views());
+        expected.push_back(ViewId(static_cast<std::int32_t>(pick)));
+        for (FaceId f : inst.faces_of(expected.back())) covered[f.index()] = 1;
+      }
+      EXPECT_EQ(one, expected) << "rcc " << rcc << ", " << start.size() << " views to start from";
+    }
   }
 }
 
