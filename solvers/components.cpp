@@ -11,16 +11,22 @@ namespace vp {
 Components independent_components(const Instance& inst) {
   const int n = static_cast<int>(inst.num_views()), m = static_cast<int>(inst.num_faces());
   const int dim = n + m;
-  cs_di* t = cs_di_spalloc(dim, dim, static_cast<int>(2 * inst.nnz() + 1), 1, 1);
-  if (!t) throw std::bad_alloc();
-  for (int j = 0; j < n; ++j)
-    for (FaceId f : inst.faces_of(ViewId(j))) {
-      cs_di_entry(t, j, n + f.value(), 1.0);
-      cs_di_entry(t, n + f.value(), j, 1.0);
-    }
-  cs_di* a = cs_di_compress(t);
-  cs_di_spfree(t);
+  // The pattern of [0 A; A^T 0] in compressed columns, written straight from
+  // the instance's two incidence lists (view columns, then face columns; both
+  // sorted): no triplets to compress. Through cs_entry and cs_compress this
+  // took 0.33 s on the 300-view knot, 0.7 s on the bunny.
+  cs_di* a = cs_di_spalloc(dim, dim, static_cast<int>(2 * inst.nnz()), 0, 0);
   if (!a) throw std::bad_alloc();
+  int k = 0;
+  for (int j = 0; j < n; ++j) {
+    a->p[j] = k;
+    for (FaceId f : inst.faces_of(ViewId(j))) a->i[k++] = n + f.value();
+  }
+  for (int i = 0; i < m; ++i) {
+    a->p[n + i] = k;
+    for (ViewId v : inst.views_of(FaceId(i))) a->i[k++] = v.value();
+  }
+  a->p[dim] = k;
   cs_did* d = cs_di_scc(a);
   if (!d) {
     cs_di_spfree(a);

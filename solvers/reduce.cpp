@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <unordered_map>
+#include <cstdint>
 #include <numeric>
+#include <span>
+#include <unordered_map>
 
 namespace vp {
 
@@ -13,52 +15,92 @@ Reduction identity_reduction(const Instance&) { return {}; }
 namespace {
 constexpr std::int64_t kDominanceBudget = 20'000'000;  // element comparisons per pass
 
+// A family of sorted integer lists in one array (CSR): rows of view ids, or
+// columns of row ids. Flat, because the instances have 10^4-10^5 rows and a
+// vector each cost more in allocation than the reduction's own work.
+struct Lists {
+  std::vector<std::int64_t> offsets{0};
+  std::vector<std::int32_t> items;
+  std::size_t size() const { return offsets.size() - 1; }
+  std::span<const std::int32_t> operator[](std::size_t r) const {
+    return {items.data() + offsets[r], items.data() + offsets[r + 1]};
+  }
+  std::size_t length(std::size_t r) const { return static_cast<std::size_t>(offsets[r + 1] - offsets[r]); }
+  void close() { offsets.push_back(static_cast<std::int64_t>(items.size())); }
+};
+
+// The transpose of `lists` over `n` targets: for each target, the lists that
+// hold it, in increasing order.
+Lists transpose(const Lists& lists, std::size_t n) {
+  Lists t;
+  t.offsets.assign(n + 1, 0);
+  for (auto x : lists.items) ++t.offsets[static_cast<std::size_t>(x) + 1];
+  for (std::size_t j = 0; j < n; ++j) t.offsets[j + 1] += t.offsets[j];
+  t.items.resize(lists.items.size());
+  std::vector<std::int64_t> at(t.offsets.begin(), t.offsets.end() - 1);
+  for (std::size_t r = 0; r < lists.size(); ++r)
+    for (auto x : lists[r]) t.items[static_cast<std::size_t>(at[static_cast<std::size_t>(x)]++)] = static_cast<std::int32_t>(r);
+  return t;
+}
+
 // Is sorted a a subset of sorted b?
-template <class T>
-bool subset(const std::vector<T>& a, const std::vector<T>& b) {
+bool subset(std::span<const std::int32_t> a, std::span<const std::int32_t> b) {
   return std::includes(b.begin(), b.end(), a.begin(), a.end());
+}
+
+std::uint64_t hash_views(std::span<const ViewId> vs) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL ^ vs.size();
+  for (ViewId v : vs) h = (h ^ static_cast<std::uint32_t>(v.value())) * 0x100000001b3ULL;
+  return h;
 }
 }  // namespace
 
 Reduction reduce_instance(const Instance& inst, double rcc) {
   const std::size_t n = inst.num_views(), m = inst.num_faces();
   // Rows as sorted view lists, merged by identical content (first occurrence
-  // order, so the reduced instance is deterministic).
-  struct VecHash {
-    std::size_t operator()(const std::vector<std::int32_t>& v) const noexcept {
-      std::size_t h = 1469598103934665603ULL;
-      for (auto x : v) h = (h ^ static_cast<std::size_t>(x)) * 1099511628211ULL;
-      return h;
-    }
-  };
-  std::unordered_map<std::vector<std::int32_t>, std::size_t, VecHash> index;
-  std::vector<std::vector<std::int32_t>> rows;
+  // order, so the reduced instance is deterministic). Equal hashes chain
+  // through `next`; a merge needs equal lists, not only equal hashes.
+  Lists rows;
   std::vector<double> weights;
+  std::unordered_map<std::uint64_t, std::int32_t> first_with;
+  first_with.reserve(m);
+  std::vector<std::int32_t> next;
+  // Sized once: growing these arrays copied them over and over (a sixth of
+  // the reduction's time on the bunny).
+  rows.items.reserve(inst.nnz());
+  rows.offsets.reserve(m + 1);
+  weights.reserve(m);
+  next.reserve(m);
   for (std::size_t i = 0; i < m; ++i) {
     auto vs = inst.views_of(FaceId(static_cast<std::int32_t>(i)));
     if (vs.empty()) continue;
-    std::vector<std::int32_t> key;
-    key.reserve(vs.size());
-    for (ViewId v : vs) key.push_back(v.value());
-    auto [it, inserted] = index.try_emplace(key, rows.size());
-    if (inserted) {
-      rows.push_back(std::move(key));
+    auto [it, inserted] = first_with.try_emplace(hash_views(vs), -1);
+    std::int32_t r = it->second;
+    while (r >= 0 && !std::equal(vs.begin(), vs.end(), rows[static_cast<std::size_t>(r)].begin(),
+                                 rows[static_cast<std::size_t>(r)].end(),
+                                 [](ViewId a, std::int32_t b) { return a.value() == b; }))
+      r = next[static_cast<std::size_t>(r)];
+    if (r < 0) {
+      r = static_cast<std::int32_t>(rows.size());
+      for (ViewId v : vs) rows.items.push_back(v.value());
+      rows.close();
       weights.push_back(0.0);
+      next.push_back(it->second);
+      it->second = r;
     }
-    weights[it->second] += inst.face_weight[i];
+    weights[static_cast<std::size_t>(r)] += inst.face_weight[i];
   }
   const std::size_t rows_merged = rows.size();
   std::size_t rows_dominated = 0, cols_dominated = 0;
   std::vector<char> keep_col(n, 1);
-
+  std::vector<std::int32_t> kept;  // surviving rows, in order
+  Lists cols;                      // per view: the surviving rows it covers (new numbering)
   if (rcc >= 1.0) {
     // Dominated rows: i is implied by a smaller row k with views(k) subset of views(i).
-    std::vector<std::vector<std::int32_t>> rows_of_view(n);
-    for (std::size_t r = 0; r < rows.size(); ++r)
-      for (auto v : rows[r]) rows_of_view[v].push_back(static_cast<std::int32_t>(r));
+    const Lists rows_of_view = transpose(rows, n);
     std::vector<std::size_t> order(rows.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return rows[a].size() < rows[b].size(); });
+    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return rows.length(a) < rows.length(b); });
     std::vector<char> dead(rows.size(), 0);
     // Dominance checks are quadratic in the worst case: a work budget keeps the
     // reduction cheap next to solving (stopping early is still exact).
@@ -67,45 +109,51 @@ Reduction reduce_instance(const Instance& inst, double rcc) {
       if (budget <= 0) break;
       if (dead[k]) continue;
       // Supersets of row k all contain its rarest view.
-      auto rare = *std::min_element(rows[k].begin(), rows[k].end(),
-                                    [&](auto a, auto b) { return rows_of_view[a].size() < rows_of_view[b].size(); });
-      for (auto i : rows_of_view[rare]) {
-        if (static_cast<std::size_t>(i) == k || dead[i] || rows[i].size() < rows[k].size()) continue;
-        if (rows[i].size() == rows[k].size()) continue;  // equal rows were merged already
-        budget -= static_cast<std::int64_t>(rows[i].size());
-        if (subset(rows[k], rows[i])) {
-          dead[i] = 1;
+      const auto rk = rows[k];
+      auto rare = *std::min_element(rk.begin(), rk.end(), [&](auto a, auto b) {
+        return rows_of_view.length(static_cast<std::size_t>(a)) < rows_of_view.length(static_cast<std::size_t>(b));
+      });
+      for (auto i : rows_of_view[static_cast<std::size_t>(rare)]) {
+        const auto ri = static_cast<std::size_t>(i);
+        if (ri == k || dead[ri] || rows.length(ri) <= rows.length(k)) continue;  // equal rows were merged already
+        budget -= static_cast<std::int64_t>(rows.length(ri));
+        if (subset(rk, rows[ri])) {
+          dead[ri] = 1;
           ++rows_dominated;
         }
       }
     }
-    std::vector<std::vector<std::int32_t>> kept_rows;
-    std::vector<double> kept_w;
     for (std::size_t r = 0; r < rows.size(); ++r)
-      if (!dead[r]) {
-        kept_rows.push_back(std::move(rows[r]));
-        kept_w.push_back(weights[r]);
-      }
-    rows = std::move(kept_rows);
-    weights = std::move(kept_w);
+      if (!dead[r]) kept.push_back(static_cast<std::int32_t>(r));
+    Lists live;
+    std::vector<double> live_w;
+    live.items.reserve(rows.items.size());
+    live.offsets.reserve(kept.size() + 1);
+    live_w.reserve(kept.size());
+    for (auto r : kept) {
+      const auto rr = rows[static_cast<std::size_t>(r)];
+      live.items.insert(live.items.end(), rr.begin(), rr.end());
+      live.close();
+      live_w.push_back(weights[static_cast<std::size_t>(r)]);
+    }
+    rows = std::move(live);
+    weights = std::move(live_w);
 
     // Dominated columns on the remaining rows.
-    std::vector<std::vector<std::int32_t>> cols(n);
-    for (std::size_t r = 0; r < rows.size(); ++r)
-      for (auto v : rows[r]) cols[v].push_back(static_cast<std::int32_t>(r));
+    cols = transpose(rows, n);
     budget = kDominanceBudget;
     for (std::size_t j = 0; j < n; ++j) {
-      if (cols[j].empty()) {
+      if (cols.length(j) == 0) {
         keep_col[j] = 0;
         continue;
       }
-      for (auto v : rows[cols[j][0]]) {  // a dominating column covers j's first row
+      for (auto v : rows[static_cast<std::size_t>(cols[j][0])]) {  // a dominating column covers j's first row
         auto k = static_cast<std::size_t>(v);
         if (k == j || !keep_col[k] || inst.view_cost[k] > inst.view_cost[j]) continue;
-        if (cols[k].size() < cols[j].size()) continue;
-        bool equal = cols[k].size() == cols[j].size() && inst.view_cost[k] == inst.view_cost[j];
+        if (cols.length(k) < cols.length(j)) continue;
+        bool equal = cols.length(k) == cols.length(j) && inst.view_cost[k] == inst.view_cost[j];
         if (equal && k > j) continue;  // identical columns: keep the lower id
-        budget -= static_cast<std::int64_t>(cols[k].size());
+        budget -= static_cast<std::int64_t>(cols.length(k));
         if (budget > 0 && subset(cols[j], cols[k])) {
           keep_col[j] = 0;
           ++cols_dominated;
@@ -113,26 +161,23 @@ Reduction reduce_instance(const Instance& inst, double rcc) {
         }
       }
     }
+  } else {
+    cols = transpose(rows, n);
   }
   Reduction red;
-  std::vector<std::int32_t> new_id(n, -1);
   auto out = std::make_unique<Instance>();
   out->name = inst.name + " (reduced)";
+  out->set_faces.reserve(cols.items.size());
+  out->set_offsets.reserve(n + 1);
+  out->view_cost.reserve(n);
   for (std::size_t j = 0; j < n; ++j)
-    if (keep_col[j] && !inst.faces_of(ViewId(static_cast<std::int32_t>(j))).empty()) {
-      new_id[j] = static_cast<std::int32_t>(red.view_map.size());
+    if (keep_col[j] && !inst.faces_of(ViewId(static_cast<std::int32_t>(j))).empty() && cols.length(j) > 0) {
       red.view_map.push_back(ViewId(static_cast<std::int32_t>(j)));
       out->view_cost.push_back(inst.view_cost[j]);
+      for (auto r : cols[j]) out->set_faces.push_back(FaceId(r));
+      out->set_offsets.push_back(static_cast<std::int64_t>(out->set_faces.size()));
     }
-  std::vector<std::vector<FaceId>> sets(red.view_map.size());
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    for (auto v : rows[r])
-      if (new_id[v] >= 0) sets[new_id[v]].push_back(FaceId(static_cast<std::int32_t>(r)));
-  out->face_weight = weights;
-  for (auto& s : sets) {
-    out->set_faces.insert(out->set_faces.end(), s.begin(), s.end());
-    out->set_offsets.push_back(static_cast<std::int64_t>(out->set_faces.size()));
-  }
+  out->face_weight = std::move(weights);
   out->finalize("reduction");
   red.summary = fmt::format("{} coverable faces merged into {} distinct rows, {} dominated rows and {} dominated "
                             "columns removed",

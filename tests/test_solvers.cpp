@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <random>
+#include <set>
 #include <thread>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "solvers/boundary.hpp"
 #include "solvers/coverage.hpp"
 #include "solvers/quantize.hpp"
+#include "solvers/reduce.hpp"
 #include "solvers/solvers.hpp"
 #include "test_util.hpp"
 #include "visibility/extract.hpp"
@@ -373,6 +375,59 @@ TEST(Solvers, SharedImprovementPassNeverHurts) {
     Solution better = run_solver(inst, "knot", o);
     EXPECT_TRUE(verify(inst, better).ok) << name;
     EXPECT_LE(better.objective, plain.objective) << name;
+  }
+}
+
+// The exact reductions against their definitions on random instances with
+// repeated rows: one reduced row per distinct view set (weights added, none
+// lost); at rcc = 1 the optimum is unchanged by dropping dominated rows and
+// columns; every reduced view maps to an original view whose rows it keeps.
+TEST(Solvers, ReductionsKeepTheProblem) {
+  std::mt19937 rng(33);
+  for (int trial = 0; trial < 8; ++trial) {
+    Instance base = random_instance(rng, 10, 18, trial % 2 == 0);
+    Instance inst;  // every face twice, the copy with another weight
+    inst.view_cost = base.view_cost;
+    inst.face_weight = base.face_weight;
+    for (double w : base.face_weight) inst.face_weight.push_back(w + 1);
+    for (std::size_t j = 0; j < base.num_views(); ++j) {
+      auto fs = base.faces_of(ViewId(static_cast<std::int32_t>(j)));
+      for (FaceId f : fs) inst.set_faces.push_back(f);
+      for (FaceId f : fs) inst.set_faces.push_back(FaceId(f.value() + 18));
+      inst.set_offsets.push_back(static_cast<std::int64_t>(inst.set_faces.size()));
+    }
+    inst.finalize("doubled");
+    std::set<std::vector<std::int32_t>> distinct;
+    for (std::size_t i = 0; i < inst.num_faces(); ++i) {
+      std::vector<std::int32_t> vs;
+      for (ViewId v : inst.views_of(FaceId(static_cast<std::int32_t>(i)))) vs.push_back(v.value());
+      if (!vs.empty()) distinct.insert(vs);
+    }
+    const Reduction merged = reduce_instance(inst, 0.9);
+    ASSERT_TRUE(merged.reduced);
+    EXPECT_EQ(merged.reduced->num_faces(), distinct.size()) << "trial " << trial;
+    EXPECT_NEAR(merged.reduced->coverable_weight(), inst.coverable_weight(), 1e-9);
+    const Reduction full = reduce_instance(inst, 1.0);
+    ASSERT_TRUE(full.reduced);
+    EXPECT_LE(full.reduced->num_faces(), distinct.size());
+    double reduced_opt = brute_force(*full.reduced, 1.0);
+    EXPECT_NEAR(reduced_opt, brute_force(inst, 1.0), 1e-9) << "trial " << trial;
+    for (std::size_t j = 0; j < full.reduced->num_views(); ++j) {
+      const ViewId original = full.original_view(ViewId(static_cast<std::int32_t>(j)));
+      EXPECT_EQ(full.reduced->view_cost[j], inst.view_cost[original.index()]);
+      // Each reduced row of the view is the view set of some face the original view sees.
+      for (FaceId r : full.reduced->faces_of(ViewId(static_cast<std::int32_t>(j)))) {
+        std::vector<std::int32_t> row_views;
+        for (ViewId v : full.reduced->views_of(r)) row_views.push_back(full.original_view(v).value());
+        bool found = false;
+        for (FaceId f : inst.faces_of(original)) {
+          std::vector<std::int32_t> vs;
+          for (ViewId v : inst.views_of(f)) vs.push_back(v.value());
+          found = found || std::includes(vs.begin(), vs.end(), row_views.begin(), row_views.end());
+        }
+        EXPECT_TRUE(found) << "trial " << trial << " view " << j;
+      }
+    }
   }
 }
 
