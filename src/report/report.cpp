@@ -237,7 +237,8 @@ ReportSummary write_report(const ReportOptions& opt) {
           double best = *std::min_element(c.objective.begin(), c.objective.end());
           cell = c.objective.size() > 1 ? fmt::format("{} / {:.2f}", num(best), mean(c.objective)) : num(best);
         }
-        if (!c.failures.empty()) cell += (cell.empty() ? "" : " ") + fmt::format("({}×{})", c.failures.size(), c.failures[0]);
+        if (!c.failures.empty())
+          cell += fmt::format("{}({}×{})", cell.empty() ? "" : " ", c.failures.size(), c.failures[0]);
         row += " " + cell + " |";
         double best = c.objective.empty() ? NAN : *std::min_element(c.objective.begin(), c.objective.end());
         csv1 += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", rcc, csv_field(i), csv_field(l), solver_of[l],
@@ -411,15 +412,15 @@ ReportSummary write_report(const ReportOptions& opt) {
     // Views per instance per solver, at each rcc: clustered bars of the best answer.
     for (double rcc : rccs) {
       std::string dat = "instance";
-      for (const auto& l : labels.items) dat += " \"" + l + "\"";
+      for (const auto& l : labels.items) dat += fmt::format(" \"{}\"", l);
       dat += "\n";
       for (const auto& i : instances.items) {
-        dat += "\"" + i + "\"";
+        dat += fmt::format("\"{}\"", i);
         for (const auto& l : labels.items) {
           auto it = cells.find({i, l, rcc});
           dat += (it == cells.end() || it->second.objective.empty())
-                     ? " NaN"
-                     : " " + num(*std::min_element(it->second.objective.begin(), it->second.objective.end()));
+                     ? std::string(" NaN")
+                     : fmt::format(" {}", num(*std::min_element(it->second.objective.begin(), it->second.objective.end())));
         }
         dat += "\n";
       }
