@@ -112,6 +112,8 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
       continue;
     }
     covered += gain[j];
+    chosen.push_back(ViewId(top.view));
+    if (covered >= target) break;  // the last view's gains would never be read
     const auto faces = inst.faces_of(ViewId(top.view));
     if (parts > 1) {
       tbb::parallel_for(std::size_t(0), parts, [&](std::size_t p) {
@@ -126,7 +128,6 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
         gain[k] -= loss[k];
         loss[k] = 0;
       }
-    chosen.push_back(ViewId(top.view));
   }
   for (ViewId v : chosen) s.select(v);
   return s.order();
