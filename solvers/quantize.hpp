@@ -48,17 +48,9 @@ struct QuantizedWeights {
   std::vector<double> weight;  // integer-valued, by face
   double coverable = 0;        // quantized weight of the coverable faces
 
-  explicit QuantizedWeights(const Instance& inst) {
-    double wmax = 0;
-    for (double w : inst.face_weight) wmax = std::max(wmax, w);
-    area_quantum = quantum_for(wmax);
-    const double scale = 1.0 / area_quantum;  // a power of two: exact
-    weight.resize(inst.num_faces());
-    for (std::size_t i = 0; i < weight.size(); ++i) {
-      weight[i] = round_quantum(inst.face_weight[i] * scale);
-      if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) coverable += weight[i];
-    }
-  }
+  // Large instances are quantized on all cores, in blocks fixed by the
+  // instance (exact sums: the same for any thread count).
+  explicit QuantizedWeights(const Instance& inst);
 
   // The target in quanta, with a margin of one quantum per face so that
   // meeting it in quanta implies meeting `required` with the true weights;
@@ -73,14 +65,7 @@ struct Quantized : QuantizedWeights {
   double length_quantum = 1;
   std::vector<double> length;  // integer-valued, by edge
 
-  explicit Quantized(const Instance& inst) : QuantizedWeights(inst) {
-    double lmax = 0;
-    for (double l : inst.edge_length) lmax = std::max(lmax, l);
-    length_quantum = quantum_for(lmax);
-    const double scale = 1.0 / length_quantum;
-    length.resize(inst.num_edges());
-    for (std::size_t e = 0; e < length.size(); ++e) length[e] = round_quantum(inst.edge_length[e] * scale);
-  }
+  explicit Quantized(const Instance& inst);
 };
 
 }  // namespace vp
