@@ -185,6 +185,7 @@ double BoundaryCover::exact_gain(std::size_t j) {
     }
     gain_[j] = static_cast<double>(g);
     fresh_[j] = epoch_;
+    ++reevals_;
     if (g < gain0_[j]) overlaps_[j] = 1;
   }
   return gain_[j];
@@ -222,6 +223,8 @@ void BoundaryCover::reset() {
   open_epoch_ = ++cover_epoch_;
   std::fill(fresh_.begin(), fresh_.end(), epoch_);
   d_bnd_ = d_bnd0_;
+  expected_reevals_ = inst_.num_views();
+  marked_ = false;
   stale_ = false;
   order_.clear();
   area_ = boundary_ = 0;
@@ -378,9 +381,15 @@ void BoundaryCover::select(ViewId v) {
   // weights from the views that see them, which keeps exact gains exact and
   // upper bounds valid; when they are many, mark every gain stale instead
   // (re-evaluated lazily, a view at a time, by exact_gain). The crossover is
-  // the cost of re-evaluating every view once.
+  // the cost of the re-evaluations that marking causes: as many as the last
+  // marking caused (at first, every view). On the 300-view knot that is ~30
+  // views a step, and marking wins (loop 6-8 % faster than re-evaluating
+  // every view's worth); on rail507's 63 009 columns decrementing does.
   update_open_words();
-  const bool decrement = pairs <= inst_.num_views() * std::max<std::size_t>(open_words_.size(), 1);
+  if (marked_) expected_reevals_ = std::max<std::size_t>(reevals_ - reevals_at_mark_, 1);
+  const bool decrement = pairs <= expected_reevals_ * std::max<std::size_t>(open_words_.size(), 1);
+  marked_ = !decrement;
+  reevals_at_mark_ = reevals_;
   for (FaceId f : inst_.faces_of(v)) {
     if (covered_[f.index()] != 2) continue;
     covered_[f.index()] = 1;

@@ -123,6 +123,10 @@ class BoundaryCover {
   std::vector<double> gain_, d_bnd_;
   std::vector<std::uint32_t> fresh_;
   std::uint32_t epoch_ = 0;
+  // Lazy re-evaluations so far, at the last marking of every gain stale, and
+  // how many the next marking is expected to cause (select's crossover).
+  std::size_t reevals_ = 0, reevals_at_mark_ = 0, expected_reevals_ = 0;
+  bool marked_ = false;  // the last selection marked the gains stale
   std::vector<char> overlaps_;  // known to see a covered face (monotone until reset)
   struct Candidate {
     double score;
