@@ -1,5 +1,7 @@
 #include "solvers/coverage.hpp"
 
+#include "solvers/quantize.hpp"
+
 #include <algorithm>
 #include <functional>
 #include <numeric>
@@ -15,20 +17,8 @@ void CoverState::select(ViewId v) {
   cost_ += inst_.view_cost[v.index()];
   // Branch-free, with four sums: whether a face is new is unpredictable where
   // views overlap, and one add chain would bind the loop.
-  const auto faces = inst_.faces_of(v);
   const auto& w = inst_.face_weight;
-  double a[4] = {0, 0, 0, 0};
-  std::size_t k = 0;
-  for (; k + 4 <= faces.size(); k += 4)
-    for (std::size_t u = 0; u < 4; ++u) {
-      const auto i = faces[k + u].index();
-      a[u] += count_[i]++ == 0 ? w[i] : 0.0;
-    }
-  for (; k < faces.size(); ++k) {
-    const auto i = faces[k].index();
-    a[0] += count_[i]++ == 0 ? w[i] : 0.0;
-  }
-  covered_ += (a[0] + a[1]) + (a[2] + a[3]);
+  covered_ += four_sums(inst_.faces_of(v), [&](auto i) { return count_[i]++ == 0 ? w[i] : 0.0; });
   order_.push_back(v);
 }
 
@@ -50,20 +40,8 @@ void CoverState::clear() {
 
 // Weight of v's faces whose cover count is `count`, branch-free in four sums.
 double CoverState::weight_with_count(ViewId v, int count) const {
-  const auto faces = inst_.faces_of(v);
   const auto& w = inst_.face_weight;
-  double a[4] = {0, 0, 0, 0};
-  std::size_t k = 0;
-  for (; k + 4 <= faces.size(); k += 4)
-    for (std::size_t u = 0; u < 4; ++u) {
-      const auto i = faces[k + u].index();
-      a[u] += count_[i] == count ? w[i] : 0.0;
-    }
-  for (; k < faces.size(); ++k) {
-    const auto i = faces[k].index();
-    a[0] += count_[i] == count ? w[i] : 0.0;
-  }
-  return (a[0] + a[1]) + (a[2] + a[3]);
+  return four_sums(inst_.faces_of(v), [&](auto i) { return count_[i] == count ? w[i] : 0.0; });
 }
 
 double CoverState::gain(ViewId v) const { return weight_with_count(v, 0); }

@@ -16,17 +16,24 @@
 
 namespace vp {
 
-// Sum of weights[f] over `faces` in four independent accumulators rather than
-// one floating-point add chain (bench_solvers: 0.44 against 0.94 ms over the
-// knot's nonzeros). Exact, and so independent of the order, when the weights
-// are quantized (below).
-inline double weight_sum(std::span<const FaceId> faces, const std::vector<double>& weights) {
+// Sum of term(face index) over `faces` in four independent accumulators
+// rather than one floating-point add chain (bench_solvers: 0.44 against
+// 0.94 ms over the knot's nonzeros). term is called once per face, in order.
+// Exact, and so independent of the order, when the terms are quantized
+// (below).
+template <class Term>
+double four_sums(std::span<const FaceId> faces, Term term) {
   double g[4] = {0, 0, 0, 0};
   std::size_t k = 0;
   for (; k + 4 <= faces.size(); k += 4)
-    for (std::size_t u = 0; u < 4; ++u) g[u] += weights[faces[k + u].index()];
-  for (; k < faces.size(); ++k) g[0] += weights[faces[k].index()];
+    for (std::size_t u = 0; u < 4; ++u) g[u] += term(faces[k + u].index());
+  for (; k < faces.size(); ++k) g[0] += term(faces[k].index());
   return (g[0] + g[1]) + (g[2] + g[3]);
+}
+
+// Sum of weights[f] over `faces`.
+inline double weight_sum(std::span<const FaceId> faces, const std::vector<double>& weights) {
+  return four_sums(faces, [&](auto i) { return weights[i]; });
 }
 
 // x rounded to the nearest integer, for 0 <= x < 2^51: adding and removing
