@@ -74,19 +74,25 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     });
   else
     for (std::size_t j = 0; j < n; ++j) gains(j);
-  // Covering a view's new faces: each part takes a slice of its faces (they
-  // are distinct, so the slices' coverage flags never collide) and sums the
-  // weight every view loses into its own array; the arrays are then
-  // subtracted, exactly, in part order.
-  std::vector<std::vector<std::int64_t>> lost(parts, std::vector<std::int64_t>(n, 0));
-  auto cover = [&](std::span<const FaceId> faces, std::vector<std::int64_t>& loss) {
+  // Covering a view's new faces adds sign x weight to acc[view] for every
+  // view that sees one. A large selection is split: each part takes a slice
+  // of the faces (distinct, so the slices' coverage flags never collide) and
+  // sums the weight every view loses into its own array, subtracted from the
+  // gains afterwards, exactly. That costs one pass over the gains per part,
+  // so a selection is split only when its face-view pairs (estimated from
+  // the mean degree) outnumber those passes 8 to 1, and are 4 096 or more
+  // (the hand-over to the threads): splitting every selection made greedy
+  // 30-70 % slower on rail507, whose 63 009 columns each cover a few rows.
+  auto cover = [&](std::span<const FaceId> faces, std::int64_t* acc, std::int64_t sign) {
     for (FaceId f : faces) {
       if (done[f.index()]) continue;
       done[f.index()] = 1;
-      const auto wf = static_cast<std::int64_t>(q.weight[f.index()]);
-      for (ViewId w : inst.views_of(f)) loss[w.index()] += wf;
+      const auto wf = sign * static_cast<std::int64_t>(q.weight[f.index()]);
+      for (ViewId w : inst.views_of(f)) acc[w.index()] += wf;
     }
   };
+  const double degree = m > 0 ? static_cast<double>(inst.nnz()) / static_cast<double>(m) : 0.0;
+  std::vector<std::vector<std::int64_t>> lost;  // per part, allocated on the first split
   struct Entry {
     double score;
     std::int32_t view;
@@ -115,19 +121,21 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     chosen.push_back(ViewId(top.view));
     if (covered >= target) break;  // the last view's gains would never be read
     const auto faces = inst.faces_of(ViewId(top.view));
-    if (parts > 1) {
+    const double pairs = static_cast<double>(faces.size()) * degree;
+    if (parts > 1 && pairs >= 4096.0 && pairs >= 8.0 * static_cast<double>(n * parts)) {
+      lost.resize(parts, std::vector<std::int64_t>(n, 0));
       tbb::parallel_for(std::size_t(0), parts, [&](std::size_t p) {
         cover(faces.subspan(faces.size() * p / parts, faces.size() * (p + 1) / parts - faces.size() * p / parts),
-              lost[p]);
+              lost[p].data(), 1);
       });
+      for (auto& loss : lost)
+        for (std::size_t k = 0; k < n; ++k) {
+          gain[k] -= loss[k];
+          loss[k] = 0;
+        }
     } else {
-      cover(faces, lost[0]);
+      cover(faces, gain.data(), -1);
     }
-    for (auto& loss : lost)
-      for (std::size_t k = 0; k < n; ++k) {
-        gain[k] -= loss[k];
-        loss[k] = 0;
-      }
   }
   for (ViewId v : chosen) s.select(v);
   return s.order();
