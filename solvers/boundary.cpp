@@ -383,7 +383,7 @@ void BoundaryCover::select(ViewId v) {
   // (re-evaluated lazily, a view at a time, by exact_gain). The crossover is
   // the cost of the re-evaluations that marking causes: as many as the last
   // marking caused (at first, every view). On the 300-view knot that is ~30
-  // views a step, and marking wins (loop 6-8 % faster than re-evaluating
+  // views a step, and marking wins (loop 6-10 % faster than re-evaluating
   // every view's worth); on rail507's 63 009 columns decrementing does.
   update_open_words();
   if (marked_) expected_reevals_ = std::max<std::size_t>(reevals_ - reevals_at_mark_, 1);

@@ -33,9 +33,9 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // so was a lazy re-evaluation from view bitsets, 1 641 of them on the knot.)
   const std::size_t n = inst.num_views(), m = inst.num_faces();
   // Quantized weights (solvers/quantize.hpp) held as integers: exact sums, so
-  // ties and the stopping test do not depend on the order of the decrements,
-  // and an integer decrement has a third of the latency of a floating one
-  // (the decrements are chains through memory: neighbouring faces share views).
+  // ties and the stopping test do not depend on the order of the decrements
+  // (and integer decrements measured ~30 % faster than floating ones in a
+  // standalone loop over the knot).
   const QuantizedWeights q(inst);
   std::vector<std::uint8_t> done(m, 0);  // covered, by face
   std::int64_t covered = 0;
@@ -49,8 +49,10 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   const auto target = static_cast<std::int64_t>(q.required(required, m));
   // Gains are integers in quanta, so "nothing left to gain" is exactly 0.
   // On large instances the passes run on all cores (integer sums: the same
-  // result for any thread count); below ~2^18 nonzeros the threads cost more
-  // than they save.
+  // result for any thread count). The 2^18-nonzero threshold is a guess, not
+  // a measurement; above it, two cores take the knot (1.6 M nonzeros) from
+  // 2.49 to 1.36 ms, and rail507 (0.4 M over 63 009 columns) neither gains
+  // nor loses (0.023 / 0.025 s).
   const std::size_t parts = inst.nnz() >= (std::size_t{1} << 18)
                                 ? static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()))
                                 : 1;

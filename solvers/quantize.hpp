@@ -1,8 +1,9 @@
 // Exact, order-independent arithmetic for the constructive solvers. Face
-// weights and edge lengths are rounded to integer multiples of a quantum
-// (a power of two, 2^-30 to 2^-29 of the largest), so every sum of them is an integer below 2^53 and
-// double arithmetic on it is exact: gains maintained by decrement, areas and
-// boundary lengths reached by different selection orders are bit-identical.
+// weights and edge lengths are rounded to integer multiples of a quantum (a
+// power of two, 2^-30 to 2^-29 of the largest), so every sum of them is an
+// integer below 2^53 and double arithmetic on it is exact: gains maintained
+// by decrement, areas and boundary lengths reached by different selection
+// orders are bit-identical.
 // That makes Kaba's MDP transitions a function of the set of chosen views (the
 // RL agents memoise them) and makes greedy and NBV(0) agree bit for bit.
 // Valid for up to 2^23 faces and edges.
