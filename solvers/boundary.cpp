@@ -7,6 +7,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 namespace vp {
 
@@ -43,7 +44,10 @@ BoundaryCover::BoundaryCover(const Instance& inst)
   for (std::size_t e = 0; e < inst.num_edges(); ++e) {
     degree_[e] = static_cast<std::int32_t>(inst.faces_of_edge(EdgeId(static_cast<std::int32_t>(e))).size());
     if (degree_[e] == 1) rim_edges_.push_back(static_cast<std::int32_t>(e));
+    has_nonmanifold_ = has_nonmanifold_ || degree_[e] > 2;
   }
+  const auto threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+  if (threads > 1) part_bnd_.assign(threads, std::vector<double>(inst.num_views(), 0.0));
   build_view_bits();
   build_symmetric_differences();
   // The empty state's boundary gains: every view's own perimeter L(S_j) (the
@@ -152,21 +156,20 @@ void BoundaryCover::build_view_bits() {
   view_bits_.assign(inst_.num_views() * words_, 0);
   tbb::parallel_for(std::size_t(0), inst_.num_views(), [&](std::size_t j) {
     std::uint64_t* row = &view_bits_[j * words_];
-    std::int64_t g = 0;  // integer quanta: exact, and no floating-point add chain
+    // Without a branch on the word changing (the faces are sorted, but how
+    // many share a word is irregular): the current word is stored after every
+    // face, and restarts when the face is in the next one. With four sums of
+    // the weights, a standalone loop over the knot on one core took 1.05 ms
+    // against 1.32 ms with the branch.
     std::size_t word = 0;
     std::uint64_t cur = 0;
-    for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j)))) {  // sorted
-      const auto i = static_cast<std::size_t>(f.index());
-      g += static_cast<std::int64_t>(q_.weight[i]);
-      if (i / 64 != word) {
-        row[word] = cur;
-        word = i / 64;
-        cur = 0;
-      }
-      cur |= std::uint64_t{1} << (i % 64);
-    }
-    if (words_ > 0) row[word] = cur;
-    gain0_[j] = static_cast<double>(g);
+    gain0_[j] = four_sums(inst_.faces_of(ViewId(static_cast<std::int32_t>(j))), [&](auto i) {
+      const auto k = static_cast<std::size_t>(i);
+      cur = (cur & (0 - static_cast<std::uint64_t>(k / 64 == word))) | (std::uint64_t{1} << (k % 64));
+      row[k / 64] = cur;
+      word = k / 64;
+      return q_.weight[k];
+    });
   });
 }
 
@@ -268,26 +271,23 @@ void BoundaryCover::apply_nonmanifold(std::size_t e, double sign, bool with_new)
   }
 }
 
-void BoundaryCover::transition_edge(std::size_t e) {
+void BoundaryCover::transition_edge(std::size_t e, double* acc) const {
   // covered_: 1 covered before this selection, 2 newly covered by it, 0 not.
   const auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
   const double len = q_.length[e];
   if (fs.size() == 1) {
-    add_to(inst_.views_of(fs[0]), -len);  // its face is newly covered
+    add_to(inst_.views_of(fs[0]), -len, acc);  // its face is newly covered
   } else if (fs.size() == 2) {
     const char s0 = covered_[fs[0].index()], s1 = covered_[fs[1].index()];
     if (s0 != 1 && s1 != 1) {  // neither covered before
-      add_to({sd_views_.data() + sd_offsets_[e], sd_views_.data() + sd_offsets_[e + 1]}, -len);
-      if (s1 == 0) add_to(inst_.views_of(fs[1]), -len);       // now f0 covered, f1 not
-      else if (s0 == 0) add_to(inst_.views_of(fs[0]), -len);  // now f1 covered, f0 not
+      add_to({sd_views_.data() + sd_offsets_[e], sd_views_.data() + sd_offsets_[e + 1]}, -len, acc);
+      if (s1 == 0) add_to(inst_.views_of(fs[1]), -len, acc);       // now f0 covered, f1 not
+      else if (s0 == 0) add_to(inst_.views_of(fs[0]), -len, acc);  // now f1 covered, f0 not
     } else if (s0 == 1 && s1 == 2) {
-      add_to(inst_.views_of(fs[1]), len);  // was half covered, now closed
+      add_to(inst_.views_of(fs[1]), len, acc);  // was half covered, now closed
     } else if (s1 == 1 && s0 == 2) {
-      add_to(inst_.views_of(fs[0]), len);
+      add_to(inst_.views_of(fs[0]), len, acc);
     }
-  } else if (fs.size() > 2) {
-    apply_nonmanifold(e, -1.0, false);
-    apply_nonmanifold(e, 1.0, true);
   }
 }
 
@@ -376,7 +376,32 @@ void BoundaryCover::select(ViewId v) {
         touched_.push_back(e.value());
       }
   }
-  for (auto e : touched_) transition_edge(static_cast<std::size_t>(e));
+  // A large selection (early in a run) splits its edges over the cores, each
+  // part summing into its own array; the sums are integers in quanta, so the
+  // result is the same for any split. Non-manifold edges need the per-view
+  // scratch: serially, afterwards.
+  const std::size_t parts = touched_.size() >= kParallelEdges ? std::max<std::size_t>(part_bnd_.size(), 1) : 1;
+  if (parts > 1) {
+    tbb::parallel_for(std::size_t(0), parts, [&](std::size_t p) {
+      double* acc = part_bnd_[p].data();
+      for (std::size_t k = touched_.size() * p / parts; k < touched_.size() * (p + 1) / parts; ++k)
+        if (degree_[touched_[k]] <= 2) transition_edge(static_cast<std::size_t>(touched_[k]), acc);
+    });
+    for (auto& part : part_bnd_)
+      for (std::size_t j = 0; j < part.size(); ++j) {
+        d_bnd_[j] += part[j];
+        part[j] = 0;
+      }
+  } else {
+    for (auto e : touched_)
+      if (degree_[e] <= 2) transition_edge(static_cast<std::size_t>(e), d_bnd_.data());
+  }
+  if (has_nonmanifold_)
+    for (auto e : touched_)
+      if (degree_[e] > 2) {
+        apply_nonmanifold(static_cast<std::size_t>(e), -1.0, false);
+        apply_nonmanifold(static_cast<std::size_t>(e), 1.0, true);
+      }
   // Area gains: when the new faces are few (late in a run) subtract their
   // weights from the views that see them, which keeps exact gains exact and
   // upper bounds valid; when they are many, mark every gain stale instead

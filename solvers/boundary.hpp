@@ -86,11 +86,14 @@ class BoundaryCover {
   // Flag 1 counts as covered; flag 2 (newly covered) too when with_new.
   void apply_nonmanifold(std::size_t e, double sign, bool with_new);
   // During select: the edge's change from its old state (flags 1 covered) to
-  // its new one (flags 1 and 2 covered), applied to every view's boundary gain.
-  void transition_edge(std::size_t e);
-  void add_to(std::span<const ViewId> views, double d) {
-    for (ViewId w : views) d_bnd_[w.index()] += d;
+  // its new one (flags 1 and 2 covered), added to every view's boundary gain
+  // in acc (d_bnd_, or a thread's share of it). Edges with at most two faces;
+  // non-manifold ones go through apply_nonmanifold.
+  void transition_edge(std::size_t e, double* acc) const;
+  static void add_to(std::span<const ViewId> views, double d, double* acc) {
+    for (ViewId w : views) acc[w.index()] += d;
   }
+  void add_to(std::span<const ViewId> views, double d) { add_to(views, d, d_bnd_.data()); }
   double exact_gain(std::size_t j);  // quantized, from the bitsets unless fresh
   bool overlaps(std::size_t j);       // does view j see a covered face?
   double score_with(std::size_t j, double gain, double lambda) const;
@@ -103,6 +106,11 @@ class BoundaryCover {
   Quantized q_;
   std::vector<std::int32_t> degree_;
   std::vector<std::int32_t> rim_edges_;  // mesh-boundary edges (one face)
+  bool has_nonmanifold_ = false;         // an edge with more than two faces
+  // Selections that change at least this many edges split them over the
+  // cores (knot loop: 2.65 ms with 256 or 1 024, 3.02 ms with 4 096; before
+  // the split, 2.92 ms).
+  static constexpr std::size_t kParallelEdges = 1024;
   // Per degree-2 edge: the views that see exactly one of its faces (CSR).
   std::vector<std::int64_t> sd_offsets_;
   std::vector<ViewId> sd_views_;
@@ -135,6 +143,7 @@ class BoundaryCover {
   std::vector<Candidate> heap_;
   std::vector<std::int32_t> touched_, edge_mark_, touched_views_;
   std::vector<int> inc_;                 // per-view scratch on non-manifold edges
+  std::vector<std::vector<double>> part_bnd_;  // per thread, for large selections
   std::vector<ViewId> order_;
   double area_ = 0, boundary_ = 0;
   std::int32_t stamp_ = 0;

@@ -131,9 +131,11 @@ TEST(LambdaGreedy, IncrementalBoundaryEqualsRecomputationAfterEveryStep) {
   }
 }
 
-// The per-instance set-up runs on the cores in pieces fixed by the instance:
-// the same gains, bit for bit, on one thread and on two, and equal to the
-// definition (100 views: two words of view bits; 38 400 edges: many pieces).
+// The per-instance set-up runs on the cores in pieces fixed by the instance,
+// and so do the edge transitions of large selections: the same gains, bit for
+// bit, on one thread and on two, and equal to the definition after every
+// selection (100 views: two words of view bits; 38 400 edges: many pieces;
+// the first random selections change thousands of edges).
 TEST(LambdaGreedy, SetUpIsTheSameOnOneAndTwoThreads) {
   const TriMesh knot = make_scene("knot");
   Camera c;
@@ -154,14 +156,16 @@ TEST(LambdaGreedy, SetUpIsTheSameOnOneAndTwoThreads) {
       if (one->selected(w)) continue;
       ASSERT_EQ(one->delta_boundary(w), two->delta_boundary(w)) << "view " << j << " step " << step;
       ASSERT_EQ(one->delta_area(w), two->delta_area(w)) << "view " << j << " step " << step;
-      if (step == 0 && j % 9 == 0)
-        EXPECT_NEAR(two->delta_boundary(w), two->delta_boundary_from_scratch(w), 1e-9 * (1 + two->boundary()));
+      if (j % 9 == 0)
+        EXPECT_NEAR(two->delta_boundary(w), two->delta_boundary_from_scratch(w), 1e-9 * (1 + two->boundary()))
+            << "view " << j << " step " << step;
     }
     ASSERT_EQ(one->nbv(1.0), two->nbv(1.0));
     const ViewId v(static_cast<std::int32_t>(rng() % inst.num_views()));
-    one->select(v);
-    two->select(v);
+    tbb::task_arena(1).execute([&] { one->select(v); });
+    tbb::task_arena(2).execute([&] { two->select(v); });
     ASSERT_EQ(one->boundary(), two->boundary());
+    EXPECT_NEAR(two->boundary(), two->boundary_from_scratch(), 1e-9 * (1 + two->boundary())) << "step " << step;
   }
 }
 
