@@ -46,8 +46,6 @@ BoundaryCover::BoundaryCover(const Instance& inst)
     if (degree_[e] == 1) rim_edges_.push_back(static_cast<std::int32_t>(e));
     has_nonmanifold_ = has_nonmanifold_ || degree_[e] > 2;
   }
-  const auto threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
-  if (threads > 1) part_bnd_.assign(threads, std::vector<double>(inst.num_views(), 0.0));
   build_view_bits();
   build_symmetric_differences();
   // The empty state's boundary gains: every view's own perimeter L(S_j) (the
@@ -378,19 +376,29 @@ void BoundaryCover::select(ViewId v) {
   }
   // A large selection (early in a run) splits its edges over the cores, each
   // part summing into its own array; the sums are integers in quanta, so the
-  // result is the same for any split. Non-manifold edges need the per-view
-  // scratch: serially, afterwards.
-  const std::size_t parts = touched_.size() >= kParallelEdges ? std::max<std::size_t>(part_bnd_.size(), 1) : 1;
+  // result is the same for any split. Only when the edges' views (estimated
+  // from the mean face degree) outnumber the passes over those arrays 8 to 1,
+  // as for greedy's covering. Non-manifold edges need the per-view scratch:
+  // serially, afterwards.
+  std::size_t parts = 1;
+  if (touched_.size() >= kParallelEdges) {
+    const std::size_t n = inst_.num_views();
+    const double views_per_edge = 2.0 * static_cast<double>(inst_.nnz()) / static_cast<double>(inst_.num_faces());
+    parts = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+    while (parts > 1 && static_cast<double>(touched_.size()) * views_per_edge < 8.0 * static_cast<double>(n * parts))
+      --parts;
+    if (part_bnd_.size() < parts) part_bnd_.resize(parts, std::vector<double>(n, 0.0));
+  }
   if (parts > 1) {
     tbb::parallel_for(std::size_t(0), parts, [&](std::size_t p) {
       double* acc = part_bnd_[p].data();
       for (std::size_t k = touched_.size() * p / parts; k < touched_.size() * (p + 1) / parts; ++k)
         if (degree_[touched_[k]] <= 2) transition_edge(static_cast<std::size_t>(touched_[k]), acc);
     });
-    for (auto& part : part_bnd_)
-      for (std::size_t j = 0; j < part.size(); ++j) {
-        d_bnd_[j] += part[j];
-        part[j] = 0;
+    for (std::size_t p = 0; p < parts; ++p)
+      for (std::size_t j = 0; j < part_bnd_[p].size(); ++j) {
+        d_bnd_[j] += part_bnd_[p][j];
+        part_bnd_[p][j] = 0;
       }
   } else {
     for (auto e : touched_)

@@ -143,7 +143,7 @@ class BoundaryCover {
   std::vector<Candidate> heap_;
   std::vector<std::int32_t> touched_, edge_mark_, touched_views_;
   std::vector<int> inc_;                 // per-view scratch on non-manifold edges
-  std::vector<std::vector<double>> part_bnd_;  // per thread, for large selections
+  std::vector<std::vector<double>> part_bnd_;  // per part of a large selection, allocated on first use
   std::vector<ViewId> order_;
   double area_ = 0, boundary_ = 0;
   std::int32_t stamp_ = 0;
