@@ -374,19 +374,25 @@ void BoundaryCover::select(ViewId v) {
   order_.push_back(v);
   // The edges around the newly covered faces change state: each moves every
   // view's boundary gain by its new contribution minus its old one.
+  // An interior edge is met from both of its faces when both are new, so
+  // whether it is already listed is unpredictable: every edge is written,
+  // and the count advances only for an unmarked one.
   const std::int32_t stamp = ++stamp_;
-  touched_.clear();
-  std::size_t pairs = 0;  // face-view pairs of the newly covered faces
+  std::size_t pairs = 0, listed = 0;  // face-view pairs of the newly covered faces; edges listed
   for (FaceId f : inst_.faces_of(v)) {
     if (covered_[f.index()]) continue;
     covered_[f.index()] = 2;  // newly covered (transition_edge tells old from new)
     pairs += inst_.views_of(f).size();
-    for (EdgeId e : inst_.edges_of(f))
-      if (edge_mark_[e.index()] != stamp) {
-        edge_mark_[e.index()] = stamp;
-        touched_.push_back(e.value());
-      }
+    const auto edges = inst_.edges_of(f);
+    if (touched_.size() < listed + edges.size()) touched_.resize(2 * (listed + edges.size()));
+    std::int32_t* out = touched_.data();
+    for (EdgeId e : edges) {
+      out[listed] = e.value();
+      listed += edge_mark_[e.index()] != stamp;
+      edge_mark_[e.index()] = stamp;
+    }
   }
+  const std::span<const std::int32_t> changed(touched_.data(), listed);
   // A large selection (early in a run) splits its edges over the cores, each
   // part summing into its own array; the sums are integers in quanta, so the
   // result is the same for any split. Only when the edges' views (estimated
@@ -394,19 +400,19 @@ void BoundaryCover::select(ViewId v) {
   // as for greedy's covering. Non-manifold edges need the per-view scratch:
   // serially, afterwards.
   std::size_t parts = 1;
-  if (touched_.size() >= kParallelEdges) {
+  if (changed.size() >= kParallelEdges) {
     const std::size_t n = inst_.num_views();
     const double views_per_edge = 2.0 * static_cast<double>(inst_.nnz()) / static_cast<double>(inst_.num_faces());
     parts = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
-    while (parts > 1 && static_cast<double>(touched_.size()) * views_per_edge < 8.0 * static_cast<double>(n * parts))
+    while (parts > 1 && static_cast<double>(changed.size()) * views_per_edge < 8.0 * static_cast<double>(n * parts))
       --parts;
     if (part_bnd_.size() < parts) part_bnd_.resize(parts, std::vector<double>(n, 0.0));
   }
   if (parts > 1) {
     tbb::parallel_for(std::size_t(0), parts, [&](std::size_t p) {
       double* acc = part_bnd_[p].data();
-      for (std::size_t k = touched_.size() * p / parts; k < touched_.size() * (p + 1) / parts; ++k)
-        if (degree_[touched_[k]] <= 2) transition_edge(static_cast<std::size_t>(touched_[k]), acc);
+      for (std::size_t k = changed.size() * p / parts; k < changed.size() * (p + 1) / parts; ++k)
+        if (degree_[changed[k]] <= 2) transition_edge(static_cast<std::size_t>(changed[k]), acc);
     });
     for (std::size_t p = 0; p < parts; ++p)
       for (std::size_t j = 0; j < part_bnd_[p].size(); ++j) {
@@ -414,11 +420,11 @@ void BoundaryCover::select(ViewId v) {
         part_bnd_[p][j] = 0;
       }
   } else {
-    for (auto e : touched_)
+    for (auto e : changed)
       if (degree_[e] <= 2) transition_edge(static_cast<std::size_t>(e), d_bnd_.data());
   }
   if (has_nonmanifold_)
-    for (auto e : touched_)
+    for (auto e : changed)
       if (degree_[e] > 2) {
         apply_nonmanifold(static_cast<std::size_t>(e), -1.0, false);
         apply_nonmanifold(static_cast<std::size_t>(e), 1.0, true);
