@@ -108,8 +108,8 @@ class BoundaryCover {
   std::vector<std::int32_t> rim_edges_;  // mesh-boundary edges (one face)
   bool has_nonmanifold_ = false;         // an edge with more than two faces
   // Selections that change at least this many edges split them over the
-  // cores (knot loop: 2.65 ms with 256 or 1 024, 3.02 ms with 4 096; before
-  // the split, 2.92 ms).
+  // cores (knot loop, one round: 2.66 / 2.65 / 3.02 ms with 256 / 1 024 /
+  // 4 096; against no split, another round: 3.21 -> 2.67 ms).
   static constexpr std::size_t kParallelEdges = 1024;
   // Per degree-2 edge: the views that see exactly one of its faces (CSR).
   std::vector<std::int64_t> sd_offsets_;
