@@ -198,12 +198,13 @@ void BoundaryCover::build_view_bits() {
     // against 1.32 ms with the branch.
     std::size_t word = 0;
     std::uint64_t cur = 0;
-    gain0_[j] = four_sums(inst_.faces_of(ViewId(static_cast<std::int32_t>(j))), [&](auto i) {
-      const auto k = static_cast<std::size_t>(i);
-      cur = (cur & (0 - static_cast<std::uint64_t>(k / 64 == word))) | (std::uint64_t{1} << (k % 64));
-      row[k / 64] = cur;
-      word = k / 64;
-      return q_.weight[k];
+    gain0_[j] = inst_.visit_faces_of(ViewId(static_cast<std::int32_t>(j)), [&](auto faces) {
+      return four_sums(faces, [&](std::size_t k) {
+        cur = (cur & (0 - static_cast<std::uint64_t>(k / 64 == word))) | (std::uint64_t{1} << (k % 64));
+        row[k / 64] = cur;
+        word = k / 64;
+        return q_.weight[k];
+      });
     });
   });
 }
@@ -272,15 +273,16 @@ void BoundaryCover::apply_edge(std::size_t e, double sign) {
   const auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
   const double len = sign * q_.length[e];
   if (fs.size() == 1) {
-    if (covered_[fs[0].index()] != 1) add_to(inst_.views_of(fs[0]), len);
+    if (covered_[fs[0].index()] != 1) add_to_views_of(fs[0], len, d_bnd_.data());
   } else if (fs.size() == 2) {
     const bool c0 = covered_[fs[0].index()] == 1, c1 = covered_[fs[1].index()] == 1;
     if (!c0 && !c1)
-      add_to({sd_views_.data() + sd_offsets_[e], sd_views_.data() + sd_offsets_[e + 1]}, len);
+      add_to(std::span<const ViewId>(sd_views_.data() + sd_offsets_[e], sd_views_.data() + sd_offsets_[e + 1]), len,
+             d_bnd_.data());
     else if (c0 && !c1)
-      add_to(inst_.views_of(fs[1]), -len);
+      add_to_views_of(fs[1], -len, d_bnd_.data());
     else if (!c0 && c1)
-      add_to(inst_.views_of(fs[0]), -len);
+      add_to_views_of(fs[0], -len, d_bnd_.data());
   } else if (fs.size() > 2) {
     apply_nonmanifold(e, sign, false);
   }
@@ -311,17 +313,18 @@ void BoundaryCover::transition_edge(std::size_t e, double* acc) const {
   const auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
   const double len = q_.length[e];
   if (fs.size() == 1) {
-    add_to(inst_.views_of(fs[0]), -len, acc);  // its face is newly covered
+    add_to_views_of(fs[0], -len, acc);  // its face is newly covered
   } else if (fs.size() == 2) {
     const char s0 = covered_[fs[0].index()], s1 = covered_[fs[1].index()];
     if (s0 != 1 && s1 != 1) {  // neither covered before
-      add_to({sd_views_.data() + sd_offsets_[e], sd_views_.data() + sd_offsets_[e + 1]}, -len, acc);
-      if (s1 == 0) add_to(inst_.views_of(fs[1]), -len, acc);       // now f0 covered, f1 not
-      else if (s0 == 0) add_to(inst_.views_of(fs[0]), -len, acc);  // now f1 covered, f0 not
+      add_to(std::span<const ViewId>(sd_views_.data() + sd_offsets_[e], sd_views_.data() + sd_offsets_[e + 1]), -len,
+             acc);
+      if (s1 == 0) add_to_views_of(fs[1], -len, acc);       // now f0 covered, f1 not
+      else if (s0 == 0) add_to_views_of(fs[0], -len, acc);  // now f1 covered, f0 not
     } else if (s0 == 1 && s1 == 2) {
-      add_to(inst_.views_of(fs[1]), len, acc);  // was half covered, now closed
+      add_to_views_of(fs[1], len, acc);  // was half covered, now closed
     } else if (s1 == 1 && s0 == 2) {
-      add_to(inst_.views_of(fs[0]), len, acc);
+      add_to_views_of(fs[0], len, acc);
     }
   }
 }
@@ -403,19 +406,22 @@ void BoundaryCover::select(ViewId v) {
   // and the count advances only for an unmarked one.
   const std::int32_t stamp = ++stamp_;
   std::size_t pairs = 0, listed = 0;  // face-view pairs of the newly covered faces; edges listed
-  for (FaceId f : inst_.faces_of(v)) {
-    if (covered_[f.index()]) continue;
-    covered_[f.index()] = 2;  // newly covered (transition_edge tells old from new)
-    pairs += inst_.views_of(f).size();
-    const auto edges = inst_.edges_of(f);
-    if (touched_.size() < listed + edges.size()) touched_.resize(2 * (listed + edges.size()));
-    std::int32_t* out = touched_.data();
-    for (EdgeId e : edges) {
-      out[listed] = e.value();
-      listed += edge_mark_[e.index()] != stamp;
-      edge_mark_[e.index()] = stamp;
+  inst_.visit_faces_of(v, [&](auto faces) {
+    for (auto id : faces) {
+      const FaceId f(static_cast<std::int32_t>(index_of(id)));
+      if (covered_[f.index()]) continue;
+      covered_[f.index()] = 2;  // newly covered (transition_edge tells old from new)
+      pairs += inst_.views_of(f).size();
+      const auto edges = inst_.edges_of(f);
+      if (touched_.size() < listed + edges.size()) touched_.resize(2 * (listed + edges.size()));
+      std::int32_t* out = touched_.data();
+      for (EdgeId e : edges) {
+        out[listed] = e.value();
+        listed += edge_mark_[e.index()] != stamp;
+        edge_mark_[e.index()] = stamp;
+      }
     }
-  }
+  });
   const std::span<const std::int32_t> changed(touched_.data(), listed);
   // A large selection (early in a run) splits its edges over the cores, each
   // part summing into its own array; the sums are integers in quanta, so the
@@ -466,18 +472,23 @@ void BoundaryCover::select(ViewId v) {
   const bool decrement = pairs <= expected_reevals_ * std::max<std::size_t>(open_words_.size(), 1);
   marked_ = !decrement;
   reevals_at_mark_ = reevals_;
-  for (FaceId f : inst_.faces_of(v)) {
-    if (covered_[f.index()] != 2) continue;
-    covered_[f.index()] = 1;
-    covered_bits_[f.index() / 64] |= std::uint64_t{1} << (f.index() % 64);
-    if (decrement) {
-      const double w = q_.weight[f.index()];
-      for (ViewId u : inst_.views_of(f)) {
-        gain_[u.index()] -= w;
-        overlaps_[u.index()] = 1;
+  inst_.visit_faces_of(v, [&](auto faces) {
+    for (auto id : faces) {
+      const std::size_t f = index_of(id);
+      if (covered_[f] != 2) continue;
+      covered_[f] = 1;
+      covered_bits_[f / 64] |= std::uint64_t{1} << (f % 64);
+      if (decrement) {
+        const double w = q_.weight[f];
+        inst_.visit_views_of(FaceId(static_cast<std::int32_t>(f)), [&](auto views) {
+          for (auto u : views) {
+            gain_[index_of(u)] -= w;
+            overlaps_[index_of(u)] = 1;
+          }
+        });
       }
     }
-  }
+  });
   ++cover_epoch_;
   if (!decrement) ++epoch_;
 }

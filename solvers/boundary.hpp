@@ -90,10 +90,14 @@ class BoundaryCover {
   // in acc (d_bnd_, or a thread's share of it). Edges with at most two faces;
   // non-manifold ones go through apply_nonmanifold.
   void transition_edge(std::size_t e, double* acc) const;
-  static void add_to(std::span<const ViewId> views, double d, double* acc) {
-    for (ViewId w : views) acc[w.index()] += d;
+  template <class Ids>  // ViewIds or the instance's 16-bit indices
+  static void add_to(Ids views, double d, double* acc) {
+    for (auto w : views) acc[index_of(w)] += d;
   }
-  void add_to(std::span<const ViewId> views, double d) { add_to(views, d, d_bnd_.data()); }
+  // d to every view that sees face f, through the instance's shortest ids.
+  void add_to_views_of(FaceId f, double d, double* acc) const {
+    inst_.visit_views_of(f, [&](auto views) { add_to(views, d, acc); });
+  }
   double exact_gain(std::size_t j);  // quantized, from the bitsets unless fresh
   bool overlaps(std::size_t j);       // does view j see a covered face?
   double score_with(std::size_t j, double gain, double lambda) const;

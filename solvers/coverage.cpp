@@ -18,7 +18,8 @@ void CoverState::select(ViewId v) {
   // Branch-free, with four sums: whether a face is new is unpredictable where
   // views overlap, and one add chain would bind the loop.
   const auto& w = inst_.face_weight;
-  covered_ += four_sums(inst_.faces_of(v), [&](auto i) { return count_[i]++ == 0 ? w[i] : 0.0; });
+  covered_ += inst_.visit_faces_of(
+      v, [&](auto faces) { return four_sums(faces, [&](std::size_t i) { return count_[i]++ == 0 ? w[i] : 0.0; }); });
   order_.push_back(v);
 }
 
@@ -26,8 +27,10 @@ void CoverState::deselect(ViewId v) {
   if (!selected_[v.index()]) return;
   selected_[v.index()] = 0;
   cost_ -= inst_.view_cost[v.index()];
-  for (FaceId f : inst_.faces_of(v))
-    if (--count_[f.index()] == 0) covered_ -= inst_.face_weight[f.index()];
+  inst_.visit_faces_of(v, [&](auto faces) {
+    for (auto f : faces)
+      if (--count_[index_of(f)] == 0) covered_ -= inst_.face_weight[index_of(f)];
+  });
   order_.erase(std::find(order_.begin(), order_.end(), v));
 }
 
@@ -41,7 +44,8 @@ void CoverState::clear() {
 // Weight of v's faces whose cover count is `count`, branch-free in four sums.
 double CoverState::weight_with_count(ViewId v, int count) const {
   const auto& w = inst_.face_weight;
-  return four_sums(inst_.faces_of(v), [&](auto i) { return count_[i] == count ? w[i] : 0.0; });
+  return inst_.visit_faces_of(
+      v, [&](auto faces) { return four_sums(faces, [&](std::size_t i) { return count_[i] == count ? w[i] : 0.0; }); });
 }
 
 double CoverState::gain(ViewId v) const { return weight_with_count(v, 0); }

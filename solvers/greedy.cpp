@@ -22,15 +22,26 @@
 
 namespace vp {
 
+namespace {
+// Up to this many views the next view is found by scanning every gain; above
+// it, by a lazy heap. Every covering changes the gains of nearly all views of
+// a view-planning instance (each face is seen by ~60 of the knot's 300), so
+// the heap's stale entries are re-queued by the hundred: 127 against 10 us
+// per knot run. OR-Library's rail instances (63 009 columns, a few hundred
+// picks) would pay the scan n times per pick.
+constexpr std::size_t kScanViews = 4096;
+}  // namespace
+
 std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverState& s) {
   // Exact gains maintained by decrement: when a face becomes covered, every
   // view containing it loses its weight. Each face-view pair is touched once
   // per run, so the whole construction costs about two passes over the
-  // nonzeros. The priority queue is lazy only in that entries whose stored
-  // score no longer equals the current one are re-queued. (Minoux's lazy
-  // re-evaluation from the faces was measured 3-4 x slower on the dense
-  // view-planning instances: too many views' bounds stay above the best;
-  // so was a lazy re-evaluation from view bitsets, 1 641 of them on the knot.)
+  // nonzeros, read through the instance's 16-bit lists where the ids fit
+  // (half the memory traffic: the knot's two 6.4 MB lists outgrow the share
+  // of cache a run gets). (Minoux's lazy re-evaluation from the faces was
+  // measured 3-4 x slower on the dense view-planning instances: too many
+  // views' bounds stay above the best; so was a lazy re-evaluation from view
+  // bitsets, 1 641 of them on the knot.)
   const std::size_t n = inst.num_views(), m = inst.num_faces();
   // Quantized weights (solvers/quantize.hpp) held as integers: exact sums, so
   // ties and the stopping test do not depend on the order of the decrements
@@ -58,17 +69,14 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
                                 : 1;
   std::vector<std::int64_t> gain(n, 0);
   auto gains = [&](std::size_t j) {
-    const auto faces = inst.faces_of(ViewId(static_cast<std::int32_t>(j)));
-    if (empty) {
-      // Nothing covered yet (the usual case): the view's whole weight, without
-      // a coverage test per nonzero.
-      gain[j] = static_cast<std::int64_t>(weight_sum(faces, q.weight));
-    } else {
-      std::int64_t g = 0;  // a local: no store-to-load chain through gain[j]
-      for (FaceId f : faces)
-        if (!done[f.index()]) g += static_cast<std::int64_t>(q.weight[f.index()]);
-      gain[j] = g;
-    }
+    gain[j] = inst.visit_faces_of(ViewId(static_cast<std::int32_t>(j)), [&](auto faces) {
+      if (empty)  // nothing covered yet (the usual case): no coverage test per nonzero
+        return static_cast<std::int64_t>(weight_sum(faces, q.weight));
+      std::int64_t g = 0;
+      for (auto f : faces)
+        if (!done[index_of(f)]) g += static_cast<std::int64_t>(q.weight[index_of(f)]);
+      return g;
+    });
   };
   if (parts > 1)
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -77,7 +85,8 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   else
     for (std::size_t j = 0; j < n; ++j) gains(j);
   // Covering a view's new faces adds sign x weight to acc[view] for every
-  // view that sees one. A large selection is split: each part takes a slice
+  // view that sees one (the inner loop unrolled: 690 -> 570 us over a knot
+  // run's coverings). A large selection is split: each part takes a slice
   // of the faces (distinct, so the slices' coverage flags never collide) and
   // sums the weight every view loses into its own array, subtracted from the
   // gains afterwards, exactly. That costs one pass over the gains per part,
@@ -85,16 +94,22 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // the mean degree) outnumber those passes 8 to 1, and are 4 096 or more
   // (the hand-over to the threads): splitting every selection made greedy
   // 30-70 % slower on rail507, whose 63 009 columns each cover a few rows.
-  auto cover = [&](std::span<const FaceId> faces, std::int64_t* acc, std::int64_t sign) {
-    for (FaceId f : faces) {
-      if (done[f.index()]) continue;
-      done[f.index()] = 1;
-      const auto wf = sign * static_cast<std::int64_t>(q.weight[f.index()]);
-      for (ViewId w : inst.views_of(f)) acc[w.index()] += wf;
+  auto cover = [&](auto faces, std::int64_t* acc, std::int64_t sign) {
+    for (auto id : faces) {
+      const std::size_t f = index_of(id);
+      if (done[f]) continue;
+      done[f] = 1;
+      const auto wf = sign * static_cast<std::int64_t>(q.weight[f]);
+      inst.visit_views_of(FaceId(static_cast<std::int32_t>(f)), [&](auto views) {
+#pragma GCC unroll 8
+        for (auto w : views) acc[index_of(w)] += wf;
+      });
     }
   };
   const double degree = m > 0 ? static_cast<double>(inst.nnz()) / static_cast<double>(m) : 0.0;
   std::vector<std::vector<std::int64_t>> lost;  // per part, allocated on the first split
+  auto score = [&](std::size_t j) { return static_cast<double>(gain[j]) / inst.view_cost[j]; };
+  // The next view: the best score, ties to the lowest id, by either search.
   struct Entry {
     double score;
     std::int32_t view;
@@ -103,41 +118,62 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
       return view > o.view;
     }
   };
-  auto score = [&](std::size_t j) { return static_cast<double>(gain[j]) / inst.view_cost[j]; };
-  std::vector<Entry> heap;
-  for (std::size_t j = 0; j < n; ++j)
-    if (!s.selected(ViewId(static_cast<std::int32_t>(j))) && gain[j] > 0)
-      heap.push_back({score(j), static_cast<std::int32_t>(j)});
-  std::priority_queue<Entry> pq(std::less<Entry>(), std::move(heap));
-  std::vector<ViewId> chosen;
-  while (covered < target && !pq.empty()) {
-    Entry top = pq.top();
-    pq.pop();
-    const auto j = static_cast<std::size_t>(top.view);
-    if (gain[j] <= 0) continue;  // a chosen view has nothing left to gain
-    if (score(j) != top.score) {
-      pq.push({score(j), top.view});  // stale: re-queue with its current score
-      continue;
-    }
-    covered += gain[j];
-    chosen.push_back(ViewId(top.view));
-    if (covered >= target) break;  // the last view's gains would never be read
-    const auto faces = inst.faces_of(ViewId(top.view));
-    const double pairs = static_cast<double>(faces.size()) * degree;
-    if (parts > 1 && pairs >= 4096.0 && pairs >= 8.0 * static_cast<double>(n * parts)) {
-      lost.resize(parts, std::vector<std::int64_t>(n, 0));
-      tbb::parallel_for(std::size_t(0), parts, [&](std::size_t p) {
-        cover(faces.subspan(faces.size() * p / parts, faces.size() * (p + 1) / parts - faces.size() * p / parts),
-              lost[p].data(), 1);
-      });
-      for (auto& loss : lost)
-        for (std::size_t k = 0; k < n; ++k) {
-          gain[k] -= loss[k];
-          loss[k] = 0;
+  std::priority_queue<Entry> pq;
+  const bool scan = n <= kScanViews;
+  if (!scan) {
+    std::vector<Entry> heap;
+    for (std::size_t j = 0; j < n; ++j)
+      if (!s.selected(ViewId(static_cast<std::int32_t>(j))) && gain[j] > 0)
+        heap.push_back({score(j), static_cast<std::int32_t>(j)});
+    pq = std::priority_queue<Entry>(std::less<Entry>(), std::move(heap));
+  }
+  auto next = [&]() -> std::size_t {  // n when no view gains anything
+    std::size_t best = n;
+    if (scan) {
+      double top = 0;
+      for (std::size_t j = 0; j < n; ++j)
+        if (gain[j] > 0 && (best == n || score(j) > top)) {
+          top = score(j);
+          best = j;
         }
-    } else {
-      cover(faces, gain.data(), -1);
+      return best;  // a selected view has no gain left, so it is never found again
     }
+    while (!pq.empty()) {
+      Entry e = pq.top();
+      pq.pop();
+      const auto j = static_cast<std::size_t>(e.view);
+      if (gain[j] <= 0) continue;  // a chosen view has nothing left to gain
+      if (score(j) == e.score) return j;
+      pq.push({score(j), e.view});  // stale: re-queue with its current score
+    }
+    return best;
+  };
+  std::vector<ViewId> chosen;
+  while (covered < target) {
+    const std::size_t j = next();
+    if (j == n) break;
+    const ViewId v(static_cast<std::int32_t>(j));
+    covered += gain[j];
+    chosen.push_back(v);
+    if (covered >= target) break;  // the last view's gains would never be read
+    const double pairs = static_cast<double>(inst.faces_of(v).size()) * degree;
+    inst.visit_faces_of(v, [&](auto faces) {
+      if (parts > 1 && pairs >= 4096.0 && pairs >= 8.0 * static_cast<double>(n * parts)) {
+        lost.resize(parts, std::vector<std::int64_t>(n, 0));
+        const std::size_t chunks = 4 * parts;
+        tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+          const std::size_t a = faces.size() * c / chunks, e = faces.size() * (c + 1) / chunks;
+          cover(faces.subspan(a, e - a), lost[static_cast<std::size_t>(tbb::this_task_arena::current_thread_index())].data(), 1);
+        }, tbb::simple_partitioner());
+        for (auto& loss : lost)
+          for (std::size_t k = 0; k < n; ++k) {
+            gain[k] -= loss[k];
+            loss[k] = 0;
+          }
+      } else {
+        cover(faces, gain.data(), -1);
+      }
+    });
   }
   for (ViewId v : chosen) s.select(v);
   return s.order();

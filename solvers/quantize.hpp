@@ -17,24 +17,25 @@
 
 namespace vp {
 
-// Sum of term(face index) over `faces` in four independent accumulators
-// rather than one floating-point add chain (bench_solvers: 0.44 against
-// 0.94 ms over the knot's nonzeros). term is called once per face, in order.
-// Exact, and so independent of the order, when the terms are quantized
-// (below).
-template <class Term>
-double four_sums(std::span<const FaceId> faces, Term term) {
+// Sum of term(face index) over `faces` (FaceIds or the instance's 16-bit
+// indices: Instance::visit_faces_of) in four independent accumulators rather
+// than one floating-point add chain (bench_solvers: 0.44 against 0.94 ms over
+// the knot's nonzeros). term is called once per face, in order. Exact, and so
+// independent of the order, when the terms are quantized (below).
+template <class Ids, class Term>
+double four_sums(Ids faces, Term term) {
   double g[4] = {0, 0, 0, 0};
   std::size_t k = 0;
   for (; k + 4 <= faces.size(); k += 4)
-    for (std::size_t u = 0; u < 4; ++u) g[u] += term(faces[k + u].index());
-  for (; k < faces.size(); ++k) g[0] += term(faces[k].index());
+    for (std::size_t u = 0; u < 4; ++u) g[u] += term(index_of(faces[k + u]));
+  for (; k < faces.size(); ++k) g[0] += term(index_of(faces[k]));
   return (g[0] + g[1]) + (g[2] + g[3]);
 }
 
 // Sum of weights[f] over `faces`.
-inline double weight_sum(std::span<const FaceId> faces, const std::vector<double>& weights) {
-  return four_sums(faces, [&](auto i) { return weights[i]; });
+template <class Ids>
+double weight_sum(Ids faces, const std::vector<double>& weights) {
+  return four_sums(faces, [&](std::size_t i) { return weights[i]; });
 }
 
 // x rounded to the nearest integer, for 0 <= x < 2^51: adding and removing

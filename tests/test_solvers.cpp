@@ -281,6 +281,55 @@ TEST(LambdaGreedy, MaintainedGainsEqualTheDefinitionOnRandomAdjacency) {
   }
 }
 
+// An instance's 16-bit id lists (Instance::visit_faces_of / visit_views_of)
+// are used only where every id fits. Padding an instance past 65 536 faces
+// (uncoverable ones) or 65 536 views (empty ones) switches greedy and lambda-greedy to the 32-bit lists, the padded views
+// greedy to its heap, the padded faces lambda-greedy to face lists: the picks
+// must not change.
+TEST(Greedy, ShortAndLongIdListsGiveTheSamePicks) {
+  std::mt19937 rng(5);
+  const Instance base = random_adjacent_instance(rng, 40);
+  constexpr std::int32_t kPad = 1 << 16;
+  Instance wide_faces = base, wide_views = base;
+  wide_faces.face_weight.resize(base.num_faces() + kPad, 0.5);
+  wide_faces.finalize("padded faces");
+  wide_views.view_cost.resize(base.num_views() + kPad, 1.0);
+  wide_views.set_offsets.resize(base.num_views() + kPad + 1, wide_views.set_offsets.back());
+  wide_views.finalize("padded views");
+  auto width = [](const Instance& inst) {
+    return std::pair{inst.visit_faces_of(ViewId(0), [](auto ids) { return sizeof(ids[0]); }),
+                     inst.visit_views_of(FaceId(0), [](auto ids) { return sizeof(ids[0]); })};
+  };
+  ASSERT_EQ(width(base), std::pair(std::size_t{2}, std::size_t{2}));
+  ASSERT_EQ(width(wide_faces), std::pair(std::size_t{4}, std::size_t{2}));
+  ASSERT_EQ(width(wide_views), std::pair(std::size_t{2}, std::size_t{4}));
+  auto greedy = [](const Instance& inst) {
+    CoverState s(inst);
+    greedy_order(inst, inst.coverable_weight(), s);
+    remove_redundant(s, inst.coverable_weight());
+    return std::pair{s.order(), s.covered()};
+  };
+  auto lambda_one = [](const Instance& inst) {
+    BoundaryCover bc(inst);
+    std::vector<std::pair<ViewId, double>> picks;
+    while (!bc.meets(inst.coverable_weight())) {
+      const ViewId v = bc.nbv(1.0);
+      if (v.value() < 0) break;
+      bc.select(v);
+      picks.emplace_back(v, bc.boundary());
+    }
+    return picks;
+  };
+  const auto g = greedy(base);
+  ASSERT_FALSE(g.first.empty());
+  EXPECT_EQ(greedy(wide_faces), g);
+  EXPECT_EQ(greedy(wide_views), g);
+  const auto l = lambda_one(base);
+  ASSERT_FALSE(l.empty());
+  EXPECT_EQ(lambda_one(wide_faces), l);
+  EXPECT_EQ(lambda_one(wide_views), l);
+}
+
 TEST(LambdaGreedy, LambdaZeroEqualsGreedy) {
   Instance inst = knot_instance();
   for (double rcc : {1.0, 0.99, 0.9}) {

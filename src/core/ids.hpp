@@ -25,6 +25,15 @@ using ViewId = Id<struct ViewTag>;  // a candidate view = a set of the cover
 using FaceId = Id<struct FaceTag>;  // a mesh face = an element of the cover
 using EdgeId = Id<struct EdgeTag>;  // a unique mesh edge
 
+// The index an id stands for, whether held as an Id or as a raw 16-bit index
+// (Instance's short copies of its incidence lists): lets one generic loop
+// read either form.
+template <class Tag>
+constexpr std::size_t index_of(Id<Tag> id) {
+  return id.index();
+}
+constexpr std::size_t index_of(std::uint16_t i) { return i; }
+
 }  // namespace vp
 
 template <class Tag>

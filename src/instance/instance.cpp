@@ -67,6 +67,23 @@ void Instance::finalize(const std::string& source) {
       for (auto k = set_offsets[j]; k < set_offsets[j + 1]; ++k)
         face_views_[next[set_faces[k].index()]++] = ViewId(static_cast<std::int32_t>(j));
   }
+  // 16-bit copies where the ids fit (visit_faces_of / visit_views_of): 4 bytes
+  // more per nonzero, built once here.
+  constexpr std::size_t kShort = std::size_t{1} << 16;
+  short_faces_ = m <= kShort;
+  short_views_ = n <= kShort;
+  short_set_faces_.clear();
+  short_face_views_.clear();
+  if (short_faces_) {
+    short_set_faces_.resize(set_faces.size());
+    for (std::size_t k = 0; k < set_faces.size(); ++k)
+      short_set_faces_[k] = static_cast<std::uint16_t>(set_faces[k].index());
+  }
+  if (short_views_) {
+    short_face_views_.resize(face_views_.size());
+    for (std::size_t k = 0; k < face_views_.size(); ++k)
+      short_face_views_[k] = static_cast<std::uint16_t>(face_views_[k].index());
+  }
   face_edge_offsets_.assign(m + 1, 0);
   for (FaceId f : edge_faces) ++face_edge_offsets_[f.index() + 1];
   for (std::size_t i = 0; i < m; ++i) face_edge_offsets_[i + 1] += face_edge_offsets_[i];

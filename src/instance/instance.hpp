@@ -65,6 +65,26 @@ class Instance {
   std::span<const EdgeId> edges_of(FaceId f) const {
     return {face_edges_.data() + face_edge_offsets_[f.index()], face_edges_.data() + face_edge_offsets_[f.index() + 1]};
   }
+  // The same two lists with 16-bit ids where every id fits (at most 65 536
+  // faces for faces_of, 65 536 views for views_of): fn is called with a
+  // std::span<const std::uint16_t>, or else with the span above, so it is
+  // written once as a generic lambda reading ids through index_of. Greedy's
+  // passes over the nonzeros are bound by memory traffic once the lists
+  // outgrow the caches, and these copies halve it (docs/performance.md).
+  template <class Fn>
+  decltype(auto) visit_faces_of(ViewId v, Fn&& fn) const {
+    if (short_faces_)
+      return fn(std::span<const std::uint16_t>(short_set_faces_.data() + set_offsets[v.index()],
+                                               short_set_faces_.data() + set_offsets[v.index() + 1]));
+    return fn(faces_of(v));
+  }
+  template <class Fn>
+  decltype(auto) visit_views_of(FaceId f, Fn&& fn) const {
+    if (short_views_)
+      return fn(std::span<const std::uint16_t>(short_face_views_.data() + face_offsets_[f.index()],
+                                               short_face_views_.data() + face_offsets_[f.index() + 1]));
+    return fn(views_of(f));
+  }
   bool coverable(FaceId f) const { return face_offsets_[f.index() + 1] > face_offsets_[f.index()]; }
   double total_weight() const { return total_weight_; }
   double coverable_weight() const { return coverable_weight_; }
@@ -85,6 +105,8 @@ class Instance {
  private:
   std::vector<std::int64_t> face_offsets_;
   std::vector<ViewId> face_views_;
+  bool short_faces_ = false, short_views_ = false;
+  std::vector<std::uint16_t> short_set_faces_, short_face_views_;  // empty unless the flag is set
   std::vector<std::int64_t> face_edge_offsets_;
   std::vector<EdgeId> face_edges_;
   double total_weight_ = 0, coverable_weight_ = 0;
