@@ -23,13 +23,18 @@
 namespace vp {
 
 namespace {
-// Up to this many views the next view is found by scanning every gain; above
-// it, by a lazy heap. Every covering changes the gains of nearly all views of
-// a view-planning instance (each face is seen by ~60 of the knot's 300), so
-// the heap's stale entries are re-queued by the hundred: 127 against 10 us
-// per knot run. OR-Library's rail instances (63 009 columns, a few hundred
-// picks) would pay the scan n times per pick.
-constexpr std::size_t kScanViews = 4096;
+// Whether the next view is found by scanning every gain rather than by a lazy
+// heap: when covering a whole view reaches about as many face-view pairs as
+// there are views (mean set size x mean face degree >= views), nearly every
+// gain changes at every pick and the heap re-queues its stale entries by the
+// hundred (knot: 127 against 10 us per run; scpnre1, 5 000 columns: 742 ->
+// 525-672 us); where coverings are sparse the heap wins (scp41 50 against
+// 99 us, scpa1 290 against 450 us, rail507 with 63 009 columns far more).
+bool scan_for_next(const Instance& inst) {
+  const double n = static_cast<double>(inst.num_views()), m = static_cast<double>(inst.num_faces());
+  const double nnz = static_cast<double>(inst.nnz());
+  return n > 0 && m > 0 && (nnz / n) * (nnz / m) >= n;
+}
 }  // namespace
 
 std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverState& s) {
@@ -119,7 +124,7 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     }
   };
   std::priority_queue<Entry> pq;
-  const bool scan = n <= kScanViews;
+  const bool scan = scan_for_next(inst);
   if (!scan) {
     std::vector<Entry> heap;
     for (std::size_t j = 0; j < n; ++j)

@@ -283,9 +283,9 @@ TEST(LambdaGreedy, MaintainedGainsEqualTheDefinitionOnRandomAdjacency) {
 
 // An instance's 16-bit id lists (Instance::visit_faces_of / visit_views_of)
 // are used only where every id fits. Padding an instance past 65 536 faces
-// (uncoverable ones) or 65 536 views (empty ones) switches greedy and lambda-greedy to the 32-bit lists, the padded views
-// greedy to its heap, the padded faces lambda-greedy to face lists: the picks
-// must not change.
+// (uncoverable ones) or 65 536 views (empty ones) switches greedy and
+// lambda-greedy to the 32-bit lists, and the padded faces lambda-greedy from
+// bitsets to face lists: the picks must not change.
 TEST(Greedy, ShortAndLongIdListsGiveTheSamePicks) {
   std::mt19937 rng(5);
   const Instance base = random_adjacent_instance(rng, 40);
