@@ -85,7 +85,7 @@ void BoundaryCover::build_symmetric_differences() {
         auto a = inst_.views_of(fs[0]), b = inst_.views_of(fs[1]);
         std::size_t i = sd.size();
         std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(sd));
-        for (; i < sd.size(); ++i) d_bnd_[sd[i].index()] += q_.length[e];
+        for (; i < sd.size(); ++i) d_bnd_[sd[i].index()] += static_cast<std::int64_t>(q_.length[e]);
       }
       sd_offsets_[e + 1] = static_cast<std::int64_t>(sd.size());
     }
@@ -164,7 +164,7 @@ void BoundaryCover::build_symmetric_differences() {
     const std::size_t end = std::min(inst_.num_edges(), (p + 1) * kEdgesPerPiece);
     for (std::size_t e = p * kEdgesPerPiece; e < end; ++e) sd_offsets_[e + 1] += static_cast<std::int64_t>(total);
     total += piece[p].views.size();
-    for (std::size_t j = 0; j < inst_.num_views(); ++j) d_bnd_[j] += piece[p].perimeter[j];
+    for (std::size_t j = 0; j < inst_.num_views(); ++j) d_bnd_[j] += static_cast<std::int64_t>(piece[p].perimeter[j]);
   }
   sd_views_.resize(total);
   tbb::parallel_for(std::size_t(0), pieces, [&](std::size_t p) {
@@ -271,7 +271,7 @@ void BoundaryCover::reset() {
 
 void BoundaryCover::apply_edge(std::size_t e, double sign) {
   const auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
-  const double len = sign * q_.length[e];
+  const auto len = static_cast<std::int64_t>(sign * q_.length[e]);
   if (fs.size() == 1) {
     if (covered_[fs[0].index()] != 1) add_to_views_of(fs[0], len, d_bnd_.data());
   } else if (fs.size() == 2) {
@@ -291,7 +291,7 @@ void BoundaryCover::apply_edge(std::size_t e, double sign) {
 void BoundaryCover::apply_nonmanifold(std::size_t e, double sign, bool with_new) {
   // A view's change depends on how many of the edge's uncovered faces it sees.
   const auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
-  const double len = sign * q_.length[e];
+  const auto len = static_cast<std::int64_t>(sign * q_.length[e]);
   auto is_covered = [&](FaceId g) { return covered_[g.index()] == 1 || (with_new && covered_[g.index()] == 2); };
   int c = 0;
   for (FaceId g : fs) c += is_covered(g);
@@ -308,10 +308,10 @@ void BoundaryCover::apply_nonmanifold(std::size_t e, double sign, bool with_new)
   }
 }
 
-void BoundaryCover::transition_edge(std::size_t e, double* acc) const {
+void BoundaryCover::transition_edge(std::size_t e, std::int64_t* acc) const {
   // covered_: 1 covered before this selection, 2 newly covered by it, 0 not.
   const auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
-  const double len = q_.length[e];
+  const auto len = static_cast<std::int64_t>(q_.length[e]);
   if (fs.size() == 1) {
     add_to_views_of(fs[0], -len, acc);  // its face is newly covered
   } else if (fs.size() == 2) {
@@ -342,7 +342,7 @@ double BoundaryCover::delta_area(ViewId v) { return exact_gain(v.index()) * q_.a
 
 double BoundaryCover::delta_boundary(ViewId v) {
   if (stale_) refresh();
-  return d_bnd_[v.index()] * q_.length_quantum;
+  return static_cast<double>(d_bnd_[v.index()]) * q_.length_quantum;
 }
 
 void BoundaryCover::update_open_words() {
@@ -357,7 +357,7 @@ void BoundaryCover::refresh() {
   // the edges around the uncovered faces, and the mesh-boundary edges, are
   // all there is to visit (few, once most of the surface is covered).
   stale_ = false;
-  std::fill(d_bnd_.begin(), d_bnd_.end(), 0.0);
+  std::fill(d_bnd_.begin(), d_bnd_.end(), 0);
   boundary_ = 0;
   const std::int32_t stamp = ++stamp_;
   auto visit = [&](std::size_t e) {
@@ -396,7 +396,7 @@ void BoundaryCover::select(ViewId v) {
   if (selected_[v.index()]) return;
   if (stale_) refresh();
   area_ += exact_gain(v.index());
-  boundary_ += d_bnd_[v.index()];
+  boundary_ += static_cast<double>(d_bnd_[v.index()]);
   selected_[v.index()] = 1;
   order_.push_back(v);
   // The edges around the newly covered faces change state: each moves every
@@ -424,8 +424,8 @@ void BoundaryCover::select(ViewId v) {
   });
   const std::span<const std::int32_t> changed(touched_.data(), listed);
   // A large selection (early in a run) splits its edges over the cores, each
-  // part summing into its own array; the sums are integers in quanta, so the
-  // result is the same for any split. Only when the edges' views (estimated
+  // thread summing into its own array; the sums are integers in quanta, so
+  // the result is the same for any split. Only when the edges' views (estimated
   // from the mean face degree) outnumber the passes over those arrays 8 to 1,
   // as for greedy's covering. Non-manifold edges need the per-view scratch:
   // serially, afterwards.
@@ -436,19 +436,35 @@ void BoundaryCover::select(ViewId v) {
     parts = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
     while (parts > 1 && static_cast<double>(changed.size()) * views_per_edge < 8.0 * static_cast<double>(n * parts))
       --parts;
-    if (part_bnd_.size() < parts) part_bnd_.resize(parts, std::vector<double>(n, 0.0));
   }
   if (parts > 1) {
-    tbb::parallel_for(std::size_t(0), parts, [&](std::size_t p) {
-      double* acc = part_bnd_[p].data();
-      for (std::size_t k = changed.size() * p / parts; k < changed.size() * (p + 1) / parts; ++k)
-        if (degree_[changed[k]] <= 2) transition_edge(static_cast<std::size_t>(changed[k]), acc);
-    });
-    for (std::size_t p = 0; p < parts; ++p)
+    // Four chunks per part, each summed into the array of the thread that
+    // runs it: a thread that wakes late takes fewer chunks instead of
+    // holding back the others by a whole part (as in greedy's covering).
+    const auto slots = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+    if (part_bnd_.size() < slots) {
+      part_bnd_.resize(slots, std::vector<std::int64_t>(inst_.num_views(), 0));
+      part_used_.resize(slots, 0);
+    }
+    const std::size_t chunks = 4 * parts;
+    tbb::parallel_for(
+        std::size_t(0), chunks,
+        [&](std::size_t c) {
+          const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+          part_used_[slot] = 1;
+          std::int64_t* acc = part_bnd_[slot].data();
+          for (std::size_t k = changed.size() * c / chunks; k < changed.size() * (c + 1) / chunks; ++k)
+            if (degree_[changed[k]] <= 2) transition_edge(static_cast<std::size_t>(changed[k]), acc);
+        },
+        tbb::simple_partitioner());
+    for (std::size_t p = 0; p < slots; ++p) {
+      if (!part_used_[p]) continue;
+      part_used_[p] = 0;
       for (std::size_t j = 0; j < part_bnd_[p].size(); ++j) {
         d_bnd_[j] += part_bnd_[p][j];
         part_bnd_[p][j] = 0;
       }
+    }
   } else {
     for (auto e : changed)
       if (degree_[e] <= 2) transition_edge(static_cast<std::size_t>(e), d_bnd_.data());
@@ -499,7 +515,7 @@ double BoundaryCover::score_with(std::size_t j, double gain, double lambda) cons
   // quanta (the constant scale does not change the argmax). Non-decreasing in
   // the gain, so a stale (larger) gain gives an upper bound of the score.
   if (lambda == 0) return gain / inst_.view_cost[j];
-  const double a = area_ + gain, l = boundary_ + d_bnd_[j];
+  const double a = area_ + gain, l = boundary_ + static_cast<double>(d_bnd_[j]);
   const double s = l <= 0 ? a : lambda == 1 ? a / l : a / std::pow(l, lambda);
   return s / inst_.view_cost[j];
 }

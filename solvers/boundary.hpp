@@ -89,13 +89,13 @@ class BoundaryCover {
   // its new one (flags 1 and 2 covered), added to every view's boundary gain
   // in acc (d_bnd_, or a thread's share of it). Edges with at most two faces;
   // non-manifold ones go through apply_nonmanifold.
-  void transition_edge(std::size_t e, double* acc) const;
+  void transition_edge(std::size_t e, std::int64_t* acc) const;
   template <class Ids>  // ViewIds or the instance's 16-bit indices
-  static void add_to(Ids views, double d, double* acc) {
+  static void add_to(Ids views, std::int64_t d, std::int64_t* acc) {
     for (auto w : views) acc[index_of(w)] += d;
   }
   // d to every view that sees face f, through the instance's shortest ids.
-  void add_to_views_of(FaceId f, double d, double* acc) const {
+  void add_to_views_of(FaceId f, std::int64_t d, std::int64_t* acc) const {
     inst_.visit_views_of(f, [&](auto views) { add_to(views, d, acc); });
   }
   double exact_gain(std::size_t j);  // quantized, from the bitsets unless fresh
@@ -119,7 +119,8 @@ class BoundaryCover {
   std::vector<std::int64_t> sd_offsets_;
   std::vector<ViewId> sd_views_;
   // The empty state's gains: instance constants, computed once.
-  std::vector<double> gain0_, d_bnd0_;
+  std::vector<double> gain0_;
+  std::vector<std::int64_t> d_bnd0_;
   // Per-view face bitsets: exact area gains visit only a view's uncovered faces.
   std::vector<std::uint64_t> view_bits_;
   std::size_t words_ = 0;   // of a face bitset (covered_bits_, a row of view_bits_)
@@ -131,8 +132,11 @@ class BoundaryCover {
   std::uint32_t open_epoch_ = 0, cover_epoch_ = 0;  // open_words_ is current when equal
   // Quantized boundary change per view, exact after every selection; area
   // gains exact when fresh_ == epoch_ (evaluated since the last coverage
-  // change), else an upper bound. Both are integers in quanta.
-  std::vector<double> gain_, d_bnd_;
+  // change), else an upper bound. Both are integers in quanta; the boundary
+  // changes held as integers, since the edge transitions add to them by the
+  // hundred thousand and an integer add to memory is one instruction.
+  std::vector<double> gain_;
+  std::vector<std::int64_t> d_bnd_;
   std::vector<std::uint32_t> fresh_;
   std::uint32_t epoch_ = 0;
   // Lazy re-evaluations so far, at the last marking of every gain stale, and
@@ -147,7 +151,10 @@ class BoundaryCover {
   std::vector<Candidate> heap_;
   std::vector<std::int32_t> touched_, edge_mark_, touched_views_;
   std::vector<int> inc_;                 // per-view scratch on non-manifold edges
-  std::vector<std::vector<double>> part_bnd_;  // per part of a large selection, allocated on first use
+  // Per thread slot, for a large selection's split (allocated on first use),
+  // and whether the slot ran a chunk of the current one.
+  std::vector<std::vector<std::int64_t>> part_bnd_;
+  std::vector<char> part_used_;
   std::vector<ViewId> order_;
   double area_ = 0, boundary_ = 0;
   std::int32_t stamp_ = 0;

@@ -91,14 +91,16 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     for (std::size_t j = 0; j < n; ++j) gains(j);
   // Covering a view's new faces adds sign x weight to acc[view] for every
   // view that sees one (the inner loop unrolled: 690 -> 570 us over a knot
-  // run's coverings). A large selection is split: each part takes a slice
-  // of the faces (distinct, so the slices' coverage flags never collide) and
-  // sums the weight every view loses into its own array, subtracted from the
-  // gains afterwards, exactly. That costs one pass over the gains per part,
-  // so a selection is split only when its face-view pairs (estimated from
-  // the mean degree) outnumber those passes 8 to 1, and are 4 096 or more
-  // (the hand-over to the threads): splitting every selection made greedy
-  // 30-70 % slower on rail507, whose 63 009 columns each cover a few rows.
+  // run's coverings). A large selection is split into four slices of its
+  // faces per core (distinct, so the slices' coverage flags never collide);
+  // each thread sums the weight every view loses into its own array,
+  // subtracted from the gains afterwards, exactly (a thread that wakes late
+  // takes fewer slices: 3-4 % faster than one slice per core on the knot).
+  // That costs one pass over the gains per core, so a selection is split
+  // only when its face-view pairs (estimated from the mean degree) outnumber
+  // those passes 8 to 1, and are 4 096 or more (the hand-over to the
+  // threads): splitting every selection made greedy 30-70 % slower on
+  // rail507, whose 63 009 columns each cover a few rows.
   auto cover = [&](auto faces, std::int64_t* acc, std::int64_t sign) {
     for (auto id : faces) {
       const std::size_t f = index_of(id);
