@@ -147,9 +147,10 @@ Instance parse_vpi(const std::string& text, const std::string& source) {
   const auto ne = r.integer("edge count", 0, kMaxCount), nv = r.integer("vertex count", 0, kMaxCount);
   check_plausible(r, text.size(), n + m + ne + nv, "item");
   check_plausible(r, text.size(), nnz, "nonzero");
-  // Both CSR directions (4 + 4 bytes a nonzero), per face weight, triangle,
-  // geometry and adjacency (~64 bytes), per edge ~24, per vertex 24, per view ~96.
-  admit_memory(8.0 * static_cast<double>(nnz) + 64.0 * static_cast<double>(m) + 24.0 * static_cast<double>(ne + nv) +
+  // Both CSR directions and their 16-bit copies (4 + 4 + 2 + 2 bytes a
+  // nonzero), per face weight, triangle, geometry and adjacency (~64 bytes),
+  // per edge ~24, per vertex 24, per view ~96.
+  admit_memory(12.0 * static_cast<double>(nnz) + 64.0 * static_cast<double>(m) + 24.0 * static_cast<double>(ne + nv) +
                    96.0 * static_cast<double>(n),
                fmt::format("an instance of {} views, {} faces and {} nonzeros", n, m, nnz), r.file(),
                fmt::format("line {}", r.line()));
@@ -280,9 +281,9 @@ Instance parse_orlib_scp(const std::string& text, const std::string& source) {
   const auto m = r.integer("row count m", 1, kMaxCount);
   const auto n = r.integer("column count n", 1, kMaxCount);
   check_plausible(r, text.size(), m + n, "row + column");
-  // Rows as vectors while reading, then both CSR directions: at most one
-  // nonzero per two bytes of the file.
-  admit_memory(64.0 * static_cast<double>(m + n) + 12.0 * static_cast<double>(text.size()) / 2.0,
+  // Rows as vectors while reading, then both CSR directions and their 16-bit
+  // copies (16 bytes a nonzero): at most one nonzero per two bytes of the file.
+  admit_memory(64.0 * static_cast<double>(m + n) + 16.0 * static_cast<double>(text.size()) / 2.0,
                fmt::format("a set-cover instance of {} rows and {} columns", m, n), r.file(), "line 1");
   std::vector<double> costs(n);
   for (std::int64_t j = 0; j < n; ++j) {
@@ -313,9 +314,9 @@ Instance parse_orlib_rail(const std::string& text, const std::string& source) {
   const auto m = r.integer("row count m", 1, kMaxCount);
   const auto n = r.integer("column count n", 1, kMaxCount);
   check_plausible(r, text.size(), m + n, "row + column");
-  // Rows as vectors while reading, then both CSR directions: at most one
-  // nonzero per two bytes of the file.
-  admit_memory(64.0 * static_cast<double>(m + n) + 12.0 * static_cast<double>(text.size()) / 2.0,
+  // Rows as vectors while reading, then both CSR directions and their 16-bit
+  // copies (16 bytes a nonzero): at most one nonzero per two bytes of the file.
+  admit_memory(64.0 * static_cast<double>(m + n) + 16.0 * static_cast<double>(text.size()) / 2.0,
                fmt::format("a set-cover instance of {} rows and {} columns", m, n), r.file(), "line 1");
   std::vector<double> costs(n);
   std::vector<std::vector<std::int32_t>> rows(m);

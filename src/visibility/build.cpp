@@ -68,9 +68,10 @@ Instance build_instance(const ExtractSpec& spec, BuildReport* report) {
   std::vector<View> views = generate_views(rep.views_spec, mesh);
   // The BVH and face geometry (~160 bytes a face), the embedded mesh, and the
   // incidence: a view sees at most the quarter of the faces in front of it
-  // within its field of view, 8 bytes a nonzero in both CSR directions.
+  // within its field of view, 12 bytes a nonzero in both CSR directions and
+  // their 16-bit copies.
   admit_memory(160.0 * static_cast<double>(mesh.num_faces()) +
-                   8.0 * 0.25 * static_cast<double>(views.size()) * static_cast<double>(mesh.num_faces()),
+                   12.0 * 0.25 * static_cast<double>(views.size()) * static_cast<double>(mesh.num_faces()),
                fmt::format("extracting {} views x {} faces", views.size(), mesh.num_faces()),
                spec.mesh.empty() ? "scene:" + spec.scene : spec.mesh);
   rep.mesh_faces = mesh.num_faces();
