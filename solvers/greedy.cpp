@@ -27,9 +27,10 @@ namespace {
 // heap: when covering a whole view reaches about as many face-view pairs as
 // there are views (mean set size x mean face degree >= views), nearly every
 // gain changes at every pick and the heap re-queues its stale entries by the
-// hundred (knot: 127 against 10 us per run; scpnre1, 5 000 columns: 742 ->
-// 525-672 us); where coverings are sparse the heap wins (scp41 50 against
-// 99 us, scpa1 290 against 450 us, rail507 with 63 009 columns far more).
+// hundred (knot: 127 against 10 us per run; greedy on scpnre1, 5 000
+// columns: 682-696 -> 503-514 us); where coverings are sparse the heap wins
+// (scp41 50 against 99 us, scpa1 290 against 450 us, rail507 with 63 009
+// columns far more).
 bool scan_for_next(const Instance& inst) {
   const double n = static_cast<double>(inst.num_views()), m = static_cast<double>(inst.num_faces());
   const double nnz = static_cast<double>(inst.nnz());
@@ -114,7 +115,7 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     }
   };
   const double degree = m > 0 ? static_cast<double>(inst.nnz()) / static_cast<double>(m) : 0.0;
-  std::vector<std::vector<std::int64_t>> lost;  // per part, allocated on the first split
+  std::vector<std::vector<std::int64_t>> lost;  // per thread slot, allocated on the first split
   auto score = [&](std::size_t j) { return static_cast<double>(gain[j]) / inst.view_cost[j]; };
   // The next view: the best score, ties to the lowest id, by either search.
   struct Entry {
@@ -168,10 +169,14 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
       if (parts > 1 && pairs >= 4096.0 && pairs >= 8.0 * static_cast<double>(n * parts)) {
         lost.resize(parts, std::vector<std::int64_t>(n, 0));
         const std::size_t chunks = 4 * parts;
-        tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
-          const std::size_t a = faces.size() * c / chunks, e = faces.size() * (c + 1) / chunks;
-          cover(faces.subspan(a, e - a), lost[static_cast<std::size_t>(tbb::this_task_arena::current_thread_index())].data(), 1);
-        }, tbb::simple_partitioner());
+        tbb::parallel_for(
+            std::size_t(0), chunks,
+            [&](std::size_t c) {
+              const std::size_t a = faces.size() * c / chunks, e = faces.size() * (c + 1) / chunks;
+              const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
+              cover(faces.subspan(a, e - a), lost[slot].data(), 1);
+            },
+            tbb::simple_partitioner());
         for (auto& loss : lost)
           for (std::size_t k = 0; k < n; ++k) {
             gain[k] -= loss[k];
