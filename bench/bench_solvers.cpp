@@ -62,6 +62,20 @@ void BM_NonzeroPassFourSums(benchmark::State& state) {
   label(state, inst);
 }
 
+// The four-sum pass over the instance's 16-bit lists (Instance::visit_faces_of),
+// which greedy and lambda-greedy read where the ids fit.
+void BM_NonzeroPassShortIds(benchmark::State& state) {
+  const Instance& inst = instance(state.range(0));
+  for (auto _ : state) {
+    double s = 0;
+    for (std::size_t j = 0; j < inst.num_views(); ++j)
+      s += inst.visit_faces_of(ViewId(static_cast<std::int32_t>(j)),
+                               [&](auto faces) { return weight_sum(faces, inst.face_weight); });
+    benchmark::DoNotOptimize(s);
+  }
+  label(state, inst);
+}
+
 void BM_Greedy(benchmark::State& state) {
   const Instance& inst = instance(state.range(0));
   const double required = required_for(inst, state.range(1));
@@ -146,6 +160,7 @@ void BM_IlpCbc(benchmark::State& state) { solver_run(state, "ilp-cbc"); }
 
 BENCHMARK(BM_NonzeroPass)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NonzeroPassFourSums)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NonzeroPassShortIds)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Greedy)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LambdaGreedy)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LambdaGreedySetup)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
