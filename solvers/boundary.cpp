@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <iterator>
+#include <memory>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -95,7 +96,8 @@ void BoundaryCover::build_symmetric_differences() {
   // Both passes are split over the cores (TBB) into pieces fixed by the
   // instance alone, and joined in order: the lists are the same for any
   // thread count, and the sums are exact in quanta.
-  std::vector<std::uint64_t> bits(inst_.num_faces() * w, 0);
+  // Every word is written by the transposes: no zeroing first.
+  auto bits = std::make_unique_for_overwrite<std::uint64_t[]>(inst_.num_faces() * w);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, words_, 16), [&](const tbb::blocked_range<std::size_t>& r) {
     std::uint64_t block[64];
     for (std::size_t fb = r.begin(); fb != r.end(); ++fb)
@@ -188,9 +190,12 @@ void BoundaryCover::build_view_bits() {
       gain0_[j] = weight_sum(inst_.faces_of(ViewId(static_cast<std::int32_t>(j))), q_.weight);
     return;
   }
-  view_bits_.assign(inst_.num_views() * words_, 0);
+  // Not zeroed here: each row is zeroed by the thread that builds it, just
+  // before (one core's memset of the whole array was 5 % of the set-up).
+  view_bits_.resize(inst_.num_views() * words_);
   tbb::parallel_for(std::size_t(0), inst_.num_views(), [&](std::size_t j) {
     std::uint64_t* row = &view_bits_[j * words_];
+    std::fill(row, row + words_, std::uint64_t{0});
     // Without a branch on the word changing (the faces are sorted, but how
     // many share a word is irregular): the current word is stored after every
     // face, and restarts when the face is in the next one. With four sums of

@@ -27,6 +27,8 @@
 // the views that see them instead (docs/performance.md has the figures).
 #pragma once
 #include <cstdint>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "instance/instance.hpp"
@@ -122,7 +124,24 @@ class BoundaryCover {
   std::vector<double> gain0_;
   std::vector<std::int64_t> d_bnd0_;
   // Per-view face bitsets: exact area gains visit only a view's uncovered faces.
-  std::vector<std::uint64_t> view_bits_;
+  // An allocator that leaves new words uninitialised on resize (each row of
+  // view_bits_ is zeroed by the thread that builds it), keeping the copy
+  // semantics of a vector.
+  template <class T>
+  struct NoInit : std::allocator<T> {
+    template <class U>
+    struct rebind {
+      using other = NoInit<U>;
+    };
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+      if constexpr (sizeof...(Args) == 0)
+        ::new (static_cast<void*>(p)) U;
+      else
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+  };
+  std::vector<std::uint64_t, NoInit<std::uint64_t>> view_bits_;  // views x words_
   std::size_t words_ = 0;   // of a face bitset (covered_bits_, a row of view_bits_)
   bool use_bits_ = true;    // else exact gains and overlaps from the face lists
 
