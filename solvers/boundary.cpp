@@ -113,7 +113,7 @@ void BoundaryCover::build_symmetric_differences() {
   constexpr std::size_t kEdgesPerPiece = 2048;
   const std::size_t pieces = (inst_.num_edges() + kEdgesPerPiece - 1) / kEdgesPerPiece;
   struct Piece {
-    std::vector<ViewId> views;
+    std::vector<std::int32_t, NoInit<std::int32_t>> views;  // grown without zeroing
     std::vector<double> perimeter;  // the empty state: each view sees exactly one side or none
   };
   // A word's first four views are written without a loop branch (most words
@@ -127,7 +127,10 @@ void BoundaryCover::build_symmetric_differences() {
   tbb::parallel_for(std::size_t(0), pieces, [&](std::size_t p) {
     Piece& out = piece[p];
     out.perimeter.assign(inst_.num_views(), 0.0);
-    std::vector<double> lens;
+    std::vector<double, NoInit<double>> lens;
+    // Room for 8 views an edge (the knot averages 6), grown if needed.
+    out.views.resize(8 * kEdgesPerPiece + w * 64);
+    lens.resize(out.views.size());
     std::size_t n = 0;
     const std::size_t end = std::min(inst_.num_edges(), (p + 1) * kEdgesPerPiece);
     for (std::size_t e = p * kEdgesPerPiece; e < end; ++e) {
@@ -136,7 +139,7 @@ void BoundaryCover::build_symmetric_differences() {
           out.views.resize(2 * (n + w * 64));
           lens.resize(out.views.size());
         }
-        ViewId* buf = out.views.data();
+        std::int32_t* buf = out.views.data();
         double* lb = lens.data();
         auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
         const std::uint64_t* a = &bits[fs[0].index() * w];
@@ -145,13 +148,13 @@ void BoundaryCover::build_symmetric_differences() {
         for (std::size_t k = 0; k < w; ++k) {
           std::uint64_t x = a[k] ^ b[k];
           for (std::size_t u = 0; u < kSlots; ++u) {
-            buf[n] = ViewId(static_cast<std::int32_t>(k * 64 + static_cast<std::size_t>(__builtin_ctzll(x | (std::uint64_t{1} << 63)))));
+            buf[n] = static_cast<std::int32_t>(k * 64 + static_cast<std::size_t>(__builtin_ctzll(x | (std::uint64_t{1} << 63))));
             lb[n] = len;
             n += x != 0;
             x &= x - 1;
           }
           for (; x != 0; x &= x - 1) {
-            buf[n] = ViewId(static_cast<std::int32_t>(k * 64 + static_cast<std::size_t>(__builtin_ctzll(x))));
+            buf[n] = static_cast<std::int32_t>(k * 64 + static_cast<std::size_t>(__builtin_ctzll(x)));
             lb[n++] = len;
           }
         }
@@ -159,7 +162,7 @@ void BoundaryCover::build_symmetric_differences() {
       sd_offsets_[e + 1] = static_cast<std::int64_t>(n);  // within the piece, for now
     }
     out.views.resize(n);
-    for (std::size_t i = 0; i < n; ++i) out.perimeter[out.views[i].index()] += lens[i];
+    for (std::size_t i = 0; i < n; ++i) out.perimeter[static_cast<std::size_t>(out.views[i])] += lens[i];
   });
   std::size_t total = 0;
   for (std::size_t p = 0; p < pieces; ++p) {
@@ -170,8 +173,9 @@ void BoundaryCover::build_symmetric_differences() {
   }
   sd_views_.resize(total);
   tbb::parallel_for(std::size_t(0), pieces, [&](std::size_t p) {
-    std::copy(piece[p].views.begin(), piece[p].views.end(),
-              sd_views_.begin() + sd_offsets_[std::min(inst_.num_edges(), p * kEdgesPerPiece)]);
+    std::transform(piece[p].views.begin(), piece[p].views.end(),
+                   sd_views_.begin() + sd_offsets_[std::min(inst_.num_edges(), p * kEdgesPerPiece)],
+                   [](std::int32_t v) { return ViewId(v); });
   });
 }
 
