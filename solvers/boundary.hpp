@@ -124,9 +124,10 @@ class BoundaryCover {
   std::vector<double> gain0_;
   std::vector<std::int64_t> d_bnd0_;
   // Per-view face bitsets: exact area gains visit only a view's uncovered faces.
-  // An allocator that leaves new words uninitialised on resize (each row of
-  // view_bits_ is zeroed by the thread that builds it), keeping the copy
-  // semantics of a vector.
+  // An allocator that leaves new elements uninitialised on resize, for
+  // buffers written before they are read (view_bits_, each row zeroed by the
+  // thread that builds it; the symmetric-difference pieces), keeping the
+  // copy semantics of a vector.
   template <class T>
   struct NoInit : std::allocator<T> {
     template <class U>
