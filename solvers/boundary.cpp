@@ -447,33 +447,13 @@ void BoundaryCover::select(ViewId v) {
       --parts;
   }
   if (parts > 1) {
-    // Four chunks per part, each summed into the array of the thread that
-    // runs it: a thread that wakes late takes fewer chunks instead of
-    // holding back the others by a whole part (as in greedy's covering).
-    const auto slots = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
-    if (part_bnd_.size() < slots) {
-      part_bnd_.resize(slots, std::vector<std::int64_t>(inst_.num_views(), 0));
-      part_used_.resize(slots, 0);
-    }
-    const std::size_t chunks = 4 * parts;
-    tbb::parallel_for(
-        std::size_t(0), chunks,
-        [&](std::size_t c) {
-          const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
-          part_used_[slot] = 1;
-          std::int64_t* acc = part_bnd_[slot].data();
-          for (std::size_t k = changed.size() * c / chunks; k < changed.size() * (c + 1) / chunks; ++k)
-            if (degree_[changed[k]] <= 2) transition_edge(static_cast<std::size_t>(changed[k]), acc);
-        },
-        tbb::simple_partitioner());
-    for (std::size_t p = 0; p < slots; ++p) {
-      if (!part_used_[p]) continue;
-      part_used_[p] = 0;
-      for (std::size_t j = 0; j < part_bnd_[p].size(); ++j) {
-        d_bnd_[j] += part_bnd_[p][j];
-        part_bnd_[p][j] = 0;
-      }
-    }
+    // Four chunks per part, summed by thread (solvers/thread_sums.hpp), as
+    // greedy's coverings are.
+    split_.run(changed.size(), 4 * parts, inst_.num_views(), d_bnd_.data(),
+               [&](std::size_t a, std::size_t e, std::int64_t* acc) {
+                 for (std::size_t k = a; k < e; ++k)
+                   if (degree_[changed[k]] <= 2) transition_edge(static_cast<std::size_t>(changed[k]), acc);
+               });
   } else {
     for (auto e : changed)
       if (degree_[e] <= 2) transition_edge(static_cast<std::size_t>(e), d_bnd_.data());

@@ -33,6 +33,7 @@
 
 #include "instance/instance.hpp"
 #include "solvers/quantize.hpp"
+#include "solvers/thread_sums.hpp"
 
 namespace vp {
 
@@ -171,10 +172,7 @@ class BoundaryCover {
   std::vector<Candidate> heap_;
   std::vector<std::int32_t> touched_, edge_mark_, touched_views_;
   std::vector<int> inc_;                 // per-view scratch on non-manifold edges
-  // Per thread slot, for a large selection's split (allocated on first use),
-  // and whether the slot ran a chunk of the current one.
-  std::vector<std::vector<std::int64_t>> part_bnd_;
-  std::vector<char> part_used_;
+  ThreadSums split_;  // a large selection's per-thread boundary sums
   std::vector<ViewId> order_;
   double area_ = 0, boundary_ = 0;
   std::int32_t stamp_ = 0;

@@ -19,6 +19,7 @@
 
 #include "solvers/coverage.hpp"
 #include "solvers/solvers.hpp"
+#include "solvers/thread_sums.hpp"
 
 namespace vp {
 
@@ -93,11 +94,10 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // Covering a view's new faces adds sign x weight to acc[view] for every
   // view that sees one (the inner loop unrolled: 690 -> 570 us over a knot
   // run's coverings). A large selection is split into four slices of its
-  // faces per core (distinct, so the slices' coverage flags never collide);
-  // each thread sums the weight every view loses into its own array,
-  // subtracted from the gains afterwards, exactly (a thread that wakes late
-  // takes fewer slices: 3-4 % faster than one slice per core on the knot).
-  // That costs one pass over the gains per core, so a selection is split
+  // faces per core (distinct, so the slices' coverage flags never collide),
+  // summed by thread (solvers/thread_sums.hpp: 3-4 % faster on the knot than
+  // one slice per core). That costs one pass over the gains per core, so a
+  // selection is split
   // only when its face-view pairs (estimated from the mean degree) outnumber
   // those passes 8 to 1, and are 4 096 or more (the hand-over to the
   // threads): splitting every selection made greedy 30-70 % slower on
@@ -115,7 +115,7 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     }
   };
   const double degree = m > 0 ? static_cast<double>(inst.nnz()) / static_cast<double>(m) : 0.0;
-  std::vector<std::vector<std::int64_t>> lost;  // per thread slot, allocated on the first split
+  ThreadSums split;  // a large covering's per-thread sums
   auto score = [&](std::size_t j) { return static_cast<double>(gain[j]) / inst.view_cost[j]; };
   // The next view: the best score, ties to the lowest id, by either search.
   struct Entry {
@@ -167,21 +167,9 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
     const double pairs = static_cast<double>(inst.faces_of(v).size()) * degree;
     inst.visit_faces_of(v, [&](auto faces) {
       if (parts > 1 && pairs >= 4096.0 && pairs >= 8.0 * static_cast<double>(n * parts)) {
-        lost.resize(parts, std::vector<std::int64_t>(n, 0));
-        const std::size_t chunks = 4 * parts;
-        tbb::parallel_for(
-            std::size_t(0), chunks,
-            [&](std::size_t c) {
-              const std::size_t a = faces.size() * c / chunks, e = faces.size() * (c + 1) / chunks;
-              const auto slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
-              cover(faces.subspan(a, e - a), lost[slot].data(), 1);
-            },
-            tbb::simple_partitioner());
-        for (auto& loss : lost)
-          for (std::size_t k = 0; k < n; ++k) {
-            gain[k] -= loss[k];
-            loss[k] = 0;
-          }
+        split.run(faces.size(), 4 * parts, n, gain.data(), [&](std::size_t a, std::size_t e, std::int64_t* acc) {
+          cover(faces.subspan(a, e - a), acc, -1);
+        });
       } else {
         cover(faces, gain.data(), -1);
       }
