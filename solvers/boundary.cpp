@@ -191,7 +191,7 @@ void BoundaryCover::build_view_bits() {
               8.0 * static_cast<double>(inst_.nnz());
   if (!use_bits_) {
     for (std::size_t j = 0; j < inst_.num_views(); ++j)
-      gain0_[j] = weight_sum(inst_.faces_of(ViewId(static_cast<std::int32_t>(j))), q_.weight);
+      gain0_[j] = static_cast<std::int64_t>(weight_sum(inst_.faces_of(ViewId(static_cast<std::int32_t>(j))), q_.weight));
     return;
   }
   // Not zeroed here: each row is zeroed by the thread that builds it, just
@@ -208,12 +208,12 @@ void BoundaryCover::build_view_bits() {
     std::size_t word = 0;
     std::uint64_t cur = 0;
     gain0_[j] = inst_.visit_faces_of(ViewId(static_cast<std::int32_t>(j)), [&](auto faces) {
-      return four_sums(faces, [&](std::size_t k) {
+      return static_cast<std::int64_t>(four_sums(faces, [&](std::size_t k) {
         cur = (cur & (0 - static_cast<std::uint64_t>(k / 64 == word))) | (std::uint64_t{1} << (k % 64));
         row[k / 64] = cur;
         word = k / 64;
         return q_.weight[k];
-      });
+      }));
     });
   });
 }
@@ -231,16 +231,15 @@ double BoundaryCover::exact_gain(std::size_t j) {
       for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j))))
         if (covered_[f.index()] == 0) g += static_cast<std::int64_t>(q_.weight[f.index()]);
     }
-    gain_[j] = static_cast<double>(g);
+    gain_[j] = g;
     fresh_[j] = epoch_;
-    ++reevals_;
     if (g < gain0_[j]) overlaps_[j] = 1;
   }
-  return gain_[j];
+  return static_cast<double>(gain_[j]);
 }
 
 bool BoundaryCover::overlaps(std::size_t j) {
-  if (overlaps_[j]) return true;
+  if (overlaps_[j] || gain_[j] < gain0_[j]) return true;
   bool any = false;
   if (use_bits_) {
     const std::uint64_t* vb = &view_bits_[j * words_];
@@ -271,8 +270,6 @@ void BoundaryCover::reset() {
   open_epoch_ = ++cover_epoch_;
   std::fill(fresh_.begin(), fresh_.end(), epoch_);
   d_bnd_ = d_bnd0_;
-  expected_reevals_ = inst_.num_views();
-  marked_ = false;
   stale_ = false;
   order_.clear();
   area_ = boundary_ = 0;
@@ -415,11 +412,13 @@ void BoundaryCover::select(ViewId v) {
   // and the count advances only for an unmarked one.
   const std::int32_t stamp = ++stamp_;
   std::size_t pairs = 0, listed = 0;  // face-view pairs of the newly covered faces; edges listed
+  new_faces_.clear();
   inst_.visit_faces_of(v, [&](auto faces) {
     for (auto id : faces) {
       const FaceId f(static_cast<std::int32_t>(index_of(id)));
       if (covered_[f.index()]) continue;
       covered_[f.index()] = 2;  // newly covered (transition_edge tells old from new)
+      new_faces_.push_back(f.value());
       pairs += inst_.views_of(f).size();
       const auto edges = inst_.edges_of(f);
       if (touched_.size() < listed + edges.size()) touched_.resize(2 * (listed + edges.size()));
@@ -432,70 +431,65 @@ void BoundaryCover::select(ViewId v) {
     }
   });
   const std::span<const std::int32_t> changed(touched_.data(), listed);
-  // A large selection (early in a run) splits its edges over the cores, each
+  const std::size_t n = inst_.num_views();
+  const auto cores = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+  // A large selection (early in a run) splits its work over the cores, each
   // thread summing into its own array; the sums are integers in quanta, so
-  // the result is the same for any split. Only when the edges' views (estimated
-  // from the mean face degree) outnumber the passes over those arrays 8 to 1,
-  // as for greedy's covering. Non-manifold edges need the per-view scratch:
-  // serially, afterwards.
-  std::size_t parts = 1;
-  if (changed.size() >= kParallelEdges) {
-    const std::size_t n = inst_.num_views();
-    const double views_per_edge = 2.0 * static_cast<double>(inst_.nnz()) / static_cast<double>(inst_.num_faces());
-    parts = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
-    while (parts > 1 && static_cast<double>(changed.size()) * views_per_edge < 8.0 * static_cast<double>(n * parts))
-      --parts;
-  }
-  if (parts > 1) {
-    // Four chunks per part, summed by thread (solvers/thread_sums.hpp), as
-    // greedy's coverings are.
-    split_.run(changed.size(), 4 * parts, inst_.num_views(), d_bnd_.data(),
-               [&](std::size_t a, std::size_t e, std::int64_t* acc) {
-                 for (std::size_t k = a; k < e; ++k)
-                   if (degree_[changed[k]] <= 2) transition_edge(static_cast<std::size_t>(changed[k]), acc);
-               });
-  } else {
-    for (auto e : changed)
-      if (degree_[e] <= 2) transition_edge(static_cast<std::size_t>(e), d_bnd_.data());
-  }
+  // the result is the same for any split. Only when the work (estimated in
+  // face-view pairs) outnumbers the passes over those arrays 8 to 1, as for
+  // greedy's covering: four chunks per part, summed by thread
+  // (solvers/thread_sums.hpp).
+  auto parts_for = [&](double work) {
+    std::size_t parts = cores;
+    while (parts > 1 && work < 8.0 * static_cast<double>(n * parts)) --parts;
+    return parts;
+  };
+  // The edges' views, estimated from the mean face degree. Non-manifold
+  // edges need the per-view scratch: serially, afterwards.
+  const double views_per_edge = 2.0 * static_cast<double>(inst_.nnz()) / static_cast<double>(inst_.num_faces());
+  const std::size_t edge_parts =
+      changed.size() >= kParallelEdges ? parts_for(static_cast<double>(changed.size()) * views_per_edge) : 1;
+  auto transitions = [&](std::size_t a, std::size_t e, std::int64_t* acc) {
+    for (std::size_t k = a; k < e; ++k)
+      if (degree_[changed[k]] <= 2) transition_edge(static_cast<std::size_t>(changed[k]), acc);
+  };
+  if (edge_parts > 1)
+    split_.run(changed.size(), 4 * edge_parts, n, d_bnd_.data(), transitions);
+  else
+    transitions(0, changed.size(), d_bnd_.data());
   if (has_nonmanifold_)
     for (auto e : changed)
       if (degree_[e] > 2) {
         apply_nonmanifold(static_cast<std::size_t>(e), -1.0, false);
         apply_nonmanifold(static_cast<std::size_t>(e), 1.0, true);
       }
-  // Area gains: when the new faces are few (late in a run) subtract their
-  // weights from the views that see them, which keeps exact gains exact and
-  // upper bounds valid; when they are many, mark every gain stale instead
-  // (re-evaluated lazily, a view at a time, by exact_gain). The crossover is
-  // the cost of the re-evaluations that marking causes: as many as the last
-  // marking caused (at first, every view). On the 300-view knot that is ~30
-  // views a step, and marking wins (loop 6-10 % faster than re-evaluating
-  // every view's worth); on rail507's 63 009 columns decrementing does.
-  update_open_words();
-  if (marked_) expected_reevals_ = std::max<std::size_t>(reevals_ - reevals_at_mark_, 1);
-  const bool decrement = pairs <= expected_reevals_ * std::max<std::size_t>(open_words_.size(), 1);
-  marked_ = !decrement;
-  reevals_at_mark_ = reevals_;
-  inst_.visit_faces_of(v, [&](auto faces) {
-    for (auto id : faces) {
-      const std::size_t f = index_of(id);
-      if (covered_[f] != 2) continue;
-      covered_[f] = 1;
-      covered_bits_[f / 64] |= std::uint64_t{1} << (f % 64);
-      if (decrement) {
-        const double w = q_.weight[f];
-        inst_.visit_views_of(FaceId(static_cast<std::int32_t>(f)), [&](auto views) {
-          for (auto u : views) {
-            gain_[index_of(u)] -= w;
-            overlaps_[index_of(u)] = 1;
-          }
-        });
-      }
+  // Area gains: every view that sees a newly covered face loses its weight,
+  // which keeps exact gains exact and upper bounds valid. Each face-view pair
+  // is met once per run, as in greedy's covering, and split the same way.
+  // (Marking the gains stale instead and re-evaluating lazily from the
+  // bitsets cost more on the knot: 417 re-evaluations over 882 000 bits,
+  // 1.6 ms, against 0.6 ms for the decrements on two cores.)
+  auto uncover = [&](std::size_t a, std::size_t e, std::int64_t* acc) {
+    for (std::size_t k = a; k < e; ++k) {
+      const FaceId f(new_faces_[k]);
+      const auto w = static_cast<std::int64_t>(q_.weight[f.index()]);
+      inst_.visit_views_of(f, [&](auto views) {
+#pragma GCC unroll 8
+        for (auto u : views) acc[index_of(u)] -= w;
+      });
     }
-  });
+  };
+  const std::size_t face_parts =
+      static_cast<double>(pairs) >= 4096.0 ? parts_for(static_cast<double>(pairs)) : 1;
+  if (face_parts > 1)
+    split_.run(new_faces_.size(), 4 * face_parts, n, gain_.data(), uncover);
+  else
+    uncover(0, new_faces_.size(), gain_.data());
+  for (auto f : new_faces_) {
+    covered_[static_cast<std::size_t>(f)] = 1;
+    covered_bits_[static_cast<std::size_t>(f) / 64] |= std::uint64_t{1} << (f % 64);
+  }
   ++cover_epoch_;
-  if (!decrement) ++epoch_;
 }
 
 double BoundaryCover::score_with(std::size_t j, double gain, double lambda) const {
@@ -530,7 +524,7 @@ ViewId BoundaryCover::nbv(double lambda) {
     heap_.clear();
     for (std::size_t j = 0; j < n; ++j) {
       if (selected_[j] || !(gain_[j] > 0) || (pass == 0 && !overlaps(j))) continue;
-      heap_.push_back({score_with(j, gain_[j], lambda), static_cast<std::int32_t>(j)});
+      heap_.push_back({score_with(j, static_cast<double>(gain_[j]), lambda), static_cast<std::int32_t>(j)});
     }
     std::make_heap(heap_.begin(), heap_.end(), later);
     while (!heap_.empty()) {

@@ -20,11 +20,12 @@
 // Neighbouring faces are seen by nearly the same views, so the symmetric
 // differences are short lists, computed once per instance; a selection then
 // costs work in proportion to the perimeter of the newly covered region, not
-// its area. Area gains only shrink, so each view's last exact gain is an upper
-// bound: NBV re-evaluates (from per-view face bitsets, over the words that
-// still hold an uncovered face) only the views whose bound could beat the
-// best, and a selection that covers few faces subtracts their weights from
-// the views that see them instead (docs/performance.md has the figures).
+// its area. Area gains are kept exact by subtracting each newly covered
+// face's weight from the views that see it (every face-view pair once per
+// run, as in greedy). After lazy selections (select_lazy) they are upper
+// bounds, since area gains only shrink: NBV then re-evaluates (from per-view
+// face bitsets, over the words that still hold an uncovered face) only the
+// views whose bound could beat the best (docs/performance.md has the figures).
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -122,7 +123,7 @@ class BoundaryCover {
   std::vector<std::int64_t> sd_offsets_;
   std::vector<ViewId> sd_views_;
   // The empty state's gains: instance constants, computed once.
-  std::vector<double> gain0_;
+  std::vector<std::int64_t> gain0_;
   std::vector<std::int64_t> d_bnd0_;
   // Per-view face bitsets: exact area gains visit only a view's uncovered faces.
   // An allocator that leaves new elements uninitialised on resize, for
@@ -152,25 +153,21 @@ class BoundaryCover {
   std::vector<std::int32_t> open_words_;  // words of covered_bits_ with an uncovered face
   std::uint32_t open_epoch_ = 0, cover_epoch_ = 0;  // open_words_ is current when equal
   // Quantized boundary change per view, exact after every selection; area
-  // gains exact when fresh_ == epoch_ (evaluated since the last coverage
-  // change), else an upper bound. Both are integers in quanta; the boundary
-  // changes held as integers, since the edge transitions add to them by the
-  // hundred thousand and an integer add to memory is one instruction.
-  std::vector<double> gain_;
+  // gains exact when fresh_ == epoch_ (select keeps them so; select_lazy
+  // leaves upper bounds), and each view's gain when nothing is covered. All
+  // integers in quanta, since selections add to them by the hundred thousand
+  // and an integer add to memory is one instruction.
+  std::vector<std::int64_t> gain_;
   std::vector<std::int64_t> d_bnd_;
   std::vector<std::uint32_t> fresh_;
   std::uint32_t epoch_ = 0;
-  // Lazy re-evaluations so far, at the last marking of every gain stale, and
-  // how many the next marking is expected to cause (select's crossover).
-  std::size_t reevals_ = 0, reevals_at_mark_ = 0, expected_reevals_ = 0;
-  bool marked_ = false;  // the last selection marked the gains stale
   std::vector<char> overlaps_;  // known to see a covered face (monotone until reset)
   struct Candidate {
     double score;
     std::int32_t view;
   };
   std::vector<Candidate> heap_;
-  std::vector<std::int32_t> touched_, edge_mark_, touched_views_;
+  std::vector<std::int32_t> touched_, edge_mark_, touched_views_, new_faces_;
   std::vector<int> inc_;                 // per-view scratch on non-manifold edges
   ThreadSums split_;  // a large selection's per-thread boundary sums
   std::vector<ViewId> order_;
