@@ -314,24 +314,54 @@ void BoundaryCover::apply_nonmanifold(std::size_t e, double sign, bool with_new)
   }
 }
 
-void BoundaryCover::transition_edge(std::size_t e, std::int64_t* acc) const {
+void BoundaryCover::cover_faces(std::size_t begin, std::size_t end, std::int64_t* gain,
+                                std::int64_t* bnd) const {
   // covered_: 1 covered before this selection, 2 newly covered by it, 0 not.
-  const auto fs = inst_.faces_of_edge(EdgeId(static_cast<std::int32_t>(e)));
-  const auto len = static_cast<std::int64_t>(q_.length[e]);
-  if (fs.size() == 1) {
-    add_to_views_of(fs[0], -len, acc);  // its face is newly covered
-  } else if (fs.size() == 2) {
-    const char s0 = covered_[fs[0].index()], s1 = covered_[fs[1].index()];
-    if (s0 != 1 && s1 != 1) {  // neither covered before
-      add_to(std::span<const ViewId>(sd_views_.data() + sd_offsets_[e], sd_views_.data() + sd_offsets_[e + 1]), -len,
-             acc);
-      if (s1 == 0) add_to_views_of(fs[1], -len, acc);       // now f0 covered, f1 not
-      else if (s0 == 0) add_to_views_of(fs[0], -len, acc);  // now f1 covered, f0 not
-    } else if (s0 == 1 && s1 == 2) {
-      add_to_views_of(fs[1], len, acc);  // was half covered, now closed
-    } else if (s1 == 1 && s0 == 2) {
-      add_to_views_of(fs[0], len, acc);
+  // Each edge of a newly covered face f changes state; with g its other face:
+  //   mesh boundary (no g):  -len for the views of f (its rim closes);
+  //   g covered before:      +len for the views of f (the half-covered edge closes);
+  //   g uncovered:           -len for the views that see exactly one of f, g
+  //                          (they no longer open it) and -len for the views
+  //                          of g (the edge is now on the boundary unless g is
+  //                          added too);
+  //   g newly covered too:   -len for the symmetric difference, once (from
+  //                          the lower face id).
+  // The changes for the views of f are summed first and added in the same
+  // pass that takes f's weight off their area gains.
+  for (std::size_t k = begin; k < end; ++k) {
+    const FaceId f(new_faces_[k]);
+    std::int64_t c = 0;
+    for (EdgeId e : inst_.edges_of(f)) {
+      const auto fs = inst_.faces_of_edge(e);
+      const auto len = static_cast<std::int64_t>(q_.length[e.index()]);
+      if (fs.size() == 1) {
+        c -= len;
+      } else if (fs.size() == 2) {
+        const FaceId g = fs[0] == f ? fs[1] : fs[0];
+        const char s = covered_[g.index()];
+        if (s == 1) {
+          c += len;
+        } else if (s == 0 || f < g) {
+          add_to(std::span<const ViewId>(sd_views_.data() + sd_offsets_[e.index()],
+                                         sd_views_.data() + sd_offsets_[e.index() + 1]),
+                 -len, bnd);
+          if (s == 0) add_to_views_of(g, -len, bnd);
+        }
+      }
     }
+    const auto w = static_cast<std::int64_t>(q_.weight[f.index()]);
+    inst_.visit_views_of(f, [&](auto views) {
+      if (c == 0) {  // most faces: no rim and no covered neighbour
+#pragma GCC unroll 8
+        for (auto u : views) gain[index_of(u)] -= w;
+      } else {
+#pragma GCC unroll 8
+        for (auto u : views) {
+          gain[index_of(u)] -= w;
+          bnd[index_of(u)] += c;
+        }
+      }
+    });
   }
 }
 
@@ -405,86 +435,65 @@ void BoundaryCover::select(ViewId v) {
   boundary_ += static_cast<double>(d_bnd_[v.index()]);
   selected_[v.index()] = 1;
   order_.push_back(v);
-  // The edges around the newly covered faces change state: each moves every
-  // view's boundary gain by its new contribution minus its old one.
-  // An interior edge is met from both of its faces when both are new, so
-  // whether it is already listed is unpredictable: every edge is written,
-  // and the count advances only for an unmarked one.
-  const std::int32_t stamp = ++stamp_;
-  std::size_t pairs = 0, listed = 0;  // face-view pairs of the newly covered faces; edges listed
+  // The newly covered faces, flagged 2 while the selection is applied: from
+  // the view's bitset over the words that still hold an uncovered face
+  // (no branch per face on whether it is covered), else from its list.
   new_faces_.clear();
-  inst_.visit_faces_of(v, [&](auto faces) {
-    for (auto id : faces) {
-      const FaceId f(static_cast<std::int32_t>(index_of(id)));
-      if (covered_[f.index()]) continue;
-      covered_[f.index()] = 2;  // newly covered (transition_edge tells old from new)
-      new_faces_.push_back(f.value());
-      pairs += inst_.views_of(f).size();
-      const auto edges = inst_.edges_of(f);
-      if (touched_.size() < listed + edges.size()) touched_.resize(2 * (listed + edges.size()));
-      std::int32_t* out = touched_.data();
-      for (EdgeId e : edges) {
-        out[listed] = e.value();
-        listed += edge_mark_[e.index()] != stamp;
-        edge_mark_[e.index()] = stamp;
+  if (use_bits_) {
+    update_open_words();
+    const std::uint64_t* vb = &view_bits_[v.index() * words_];
+    for (auto k : open_words_)
+      for (std::uint64_t x = vb[k] & ~covered_bits_[k]; x != 0; x &= x - 1) {
+        const std::size_t f = static_cast<std::size_t>(k) * 64 + static_cast<std::size_t>(std::countr_zero(x));
+        covered_[f] = 2;
+        new_faces_.push_back(static_cast<std::int32_t>(f));
       }
-    }
-  });
-  const std::span<const std::int32_t> changed(touched_.data(), listed);
-  const std::size_t n = inst_.num_views();
-  const auto cores = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
-  // A large selection (early in a run) splits its work over the cores, each
-  // thread summing into its own array; the sums are integers in quanta, so
-  // the result is the same for any split. Only when the work (estimated in
-  // face-view pairs) outnumbers the passes over those arrays 8 to 1, as for
-  // greedy's covering: four chunks per part, summed by thread
-  // (solvers/thread_sums.hpp).
-  auto parts_for = [&](double work) {
-    std::size_t parts = cores;
-    while (parts > 1 && work < 8.0 * static_cast<double>(n * parts)) --parts;
-    return parts;
-  };
-  // The edges' views, estimated from the mean face degree. Non-manifold
-  // edges need the per-view scratch: serially, afterwards.
-  const double views_per_edge = 2.0 * static_cast<double>(inst_.nnz()) / static_cast<double>(inst_.num_faces());
-  const std::size_t edge_parts =
-      changed.size() >= kParallelEdges ? parts_for(static_cast<double>(changed.size()) * views_per_edge) : 1;
-  auto transitions = [&](std::size_t a, std::size_t e, std::int64_t* acc) {
-    for (std::size_t k = a; k < e; ++k)
-      if (degree_[changed[k]] <= 2) transition_edge(static_cast<std::size_t>(changed[k]), acc);
-  };
-  if (edge_parts > 1)
-    split_.run(changed.size(), 4 * edge_parts, n, d_bnd_.data(), transitions);
-  else
-    transitions(0, changed.size(), d_bnd_.data());
-  if (has_nonmanifold_)
-    for (auto e : changed)
-      if (degree_[e] > 2) {
-        apply_nonmanifold(static_cast<std::size_t>(e), -1.0, false);
-        apply_nonmanifold(static_cast<std::size_t>(e), 1.0, true);
-      }
-  // Area gains: every view that sees a newly covered face loses its weight,
-  // which keeps exact gains exact and upper bounds valid. Each face-view pair
-  // is met once per run, as in greedy's covering, and split the same way.
+  } else {
+    inst_.visit_faces_of(v, [&](auto faces) {
+      for (auto id : faces)
+        if (covered_[index_of(id)] == 0) {
+          covered_[index_of(id)] = 2;
+          new_faces_.push_back(static_cast<std::int32_t>(index_of(id)));
+        }
+    });
+  }
+  // Every view's area gain loses the weight of the new faces it sees (exact
+  // gains stay exact, upper bounds stay valid; each face-view pair once per
+  // run, as in greedy's covering), and its boundary gain moves by the change
+  // of every edge around them (cover_faces), in one pass over the new faces.
   // (Marking the gains stale instead and re-evaluating lazily from the
   // bitsets cost more on the knot: 417 re-evaluations over 882 000 bits,
-  // 1.6 ms, against 0.6 ms for the decrements on two cores.)
-  auto uncover = [&](std::size_t a, std::size_t e, std::int64_t* acc) {
-    for (std::size_t k = a; k < e; ++k) {
-      const FaceId f(new_faces_[k]);
-      const auto w = static_cast<std::int64_t>(q_.weight[f.index()]);
-      inst_.visit_views_of(f, [&](auto views) {
-#pragma GCC unroll 8
-        for (auto u : views) acc[index_of(u)] -= w;
-      });
-    }
-  };
-  const std::size_t face_parts =
-      static_cast<double>(pairs) >= 4096.0 ? parts_for(static_cast<double>(pairs)) : 1;
-  if (face_parts > 1)
-    split_.run(new_faces_.size(), 4 * face_parts, n, gain_.data(), uncover);
-  else
-    uncover(0, new_faces_.size(), gain_.data());
+  // 1.6 ms a run.) A large selection (early in a run) splits the pass over
+  // the cores, four chunks per core, each thread summing into its own arrays
+  // (solvers/thread_sums.hpp): integer sums, the same for any split. Only
+  // when the face-view pairs (estimated from the mean degree) outnumber the
+  // passes over those arrays 8 to 1, as for greedy's covering.
+  const std::size_t n = inst_.num_views();
+  const double pairs = static_cast<double>(new_faces_.size()) * static_cast<double>(inst_.nnz()) /
+                       static_cast<double>(std::max<std::size_t>(inst_.num_faces(), 1));
+  std::size_t parts = 1;
+  if (pairs >= kParallelPairs) {
+    parts = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+    while (parts > 1 && pairs < 8.0 * static_cast<double>(2 * n * parts)) --parts;
+  }
+  if (parts > 1) {
+    std::int64_t* const targets[] = {gain_.data(), d_bnd_.data()};
+    split_.run(new_faces_.size(), 4 * parts, n, targets,
+               [&](std::size_t a, std::size_t e, std::int64_t* acc) { cover_faces(a, e, acc, acc + n); });
+  } else {
+    cover_faces(0, new_faces_.size(), gain_.data(), d_bnd_.data());
+  }
+  // Non-manifold edges need the per-view scratch: serially, once each.
+  if (has_nonmanifold_) {
+    const std::int32_t stamp = ++stamp_;
+    for (auto f : new_faces_)
+      for (EdgeId e : inst_.edges_of(FaceId(f)))
+        if (degree_[e.index()] > 2 && edge_mark_[e.index()] != stamp) {
+          edge_mark_[e.index()] = stamp;
+          apply_nonmanifold(e.index(), -1.0, false);
+          apply_nonmanifold(e.index(), 1.0, true);
+        }
+  }
   for (auto f : new_faces_) {
     covered_[static_cast<std::size_t>(f)] = 1;
     covered_bits_[static_cast<std::size_t>(f) / 64] |= std::uint64_t{1} << (f % 64);

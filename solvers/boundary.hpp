@@ -89,11 +89,12 @@ class BoundaryCover {
   void apply_edge(std::size_t e, double sign);
   // Flag 1 counts as covered; flag 2 (newly covered) too when with_new.
   void apply_nonmanifold(std::size_t e, double sign, bool with_new);
-  // During select: the edge's change from its old state (flags 1 covered) to
-  // its new one (flags 1 and 2 covered), added to every view's boundary gain
-  // in acc (d_bnd_, or a thread's share of it). Edges with at most two faces;
-  // non-manifold ones go through apply_nonmanifold.
-  void transition_edge(std::size_t e, std::int64_t* acc) const;
+  // During select: new_faces_[begin, end) covered (flags 2), their weights
+  // taken off the views' area gains in gain and their edges' state changes
+  // added to the boundary gains in bnd (d_bnd_ and gain_, or a thread's
+  // share). Edges with at most two faces; non-manifold ones go through
+  // apply_nonmanifold.
+  void cover_faces(std::size_t begin, std::size_t end, std::int64_t* gain, std::int64_t* bnd) const;
   template <class Ids>  // ViewIds or the instance's 16-bit indices
   static void add_to(Ids views, std::int64_t d, std::int64_t* acc) {
     for (auto w : views) acc[index_of(w)] += d;
@@ -115,10 +116,9 @@ class BoundaryCover {
   std::vector<std::int32_t> degree_;
   std::vector<std::int32_t> rim_edges_;  // mesh-boundary edges (one face)
   bool has_nonmanifold_ = false;         // an edge with more than two faces
-  // Selections that change at least this many edges split them over the
-  // cores (knot loop, one round: 2.66 / 2.65 / 3.02 ms with 256 / 1 024 /
-  // 4 096; against no split, another round: 3.21 -> 2.67 ms).
-  static constexpr std::size_t kParallelEdges = 1024;
+  // Selections with at least this many face-view pairs may split over the
+  // cores (the hand-over to the threads), as greedy's coverings.
+  static constexpr double kParallelPairs = 4096;
   // Per degree-2 edge: the views that see exactly one of its faces (CSR).
   std::vector<std::int64_t> sd_offsets_;
   std::vector<ViewId> sd_views_;
@@ -167,7 +167,7 @@ class BoundaryCover {
     std::int32_t view;
   };
   std::vector<Candidate> heap_;
-  std::vector<std::int32_t> touched_, edge_mark_, touched_views_, new_faces_;
+  std::vector<std::int32_t> edge_mark_, touched_views_, new_faces_;
   std::vector<int> inc_;                 // per-view scratch on non-manifold edges
   ThreadSums split_;  // a large selection's per-thread boundary sums
   std::vector<ViewId> order_;

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 namespace vp {
@@ -18,6 +19,12 @@ class ThreadSums {
   // [0, size); then every slot's sums go into target[0, width). The per-slot
   // arrays are allocated on the first call, sized by the arena's concurrency.
   void run(std::size_t size, std::size_t chunks, std::size_t width, std::int64_t* target,
+           const std::function<void(std::size_t, std::size_t, std::int64_t*)>& body) {
+    run(size, chunks, width, std::span<std::int64_t* const>(&target, 1), body);
+  }
+  // The same for several targets of width entries each: acc holds them one
+  // after the other (target t at acc + t * width).
+  void run(std::size_t size, std::size_t chunks, std::size_t width, std::span<std::int64_t* const> targets,
            const std::function<void(std::size_t, std::size_t, std::int64_t*)>& body);
 
  private:
