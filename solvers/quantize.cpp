@@ -23,9 +23,13 @@ void for_blocks(std::size_t n, F body) {
 double largest(const std::vector<double>& v) {
   std::vector<double> part((v.size() + kBlock - 1) / kBlock, 0.0);
   for_blocks(v.size(), [&](std::size_t a, std::size_t e, std::size_t b) {
-    double m = 0;
-    for (std::size_t i = a; i < e; ++i) m = std::max(m, v[i]);
-    part[b] = m;
+    // Four chains: one max chain is bound by the latency of each max.
+    double m[4] = {0, 0, 0, 0};
+    std::size_t i = a;
+    for (; i + 4 <= e; i += 4)
+      for (std::size_t u = 0; u < 4; ++u) m[u] = std::max(m[u], v[i + u]);
+    for (; i < e; ++i) m[0] = std::max(m[0], v[i]);
+    part[b] = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
   });
   double m = 0;
   for (double x : part) m = std::max(m, x);
@@ -42,10 +46,20 @@ QuantizedWeights::QuantizedWeights(const Instance& inst) {
   const bool all = inst.num_coverable() == m;
   std::vector<double> part((m + kBlock - 1) / kBlock, 0.0);
   for_blocks(m, [&](std::size_t a, std::size_t e, std::size_t b) {
-    double s[4] = {0, 0, 0, 0};  // integer-valued: exact in any order
-    for (std::size_t i = a; i < e; ++i) {
-      weight[i] = round_quantum(inst.face_weight[i] * scale);
-      if (all || inst.coverable(FaceId(static_cast<std::int32_t>(i)))) s[i % 4] += weight[i];
+    // The rounding in a loop of its own, which the compiler vectorises; the
+    // sum in four chains (integer-valued: exact in any order).
+    const double* in = inst.face_weight.data();
+    double* out = weight.data();
+    for (std::size_t i = a; i < e; ++i) out[i] = round_quantum(in[i] * scale);
+    double s[4] = {0, 0, 0, 0};
+    if (all) {
+      std::size_t i = a;
+      for (; i + 4 <= e; i += 4)
+        for (std::size_t u = 0; u < 4; ++u) s[u] += out[i + u];
+      for (; i < e; ++i) s[0] += out[i];
+    } else {
+      for (std::size_t i = a; i < e; ++i)
+        if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) s[i % 4] += out[i];
     }
     part[b] = (s[0] + s[1]) + (s[2] + s[3]);
   });
@@ -57,7 +71,9 @@ Quantized::Quantized(const Instance& inst) : QuantizedWeights(inst) {
   const double scale = 1.0 / length_quantum;
   length.resize(inst.num_edges());
   for_blocks(length.size(), [&](std::size_t a, std::size_t e, std::size_t) {
-    for (std::size_t i = a; i < e; ++i) length[i] = round_quantum(inst.edge_length[i] * scale);
+    const double* in = inst.edge_length.data();
+    double* out = length.data();
+    for (std::size_t i = a; i < e; ++i) out[i] = round_quantum(in[i] * scale);
   });
 }
 
