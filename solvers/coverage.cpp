@@ -51,6 +51,29 @@ double CoverState::weight_with_count(ViewId v, int count) const {
 double CoverState::gain(ViewId v) const { return weight_with_count(v, 0); }
 double CoverState::loss(ViewId v) const { return weight_with_count(v, 1); }
 
+bool CoverState::removable(ViewId v, double required) const {
+  // The loss in the same four sums as loss(), tested every 256 faces: the
+  // weights are not negative and rounding is monotone, so a part of the sum
+  // never exceeds the whole, and covered - part < required implies
+  // covered - loss < required. Most views fail after their first blocks
+  // (one of a greedy run's views is rarely redundant).
+  const auto& w = inst_.face_weight;
+  const bool too_much = inst_.visit_faces_of(v, [&](auto faces) {
+    double g[4] = {0, 0, 0, 0};
+    constexpr std::size_t kBlock = 256;
+    for (std::size_t b = 0; b + kBlock <= faces.size(); b += kBlock) {
+      for (std::size_t k = b; k < b + kBlock; k += 4)
+        for (std::size_t u = 0; u < 4; ++u) {
+          const std::size_t i = index_of(faces[k + u]);
+          g[u] += count_[i] == 1 ? w[i] : 0.0;
+        }
+      if (covered_ - ((g[0] + g[1]) + (g[2] + g[3])) < required) return true;
+    }
+    return false;
+  });
+  return !too_much && covered_ - loss(v) >= required;
+}
+
 void remove_redundant(CoverState& s, double required) {
   std::vector<ViewId> order = s.order();
   std::vector<std::size_t> idx(order.size());
@@ -63,7 +86,7 @@ void remove_redundant(CoverState& s, double required) {
   });
   for (std::size_t k : idx) {
     ViewId v = order[k];
-    if (s.covered() - s.loss(v) >= required) s.deselect(v);
+    if (s.removable(v, required)) s.deselect(v);
   }
 }
 

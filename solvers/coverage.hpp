@@ -24,6 +24,9 @@ class CoverState {
 
   double gain(ViewId v) const;  // weight v would newly cover
   double loss(ViewId v) const;  // weight only v covers (lost if removed)
+  // Whether removing v keeps covered() - loss(v) >= required: the same
+  // answer, but stops reading v's faces once a part of its loss is too much.
+  bool removable(ViewId v, double required) const;
 
  private:
   double weight_with_count(ViewId v, int count) const;
