@@ -271,6 +271,7 @@ void BoundaryCover::reset() {
   std::fill(fresh_.begin(), fresh_.end(), epoch_);
   d_bnd_ = d_bnd0_;
   stale_ = false;
+  bounds_ = false;
   order_.clear();
   area_ = boundary_ = 0;
 }
@@ -426,6 +427,7 @@ void BoundaryCover::select_lazy(ViewId v) {
   ++epoch_;
   ++cover_epoch_;
   stale_ = true;
+  bounds_ = true;
 }
 
 void BoundaryCover::select(ViewId v) {
@@ -521,15 +523,33 @@ ViewId BoundaryCover::nbv(double lambda) {
   if (stale_) refresh();
   const std::size_t n = inst_.num_views();
   const bool restrict = lambda != 0 && !order_.empty();
-  // Lazy evaluation (Minoux's accelerated greedy): area gains only shrink as
-  // coverage grows, so each view's last exact gain bounds its score from
-  // above. Candidates come off a max-heap ordered by (score, lowest id);
+  // Where some gains are bounds (after select_lazy), lazy evaluation
+  // (Minoux's accelerated greedy): area gains only shrink as coverage grows,
+  // so each view's last exact gain bounds its score from above. Candidates come off a max-heap ordered by (score, lowest id);
   // a stale top is re-evaluated and pushed back, a fresh top is the exact
   // argmax, ties to the lowest id, as a full scan would find.
   auto later = [](const Candidate& x, const Candidate& y) {
     return x.score < y.score || (x.score == y.score && x.view > y.view);
   };
   for (int pass = restrict ? 0 : 1; pass < 2; ++pass) {
+    if (!bounds_) {
+      // Every gain exact (no lazy selection since the reset): one scan, the
+      // first best kept, so ties go to the lowest id as from the heap. On
+      // OR-Library's rail507 (63 009 columns) rebuilding the heap at every
+      // step took most of a run.
+      std::size_t best = n;
+      double top = 0;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (selected_[j] || gain_[j] <= 0 || (pass == 0 && !overlaps(j))) continue;
+        const double sc = score_with(j, static_cast<double>(gain_[j]), lambda);
+        if (best == n || sc > top) {
+          top = sc;
+          best = j;
+        }
+      }
+      if (best < n) return ViewId(static_cast<std::int32_t>(best));
+      continue;
+    }
     heap_.clear();
     for (std::size_t j = 0; j < n; ++j) {
       if (selected_[j] || !(gain_[j] > 0) || (pass == 0 && !overlaps(j))) continue;

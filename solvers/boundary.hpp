@@ -174,6 +174,7 @@ class BoundaryCover {
   double area_ = 0, boundary_ = 0;
   std::int32_t stamp_ = 0;
   bool stale_ = false;
+  bool bounds_ = false;  // some area gains are upper bounds (a lazy selection since the reset)
 };
 
 }  // namespace vp
