@@ -18,9 +18,9 @@
 //   both covered:         nothing.
 // (A mesh-boundary edge: +len for the views of its face while it is uncovered.)
 // Neighbouring faces are seen by nearly the same views, so the symmetric
-// differences are short lists, computed once per instance; a selection then
-// costs work in proportion to the perimeter of the newly covered region, not
-// its area. Area gains are kept exact by subtracting each newly covered
+// differences are short lists, computed once per instance; a selection's
+// boundary updates then cost work in proportion to the perimeter of the newly
+// covered region, not its area. Area gains are kept exact by subtracting each newly covered
 // face's weight from the views that see it (every face-view pair once per
 // run, as in greedy). After lazy selections (select_lazy) they are upper
 // bounds, since area gains only shrink: NBV then re-evaluates (from per-view
@@ -154,8 +154,7 @@ class BoundaryCover {
   std::uint32_t open_epoch_ = 0, cover_epoch_ = 0;  // open_words_ is current when equal
   // Quantized boundary change per view, exact after every selection; area
   // gains exact when fresh_ == epoch_ (select keeps them so; select_lazy
-  // leaves upper bounds), and each view's gain when nothing is covered. All
-  // integers in quanta, since selections add to them by the hundred thousand
+  // leaves upper bounds). All integers in quanta, since selections add to them by the hundred thousand
   // and an integer add to memory is one instruction.
   std::vector<std::int64_t> gain_;
   std::vector<std::int64_t> d_bnd_;
@@ -169,7 +168,7 @@ class BoundaryCover {
   std::vector<Candidate> heap_;
   std::vector<std::int32_t> edge_mark_, touched_views_, new_faces_;
   std::vector<int> inc_;                 // per-view scratch on non-manifold edges
-  ThreadSums split_;  // a large selection's per-thread boundary sums
+  ThreadSums split_;  // a large selection's per-thread area and boundary sums
   std::vector<ViewId> order_;
   double area_ = 0, boundary_ = 0;
   std::int32_t stamp_ = 0;
