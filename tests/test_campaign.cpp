@@ -270,7 +270,12 @@ TEST(Campaign, ShippedCampaignFilesParse) {
 TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
   auto d = temp_dir();
   fs::remove_all(d / "out");
-  write_text(d / "c.json", tiny_campaign(R"(, "timeout_grace": 1)"));
+  // The grace is what a 0.3 s run that does not hang may take beyond its
+  // limit to start and write its answer: 2 s, more under a sanitizer (the
+  // test failed once with 1 s, its log lost, while the whole suite ran on
+  // both cores: this is the likeliest cause).
+  const double grace = 1 + test::time_scale();
+  write_text(d / "c.json", tiny_campaign(", \"timeout_grace\": " + std::to_string(grace)));
   // A real abort in greedy's process and a real hang in lambda-greedy's.
   ASSERT_EQ(run_cmd("VPBENCH_FAULT=crash:greedy " + vpbench() + " compare " + (d / "c.json").string() + " -o " +
                     (d / "out").string()),
@@ -289,7 +294,7 @@ TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
   for (const auto& r : recs2) {
     if (r["solver"] == "lambda-greedy") {
       EXPECT_EQ(r["status"], "TIMEOUT") << r.dump();
-      EXPECT_LT(r["wall_s"].get<double>(), 0.3 * 1.1 + 1 + 2 * test::time_scale()) << r.dump();
+      EXPECT_LT(r["wall_s"].get<double>(), 0.3 * 1.1 + grace + 2 * test::time_scale()) << r.dump();
     } else {
       EXPECT_NE(r["status"], "TIMEOUT") << r.dump();
     }
