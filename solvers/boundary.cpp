@@ -233,7 +233,6 @@ double BoundaryCover::exact_gain(std::size_t j) {
     }
     gain_[j] = g;
     fresh_[j] = epoch_;
-    if (g < gain0_[j]) overlaps_[j] = 1;
   }
   return static_cast<double>(gain_[j]);
 }
@@ -525,9 +524,10 @@ ViewId BoundaryCover::nbv(double lambda) {
   const bool restrict = lambda != 0 && !order_.empty();
   // Where some gains are bounds (after select_lazy), lazy evaluation
   // (Minoux's accelerated greedy): area gains only shrink as coverage grows,
-  // so each view's last exact gain bounds its score from above. Candidates come off a max-heap ordered by (score, lowest id);
-  // a stale top is re-evaluated and pushed back, a fresh top is the exact
-  // argmax, ties to the lowest id, as a full scan would find.
+  // so each view's last exact gain bounds its score from above. Candidates
+  // come off a max-heap ordered by (score, lowest id); a stale top is
+  // re-evaluated and pushed back, a fresh top is the exact argmax, ties to
+  // the lowest id, as a full scan would find.
   auto later = [](const Candidate& x, const Candidate& y) {
     return x.score < y.score || (x.score == y.score && x.view > y.view);
   };

@@ -154,8 +154,9 @@ class BoundaryCover {
   std::uint32_t open_epoch_ = 0, cover_epoch_ = 0;  // open_words_ is current when equal
   // Quantized boundary change per view, exact after every selection; area
   // gains exact when fresh_ == epoch_ (select keeps them so; select_lazy
-  // leaves upper bounds). All integers in quanta, since selections add to them by the hundred thousand
-  // and an integer add to memory is one instruction.
+  // leaves upper bounds). All integers in quanta, since selections add to
+  // them by the hundred thousand and an integer add to memory is one
+  // instruction. A gain below gain0_ means the view sees a covered face.
   std::vector<std::int64_t> gain_;
   std::vector<std::int64_t> d_bnd_;
   std::vector<std::uint32_t> fresh_;

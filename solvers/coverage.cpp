@@ -55,8 +55,8 @@ bool CoverState::removable(ViewId v, double required) const {
   // The loss in the same four sums as loss(), tested every 256 faces: the
   // weights are not negative and rounding is monotone, so a part of the sum
   // never exceeds the whole, and covered - part < required implies
-  // covered - loss < required. Most views fail after their first blocks
-  // (one of a greedy run's views is rarely redundant).
+  // covered - loss < required. A view that is not redundant (most of a
+  // greedy run's) usually fails after its first blocks.
   const auto& w = inst_.face_weight;
   const bool too_much = inst_.visit_faces_of(v, [&](auto faces) {
     double g[4] = {0, 0, 0, 0};

@@ -97,9 +97,8 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // faces per core (distinct, so the slices' coverage flags never collide),
   // summed by thread (solvers/thread_sums.hpp: 3-4 % faster on the knot than
   // one slice per core). That costs one pass over the gains per core, so a
-  // selection is split
-  // only when its face-view pairs (estimated from the mean degree) outnumber
-  // those passes 8 to 1, and are 4 096 or more (the hand-over to the
+  // selection is split only when its face-view pairs (estimated from the
+  // mean degree) outnumber those passes 8 to 1, and are 4 096 or more (the hand-over to the
   // threads): splitting every selection made greedy 30-70 % slower on
   // rail507, whose 63 009 columns each cover a few rows.
   auto cover = [&](auto faces, std::int64_t* acc, std::int64_t sign) {

@@ -420,24 +420,24 @@ TEST(Solvers, ShippedInstancesKeepTheirProvenOptima) {
 // CoverState::removable stops reading a view's faces once part of its loss is
 // too much; its answer must still be the full predicate's, also at the
 // boundary (required exactly covered - loss, and one ulp either side). Views
-// of ~1 000 faces, so the early exit is taken.
+// of ~1 000 faces, so that the early exit can be taken.
 TEST(CoverState, RemovableEqualsTheFullLossPredicate) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 4; ++trial) {
     const Instance inst = random_instance(rng, 6, 3000, trial % 2 == 0);
     CoverState s(inst);
     for (std::size_t j = 0; j < inst.num_views(); j += 1 + trial % 2) s.select(ViewId(static_cast<std::int32_t>(j)));
-    int early = 0;
+    int refused = 0;
     for (ViewId v : s.order()) {
       ASSERT_GT(inst.faces_of(v).size(), 512u);
       const double edge = s.covered() - s.loss(v);
       for (double r : {edge, std::nextafter(edge, 0.0), std::nextafter(edge, 1e300), 0.0, s.covered(),
                        edge + 1.0, edge - 1.0}) {
         EXPECT_EQ(s.removable(v, r), s.covered() - s.loss(v) >= r) << "view " << v.value() << " required " << r;
-        early += s.covered() - s.loss(v) < r;
+        refused += s.covered() - s.loss(v) < r;
       }
     }
-    EXPECT_GT(early, 0);
+    EXPECT_GT(refused, 0);
   }
 }
 
