@@ -23,6 +23,22 @@ void CoverState::select(ViewId v) {
   order_.push_back(v);
 }
 
+void CoverState::adopt(std::span<const ViewId> views, std::vector<int> counts) {
+  count_ = std::move(counts);
+  for (ViewId v : views) {
+    selected_[v.index()] = 1;
+    cost_ += inst_.view_cost[v.index()];
+    order_.push_back(v);
+  }
+  const auto& w = inst_.face_weight;
+  double g[4] = {0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 4 <= count_.size(); i += 4)
+    for (std::size_t u = 0; u < 4; ++u) g[u] += count_[i + u] > 0 ? w[i + u] : 0.0;
+  for (; i < count_.size(); ++i) g[0] += count_[i] > 0 ? w[i] : 0.0;
+  covered_ = (g[0] + g[1]) + (g[2] + g[3]);
+}
+
 void CoverState::deselect(ViewId v) {
   if (!selected_[v.index()]) return;
   selected_[v.index()] = 0;

@@ -2,6 +2,7 @@
 // SetCoverInvariant idea): selected flags, per-face cover counts, covered weight
 // and cost. Heuristics share it; verification does not (solution/verify.cpp).
 #pragma once
+#include <span>
 #include <vector>
 
 #include "instance/instance.hpp"
@@ -15,9 +16,16 @@ class CoverState {
 
   void select(ViewId v);
   void deselect(ViewId v);
+  // Selects `views` (none of them selected yet) given the cover counts the
+  // caller computed: by face, count(f) plus the number of `views` that see
+  // f. The covered weight is summed afresh over the faces. Greedy counts the
+  // faces of its picks while it covers them, so it need not read the chosen
+  // views again (14 selects: 60 us of a 0.8 ms knot run).
+  void adopt(std::span<const ViewId> views, std::vector<int> counts);
   void clear();
   bool selected(ViewId v) const { return selected_[v.index()]; }
   int count(FaceId f) const { return count_[f.index()]; }
+  const std::vector<int>& counts() const { return count_; }
   double covered() const { return covered_; }
   double cost() const { return cost_; }
   const std::vector<ViewId>& order() const { return order_; }

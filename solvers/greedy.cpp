@@ -55,15 +55,15 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // (and integer decrements measured ~30 % faster than floating ones in a
   // standalone loop over the knot).
   const QuantizedWeights q(inst);
-  std::vector<std::uint8_t> done(m, 0);  // covered, by face
-  std::int64_t covered = 0;
+  // Cover counts by face, as CoverState keeps them: the coverings below read
+  // every face of a pick but the last anyway, so they count them too, and s
+  // takes the counts over at the end (CoverState::adopt).
   const bool empty = s.order().empty();
+  std::vector<int> count = empty ? std::vector<int>(m, 0) : s.counts();
+  std::int64_t covered = 0;
   if (!empty)
     for (std::size_t i = 0; i < m; ++i)
-      if (s.count(FaceId(static_cast<std::int32_t>(i))) > 0) {
-        done[i] = 1;
-        covered += static_cast<std::int64_t>(q.weight[i]);
-      }
+      if (count[i] > 0) covered += static_cast<std::int64_t>(q.weight[i]);
   const auto target = static_cast<std::int64_t>(q.required(required, m));
   // Gains are integers in quanta, so "nothing left to gain" is exactly 0.
   // On large instances the passes run on all cores (integer sums: the same
@@ -81,7 +81,7 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
         return static_cast<std::int64_t>(weight_sum(faces, q.weight));
       std::int64_t g = 0;
       for (auto f : faces)
-        if (!done[index_of(f)]) g += static_cast<std::int64_t>(q.weight[index_of(f)]);
+        if (count[index_of(f)] == 0) g += static_cast<std::int64_t>(q.weight[index_of(f)]);
       return g;
     });
   };
@@ -94,18 +94,17 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // Covering a view's new faces adds sign x weight to acc[view] for every
   // view that sees one (the inner loop unrolled: 690 -> 570 us over a knot
   // run's coverings). A large selection is split into four slices of its
-  // faces per core (distinct, so the slices' coverage flags never collide),
+  // faces per core (distinct, so the slices' cover counts never collide),
   // summed by thread (solvers/thread_sums.hpp: 3-4 % faster on the knot than
   // one slice per core). That costs one pass over the gains per core, so a
   // selection is split only when its face-view pairs (estimated from the
-  // mean degree) outnumber those passes 8 to 1, and are 4 096 or more (the hand-over to the
-  // threads): splitting every selection made greedy 30-70 % slower on
-  // rail507, whose 63 009 columns each cover a few rows.
+  // mean degree) outnumber those passes 8 to 1, and are 4 096 or more (the
+  // hand-over to the threads): splitting every selection made greedy 30-70 %
+  // slower on rail507, whose 63 009 columns each cover a few rows.
   auto cover = [&](auto faces, std::int64_t* acc, std::int64_t sign) {
     for (auto id : faces) {
       const std::size_t f = index_of(id);
-      if (done[f]) continue;
-      done[f] = 1;
+      if (count[f]++ > 0) continue;
       const auto wf = sign * static_cast<std::int64_t>(q.weight[f]);
       inst.visit_views_of(FaceId(static_cast<std::int32_t>(f)), [&](auto views) {
 #pragma GCC unroll 8
@@ -174,7 +173,11 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
       }
     });
   }
-  for (ViewId v : chosen) s.select(v);
+  if (!chosen.empty() && covered >= target)  // the last pick was not covered: count its faces
+    inst.visit_faces_of(chosen.back(), [&](auto faces) {
+      for (auto f : faces) ++count[index_of(f)];
+    });
+  s.adopt(chosen, std::move(count));
   return s.order();
 }
 

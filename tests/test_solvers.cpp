@@ -191,11 +191,25 @@ TEST(Greedy, SameOnOneAndTwoThreadsAndEqualsTheDefinition) {
         return arena.execute([&] {
           CoverState s(inst);
           for (auto v : start) s.select(ViewId(v));
-          return greedy_order(inst, required, s);
+          greedy_order(inst, required, s);
+          return s;
         });
       };
-      const auto one = greedy(1), two = greedy(2);
-      ASSERT_EQ(one, two) << "rcc " << rcc << ", " << start.size() << " views to start from";
+      const CoverState s1 = greedy(1), s2 = greedy(2);
+      const auto& one = s1.order();
+      ASSERT_EQ(one, s2.order()) << "rcc " << rcc << ", " << start.size() << " views to start from";
+      // Greedy counts its faces while it covers them (CoverState::adopt): the
+      // state it leaves is the one its picks give when selected one by one.
+      for (const CoverState* s : {&s1, &s2}) {
+        CoverState by_select(inst);
+        for (ViewId v : one) by_select.select(v);
+        EXPECT_EQ(s->counts(), by_select.counts());
+        EXPECT_EQ(s->cost(), by_select.cost());
+        EXPECT_NEAR(s->covered(), by_select.covered(), 1e-12 * inst.coverable_weight());
+        for (std::size_t j = 0; j < inst.num_views(); ++j)
+          EXPECT_EQ(s->selected(ViewId(static_cast<std::int32_t>(j))),
+                    by_select.selected(ViewId(static_cast<std::int32_t>(j))));
+      }
       std::vector<char> covered(inst.num_faces(), 0);
       std::vector<ViewId> expected;
       for (auto v : start) {
