@@ -15,9 +15,11 @@
 #include <IpTNLP.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <sstream>
 
 #include "solvers/child.hpp"
 
@@ -32,10 +34,13 @@ using Ipopt::Number;
 
 class CoverLp final : public Ipopt::TNLP {
  public:
-  CoverLp(const Problem& p, const Termination& term) : p_(p), term_(term) {
+  // The LP over the coverage rows of `rows` (coverable faces) only. For
+  // rcc < 1 each left-out face counts as covered (y_i = 1 without its row):
+  // `left_out` is their weight, taken off the target. Either way the LP is
+  // a relaxation of the full one, and its dual bound a bound for the full LP.
+  CoverLp(const Problem& p, const Termination& term, std::vector<Index> rows, double left_out)
+      : p_(p), term_(term), rows_(std::move(rows)), left_out_(left_out) {
     const Instance& inst = p.inst;
-    for (std::size_t i = 0; i < inst.num_faces(); ++i)
-      if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) rows_.push_back(static_cast<Index>(i));
     partial_ = p.rcc < 1.0;
     n_ = static_cast<Index>(inst.num_views());
     nvars_ = n_ + (partial_ ? static_cast<Index>(rows_.size()) : 0);
@@ -73,7 +78,7 @@ class CoverLp final : public Ipopt::TNLP {
     for (Index i = 0; i < m; ++i) {
       if (!partial_) gl[i] = 1, gu[i] = 2e19;
       else if (i < static_cast<Index>(rows_.size())) gl[i] = -2e19, gu[i] = 0;
-      else gl[i] = p_.required, gu[i] = 2e19;
+      else gl[i] = p_.required - left_out_, gu[i] = 2e19;
     }
     return true;
   }
@@ -137,7 +142,7 @@ class CoverLp final : public Ipopt::TNLP {
       for (std::size_t k = 0; k < rows_.size(); ++k) lb += u[rows_[k]];
     } else {
       double q = std::abs(lambda_.back());
-      lb = q * p_.required;
+      lb = q * (p_.required - left_out_);
       for (std::size_t k = 0; k < rows_.size(); ++k)
         lb -= std::max(0.0, q * inst.face_weight[rows_[k]] - u[rows_[k]]);
     }
@@ -157,6 +162,7 @@ class CoverLp final : public Ipopt::TNLP {
   const Problem& p_;
   const Termination& term_;
   std::vector<Index> rows_;
+  double left_out_ = 0;
   bool partial_ = false;
   Index n_ = 0, nvars_ = 0, ncons_ = 0;
   std::vector<Index> jr_, jc_;
@@ -188,43 +194,137 @@ class LpIpopt final : public Solver {
     const double deadline = term.time_limit() - 2 * round_cost - 0.02;
     const double lp_start = term.elapsed();
     ChildResult child = run_in_child(term, deadline, [&](const std::function<void(const std::string&)>& send) {
-      Ipopt::SmartPtr<CoverLp> lp = new CoverLp(p, term);
-      lp->set_reserve(2 * round_cost + 0.02);
       Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
       app->Options()->SetStringValue("sb", "yes");
       app->Options()->SetNumericValue("tol", params.get_real("tol"));
       app->Options()->SetIntegerValue("print_level", static_cast<int>(params.get_int("log")));
-      app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, deadline - term.elapsed()));
       app->Options()->SetStringValue("mehrotra_algorithm", "yes");  // Ipopt's advice for LPs
       app->Options()->SetStringValue("jac_c_constant", "yes");
       app->Options()->SetStringValue("jac_d_constant", "yes");
       app->Options()->SetStringValue("hessian_constant", "yes");
-      if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt initialisation failed");
-      Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(lp);
-      // Back to the parent: status, objective, dual bound, then x.
-      std::vector<double> out = {static_cast<double>(st), lp->objective(), lp->dual_bound()};
-      out.insert(out.end(), lp->x().begin(), lp->x().end());
-      send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
+      // MUMPS: approximate minimum degree ordering, and a fifth more working
+      // memory than it estimates instead of ten times (Ipopt's default), which
+      // it zeroed at every factorisation. On the knot, full LP: 49 -> 28 s;
+      // on the first rows below MUMPS's automatic choice of ordering took
+      // 5-10 x longer (docs/performance.md, session 9). Ipopt grows the memory
+      // itself when MUMPS asks for more.
+      app->Options()->SetIntegerValue("mumps_pivot_order", 0);
+      app->Options()->SetIntegerValue("mumps_mem_percent", 20);
+      // No ipopt.opt from the working directory: a run depends only on its
+      // parameters, which the solution file records.
+      std::istringstream no_options_file;
+      if (app->Initialize(no_options_file) != Ipopt::Solve_Succeeded)
+        throw std::runtime_error("Ipopt initialisation failed");
+      // Row generation (lazy constraints): solve the LP over a subset of the
+      // coverage rows, then add the rows its solution violates, until it
+      // violates none; that solution is then optimal for the whole LP. Each
+      // round is a relaxation of the whole LP, so its dual bound holds
+      // whenever time runs out. Ipopt's cost grows with the rows and their
+      // views (each row hands MUMPS a dense block over its views), while few
+      // rows bind: those of the faces that few views see. So the first rows
+      // are the faces with the fewest views; a round at most doubles the
+      // rows; and once few rows are violated, the rows short of coverage
+      // 1.05 come too, which ends the knot's tail of rounds that each added a
+      // handful (4 000 -> 4 151 -> 4 171 -> ... rows, ~2.7 s a round).
+      const std::size_t m = inst.num_faces();
+      std::vector<Index> candidates;
+      for (std::size_t i = 0; i < m; ++i)
+        if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) candidates.push_back(static_cast<Index>(i));
+      auto degree = [&](Index f) { return inst.views_of(FaceId(f)).size(); };
+      std::stable_sort(candidates.begin(), candidates.end(), [&](Index a, Index b) { return degree(a) < degree(b); });
+      const auto first_rows = static_cast<std::size_t>(params.get_int("rows"));
+      std::vector<Index> rows(candidates.begin(),
+                              candidates.begin() + static_cast<std::ptrdiff_t>(first_rows > 0 ? std::min(first_rows, candidates.size())
+                                                                                             : candidates.size()));
+      std::vector<char> in(m, 0);
+      double left_out = 0;  // weight of the coverable faces without a row
+      for (Index f : rows) in[f] = 1;
+      for (Index f : candidates)
+        if (!in[f]) left_out += inst.face_weight[f];
+      constexpr double kNear = 0.05;
+      std::vector<double> rounds, x;  // per round: rows, seconds, Ipopt status, objective
+      double bound = 0;
+      for (bool complete = false; !complete;) {
+        const double t0 = term.elapsed();
+        Ipopt::SmartPtr<CoverLp> lp = new CoverLp(p, term, rows, left_out);
+        lp->set_reserve(2 * round_cost + 0.02);
+        app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, deadline - term.elapsed()));
+        const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(lp);
+        const bool solved = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
+        bound = std::max(bound, lp->dual_bound());
+        if (!lp->x().empty()) x = lp->x();
+        rounds.insert(rounds.end(), {static_cast<double>(rows.size()), term.elapsed() - t0, static_cast<double>(st),
+                                     lp->objective()});
+        std::vector<std::pair<double, Index>> violated, near;  // (coverage of the row, face)
+        if (solved)
+          for (Index f : candidates) {
+            if (in[f]) continue;
+            double c = 0;
+            for (ViewId v : inst.views_of(FaceId(f))) c += x[v.index()];
+            if (c < 1 - 1e-6) violated.emplace_back(c, f);
+            else if (c < 1 + kNear) near.emplace_back(c, f);
+          }
+        complete = solved && violated.empty();
+        // One frame per round, so that a child ended at the deadline still
+        // hands over its last round: the frame's length, then whether the
+        // LP is complete, the last status and objective, the best dual bound,
+        // the round count, the rounds, and x.
+        std::vector<double> out = {0, static_cast<double>(complete), static_cast<double>(st), lp->objective(), bound,
+                                   static_cast<double>(rounds.size() / 4)};
+        out.insert(out.end(), rounds.begin(), rounds.end());
+        out.insert(out.end(), x.begin(), x.end());
+        out[0] = static_cast<double>(out.size());
+        send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
+        if (!solved || complete) break;
+        if (violated.size() < rows.size() / 8) violated.insert(violated.end(), near.begin(), near.end());
+        std::sort(violated.begin(), violated.end());
+        violated.resize(std::min(violated.size(), rows.size()));
+        for (const auto& [c, f] : violated) {
+          rows.push_back(f);
+          in[f] = 1;
+          left_out -= inst.face_weight[f];
+        }
+      }
     });
-    std::vector<double> x;
-    double bound = 0, lp_objective = std::nan("");
-    int ipopt_status = -100;  // not finished in time
-    if (child.finished && child.output.size() >= 3 * sizeof(double)) {
+    // The last complete frame the child sent.
+    std::vector<double> frame;
+    {
       std::vector<double> in(child.output.size() / sizeof(double));
       std::memcpy(in.data(), child.output.data(), in.size() * sizeof(double));
-      ipopt_status = static_cast<int>(in[0]);
-      lp_objective = in[1];
-      bound = in[2];
-      x.assign(in.begin() + 3, in.end());
+      for (std::size_t at = 0; at < in.size() && in[at] >= 6 && at + static_cast<std::size_t>(in[at]) <= in.size();
+           at += static_cast<std::size_t>(in[at]))
+        frame.assign(in.begin() + static_cast<std::ptrdiff_t>(at), in.begin() + static_cast<std::ptrdiff_t>(at + static_cast<std::size_t>(in[at])));
     }
-    r.extra["timing"] = {{"lp_s", term.elapsed() - lp_start}};
+    std::vector<double> x;
+    double bound = 0, lp_objective = std::nan("");
+    int ipopt_status = -100;  // no round finished in time
+    nlohmann::json lp_rounds = nlohmann::json::array(), round_s = nlohmann::json::array();
+    if (!frame.empty()) {
+      const bool complete = frame[1] != 0;
+      ipopt_status = static_cast<int>(frame[2]);
+      if (complete) lp_objective = frame[3];
+      bound = frame[4];
+      const auto nr = static_cast<std::size_t>(frame[5]);
+      for (std::size_t k = 0; k < nr; ++k) {
+        lp_rounds.push_back({{"rows", static_cast<std::int64_t>(frame[6 + 4 * k])},
+                             {"ipopt_status", static_cast<int>(frame[8 + 4 * k])},
+                             {"objective", frame[9 + 4 * k]}});
+        round_s.push_back(frame[7 + 4 * k]);
+      }
+      x.assign(frame.begin() + 6 + 4 * static_cast<std::ptrdiff_t>(nr), frame.end());
+    }
+    r.extra["timing"] = {{"lp_s", term.elapsed() - lp_start}, {"lp_rounds_s", round_s}};
     // The optimum is positive (positive costs, rcc > 0): a bound <= 0 means
     // Ipopt gave none in time, reported as no bound rather than a vacuous 0.
     const bool have_bound = bound > 0;
     if (have_bound && integral_costs(inst)) bound = std::ceil(bound - 1e-6);
-    if (have_bound) progress.bound(bound, fmt::format("LP (Ipopt status {}, objective {:.6g})", ipopt_status, lp_objective));
+    if (have_bound)
+      progress.bound(bound, std::isfinite(lp_objective)
+                                ? fmt::format("LP (Ipopt status {}, objective {:.6g})", ipopt_status, lp_objective)
+                                : fmt::format("LP over {} rounds of rows, not complete", lp_rounds.size()));
     r.extra["lp_objective"] = std::isfinite(lp_objective) ? nlohmann::json(lp_objective) : nlohmann::json(nullptr);
     r.extra["ipopt_status"] = ipopt_status;
+    r.extra["lp_rounds"] = lp_rounds;
     x.resize(inst.num_views(), 0.0);  // no LP point (stopped early): rounding is plain greedy
     const double alpha = params.get_real("alpha");
     const std::int64_t rounds = params.get_int("rounds");
@@ -276,6 +376,8 @@ SolverEntry lp_ipopt_entry() {
                   {{"rounds", ParamType::Int, "200", 1, 1e9, "rounding repetitions"},
                    {"alpha", ParamType::Real, "1", 0.01, 100, "scale of the selection probabilities alpha * x_j"},
                    {"tol", ParamType::Real, "1e-8", 1e-12, 1e-2, "Ipopt convergence tolerance"},
+                   {"rows", ParamType::Int, "1000", 0, 1e9,
+                    "coverage rows of the first LP (fewest views first; rows it violates are added); 0 = all"},
                    {"log", ParamType::Int, "0", 0, 12, "Ipopt print level (0 = silent)"}},
                   {false, true, false, true, true}};
   return {info, [] { return std::make_unique<LpIpopt>(); }};

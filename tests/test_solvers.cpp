@@ -431,6 +431,41 @@ TEST(Solvers, ShippedInstancesKeepTheirProvenOptima) {
   EXPECT_GT(rows, 0);
 }
 
+// lp-ipopt generates its coverage rows (fewest views first, then the rows the
+// LP violates): from 40 first rows it must reach the LP over all rows, at full
+// and partial cover, and every round's bound must stay below the optimum.
+TEST(LpIpopt, RowGenerationReachesTheFullLp) {
+  const Instance inst = read_instance(std::string(VPBENCH_SOURCE_DIR) + "/instances/knot-small-sphere40.vpi");
+  for (auto [rcc, opt] : {std::pair{1.0, 12.0}, std::pair{0.99, 9.0}}) {
+    const Solution full = run(inst, "lp-ipopt", rcc, 60 * test::time_scale(), {"rows=0"});
+    const Solution gen = run(inst, "lp-ipopt", rcc, 60 * test::time_scale(), {"rows=40"});
+    ASSERT_EQ(full.extra["lp_rounds"].size(), 1u) << rcc;
+    ASSERT_GT(gen.extra["lp_rounds"].size(), 1u) << rcc;
+    EXPECT_EQ(gen.extra["lp_rounds"][0]["rows"], 40) << rcc;
+    ASSERT_TRUE(full.extra["lp_objective"].is_number() && gen.extra["lp_objective"].is_number()) << rcc;
+    const double a = full.extra["lp_objective"], b = gen.extra["lp_objective"];
+    EXPECT_NEAR(a, b, 1e-5 * a) << rcc;
+    EXPECT_LT(gen.extra["lp_rounds"].back()["rows"].get<double>(), static_cast<double>(inst.num_faces())) << rcc;
+    for (const Solution* s : {&full, &gen}) {
+      ASSERT_TRUE(s->lower_bound) << rcc;
+      EXPECT_LE(*s->lower_bound, opt) << rcc;
+      EXPECT_TRUE(verify(inst, *s).ok) << rcc;
+    }
+    EXPECT_EQ(*full.lower_bound, *gen.lower_bound) << rcc;
+  }
+  // Random small instances: a bound from two first rows never exceeds the
+  // brute-force optimum.
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Instance small = random_instance(rng, 10, 25, trial % 2 == 0);
+    for (double rcc : {1.0, 0.8}) {
+      const Solution s = run(small, "lp-ipopt", rcc, 10, {"rows=2"});
+      ASSERT_TRUE(verify(small, s).ok) << trial;
+      if (s.lower_bound) EXPECT_LE(*s.lower_bound, brute_force(small, rcc) + 1e-9) << trial << " rcc " << rcc;
+    }
+  }
+}
+
 // CoverState::removable stops reading a view's faces once part of its loss is
 // too much; its answer must still be the full predicate's, also at the
 // boundary (required exactly covered - loss, and one ulp either side). Views
