@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <iostream>
 #include <stdexcept>
 
 namespace vp {
@@ -13,6 +15,13 @@ ChildResult run_in_child(const Termination& term, double deadline_s,
                          const std::function<void(const std::function<void(const std::string&)>& send)>& work) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  // The child inherits copies of the parent's unwritten stdio buffers; a
+  // library that flushes stdout in the child (Ipopt does, at the end of a
+  // solve) would write them a second time: `vpbench demo > log` showed its
+  // table header three times. So nothing is left in them to inherit.
+  std::fflush(nullptr);
+  std::cout.flush();
+  std::cerr.flush();
   pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {

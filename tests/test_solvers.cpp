@@ -1,4 +1,6 @@
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <random>
@@ -13,6 +15,7 @@
 #include "mesh/scenes.hpp"
 #include "solution/verify.hpp"
 #include "solvers/boundary.hpp"
+#include "solvers/child.hpp"
 #include "solvers/coverage.hpp"
 #include "solvers/quantize.hpp"
 #include "solvers/reduce.hpp"
@@ -464,6 +467,35 @@ TEST(LpIpopt, RowGenerationReachesTheFullLp) {
       if (s.lower_bound) EXPECT_LE(*s.lower_bound, brute_force(small, rcc) + 1e-9) << trial << " rcc " << rcc;
     }
   }
+}
+
+// A child (solvers/child.hpp) whose library code flushes stdout must not write
+// the parent's unwritten output a second time.
+TEST(Child, ParentOutputIsNotRepeatedByTheChild) {
+  const auto dir = test::temp_dir();
+  const std::string path = (dir / "stdout.txt").string();
+  std::fflush(stdout);
+  const int saved = ::dup(1);
+  const int file = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ASSERT_GE(saved, 0);
+  ASSERT_GE(file, 0);
+  ::dup2(file, 1);
+  std::printf("parent, not yet flushed;");
+  const Termination term(10);
+  const ChildResult r = run_in_child(term, 10, [](const std::function<void(const std::string&)>& send) {
+    std::printf("child;");
+    std::fflush(stdout);
+    send("done");
+  });
+  std::fflush(stdout);
+  ::dup2(saved, 1);
+  ::close(saved);
+  ::close(file);
+  EXPECT_TRUE(r.finished);
+  EXPECT_EQ(r.output, "done");
+  std::ifstream in(path);
+  const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(written, "parent, not yet flushed;child;");
 }
 
 // CoverState::removable stops reading a view's faces once part of its loss is
