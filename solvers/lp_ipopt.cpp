@@ -9,7 +9,9 @@
 //   rcc = 1:  LB = sum_i u_i - sum_j max(0, sum_{i in S_j} u_i - c_j)
 //   rcc < 1:  LB = q R - sum_i max(0, q a_i - p_i) - sum_j max(0, sum_{i in S_j} p_i - c_j)
 // (the max terms are the duals of the upper bounds x <= 1, y <= 1), rounded up
-// for integral costs. Rounding: select view j with probability min(1, alpha x_j),
+// for integral costs. The LP is solved by row generation (the cutting-plane
+// scheme of Dantzig, Fulkerson & Johnson 1954, here for coverage rows): a
+// subset of the rows first, then the rows its solution violates. Rounding: select view j with probability min(1, alpha x_j),
 // complete greedily, remove redundant views; repeated, best kept.
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
@@ -223,9 +225,9 @@ class LpIpopt final : public Solver {
       // views (each row hands MUMPS a dense block over its views), while few
       // rows bind: those of the faces that few views see. So the first rows
       // are the faces with the fewest views; a round at most doubles the
-      // rows; and once few rows are violated, the rows short of coverage
-      // 1.05 come too, which ends the knot's tail of rounds that each added a
-      // handful (4 000 -> 4 151 -> 4 171 -> ... rows, ~2.7 s a round).
+      // rows; and once few rows are violated, the rows only just covered come
+      // too, which ends the knot's tail of rounds that each added a handful
+      // (4 000 -> 4 151 -> 4 171 -> ... rows, ~2.7 s a round).
       const std::size_t m = inst.num_faces();
       std::vector<Index> candidates;
       for (std::size_t i = 0; i < m; ++i)
@@ -233,15 +235,20 @@ class LpIpopt final : public Solver {
       auto degree = [&](Index f) { return inst.views_of(FaceId(f)).size(); };
       std::stable_sort(candidates.begin(), candidates.end(), [&](Index a, Index b) { return degree(a) < degree(b); });
       const auto first_rows = static_cast<std::size_t>(params.get_int("rows"));
-      std::vector<Index> rows(candidates.begin(),
-                              candidates.begin() + static_cast<std::ptrdiff_t>(first_rows > 0 ? std::min(first_rows, candidates.size())
-                                                                                             : candidates.size()));
+      const std::size_t first = first_rows > 0 ? std::min(first_rows, candidates.size()) : candidates.size();
+      std::vector<Index> rows(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(first));
       std::vector<char> in(m, 0);
       double left_out = 0;  // weight of the coverable faces without a row
       for (Index f : rows) in[f] = 1;
       for (Index f : candidates)
         if (!in[f]) left_out += inst.face_weight[f];
-      constexpr double kNear = 0.05;
+      // "Few" violated rows and "only just covered": below an eighth of the
+      // rows and coverage below 1.05 at full cover; at partial cover, where the LP leaves
+      // many faces fractionally covered and so needs more rows (10 000 of the
+      // knot's 20 917), below half and 1.1. Knot at rcc 0.99: 57 -> 38 s
+      // (1.1 / half at full cover: 10.3 -> 12.3 s, so not there).
+      const double near_coverage = p.rcc < 1.0 ? 1.1 : 1.05;
+      const std::size_t few = p.rcc < 1.0 ? 2 : 8;
       std::vector<double> rounds, x;  // per round: rows, seconds, Ipopt status, objective
       double bound = 0;
       for (bool complete = false; !complete;) {
@@ -262,7 +269,7 @@ class LpIpopt final : public Solver {
             double c = 0;
             for (ViewId v : inst.views_of(FaceId(f))) c += x[v.index()];
             if (c < 1 - 1e-6) violated.emplace_back(c, f);
-            else if (c < 1 + kNear) near.emplace_back(c, f);
+            else if (c < near_coverage) near.emplace_back(c, f);
           }
         complete = solved && violated.empty();
         // One frame per round, so that a child ended at the deadline still
@@ -276,7 +283,7 @@ class LpIpopt final : public Solver {
         out[0] = static_cast<double>(out.size());
         send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
         if (!solved || complete) break;
-        if (violated.size() < rows.size() / 8) violated.insert(violated.end(), near.begin(), near.end());
+        if (violated.size() < rows.size() / few) violated.insert(violated.end(), near.begin(), near.end());
         std::sort(violated.begin(), violated.end());
         violated.resize(std::min(violated.size(), rows.size()));
         for (const auto& [c, f] : violated) {
@@ -291,9 +298,12 @@ class LpIpopt final : public Solver {
     {
       std::vector<double> in(child.output.size() / sizeof(double));
       std::memcpy(in.data(), child.output.data(), in.size() * sizeof(double));
-      for (std::size_t at = 0; at < in.size() && in[at] >= 6 && at + static_cast<std::size_t>(in[at]) <= in.size();
-           at += static_cast<std::size_t>(in[at]))
-        frame.assign(in.begin() + static_cast<std::ptrdiff_t>(at), in.begin() + static_cast<std::ptrdiff_t>(at + static_cast<std::size_t>(in[at])));
+      for (std::size_t at = 0; at < in.size() && in[at] >= 6;) {
+        const auto len = static_cast<std::size_t>(in[at]);
+        if (at + len > in.size()) break;  // the child was ended while it sent this frame
+        frame.assign(in.begin() + static_cast<std::ptrdiff_t>(at), in.begin() + static_cast<std::ptrdiff_t>(at + len));
+        at += len;
+      }
     }
     std::vector<double> x;
     double bound = 0, lp_objective = std::nan("");
@@ -370,8 +380,8 @@ class LpIpopt final : public Solver {
 
 SolverEntry lp_ipopt_entry() {
   SolverInfo info{"lp-ipopt",
-                  "LP relaxation by Ipopt (partial-cover form for rcc < 1), a weak-duality lower bound from its "
-                  "multipliers, randomized rounding with greedy completion and redundancy removal",
+                  "LP relaxation by Ipopt (partial-cover form for rcc < 1) with row generation, a weak-duality lower "
+                  "bound from its multipliers, randomized rounding with greedy completion and redundancy removal",
                   "Raghavan & Thompson 1987 (randomized rounding); Waechter & Biegler 2006 (Ipopt)",
                   {{"rounds", ParamType::Int, "200", 1, 1e9, "rounding repetitions"},
                    {"alpha", ParamType::Real, "1", 0.01, 100, "scale of the selection probabilities alpha * x_j"},
