@@ -295,7 +295,7 @@ class LpIpopt final : public Solver {
     });
     // The last complete frame the child sent.
     std::vector<double> frame;
-    {
+    if (child.output.size() >= 6 * sizeof(double)) {  // else no round finished (or the child failed)
       std::vector<double> in(child.output.size() / sizeof(double));
       std::memcpy(in.data(), child.output.data(), in.size() * sizeof(double));
       for (std::size_t at = 0; at < in.size() && in[at] >= 6;) {
@@ -382,7 +382,8 @@ SolverEntry lp_ipopt_entry() {
   SolverInfo info{"lp-ipopt",
                   "LP relaxation by Ipopt (partial-cover form for rcc < 1) with row generation, a weak-duality lower "
                   "bound from its multipliers, randomized rounding with greedy completion and redundancy removal",
-                  "Raghavan & Thompson 1987 (randomized rounding); Waechter & Biegler 2006 (Ipopt)",
+                  "Raghavan & Thompson 1987 (randomized rounding); Waechter & Biegler 2006 (Ipopt); Dantzig, Fulkerson & "
+                  "Johnson 1954 (row generation)",
                   {{"rounds", ParamType::Int, "200", 1, 1e9, "rounding repetitions"},
                    {"alpha", ParamType::Real, "1", 0.01, 100, "scale of the selection probabilities alpha * x_j"},
                    {"tol", ParamType::Real, "1e-8", 1e-12, 1e-2, "Ipopt convergence tolerance"},
