@@ -11,8 +11,9 @@
 // (the max terms are the duals of the upper bounds x <= 1, y <= 1), rounded up
 // for integral costs. The LP is solved by row generation (the cutting-plane
 // scheme of Dantzig, Fulkerson & Johnson 1954, here for coverage rows): a
-// subset of the rows first, then the rows its solution violates. Rounding: select view j with probability min(1, alpha x_j),
-// complete greedily, remove redundant views; repeated, best kept.
+// subset of the rows first, then the rows its solution violates. Rounding:
+// select view j with probability min(1, alpha x_j), complete greedily, remove
+// redundant views; repeated, best kept.
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <fmt/format.h>
@@ -243,13 +244,13 @@ class LpIpopt final : public Solver {
       for (Index f : candidates)
         if (!in[f]) left_out += inst.face_weight[f];
       // "Few" violated rows and "only just covered": below an eighth of the
-      // rows and coverage below 1.05 at full cover; at partial cover, where the LP leaves
-      // many faces fractionally covered and so needs more rows (10 000 of the
-      // knot's 20 917), below half and 1.1. Knot at rcc 0.99: 57 -> 38 s
-      // (1.1 / half at full cover: 10.3 -> 12.3 s, so not there).
+      // rows and coverage below 1.05 at full cover; at partial cover, where
+      // the LP leaves many faces fractionally covered and so needs more rows
+      // (12 000 of the knot's 20 917), below half and 1.1. Knot at rcc 0.99:
+      // 57 -> 38 s (1.1 / half at full cover: 10.3 -> 12.3 s, so not there).
       const double near_coverage = p.rcc < 1.0 ? 1.1 : 1.05;
       const std::size_t few = p.rcc < 1.0 ? 2 : 8;
-      std::vector<double> rounds, x;  // per round: rows, seconds, Ipopt status, objective
+      std::vector<double> round_log, x;  // per round: rows, seconds, Ipopt status, objective
       double bound = 0;
       for (bool complete = false; !complete;) {
         const double t0 = term.elapsed();
@@ -260,8 +261,8 @@ class LpIpopt final : public Solver {
         const bool solved = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
         bound = std::max(bound, lp->dual_bound());
         if (!lp->x().empty()) x = lp->x();
-        rounds.insert(rounds.end(), {static_cast<double>(rows.size()), term.elapsed() - t0, static_cast<double>(st),
-                                     lp->objective()});
+        round_log.insert(round_log.end(), {static_cast<double>(rows.size()), term.elapsed() - t0,
+                                           static_cast<double>(st), lp->objective()});
         std::vector<std::pair<double, Index>> violated, near;  // (coverage of the row, face)
         if (solved)
           for (Index f : candidates) {
@@ -277,8 +278,8 @@ class LpIpopt final : public Solver {
         // LP is complete, the last status and objective, the best dual bound,
         // the round count, the rounds, and x.
         std::vector<double> out = {0, static_cast<double>(complete), static_cast<double>(st), lp->objective(), bound,
-                                   static_cast<double>(rounds.size() / 4)};
-        out.insert(out.end(), rounds.begin(), rounds.end());
+                                   static_cast<double>(round_log.size() / 4)};
+        out.insert(out.end(), round_log.begin(), round_log.end());
         out.insert(out.end(), x.begin(), x.end());
         out[0] = static_cast<double>(out.size());
         send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
