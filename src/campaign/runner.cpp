@@ -68,15 +68,29 @@ std::string iso_now() {
 // Resident memory of every process in the group (the solve process and the
 // CBC / Ipopt children it forks), from /proc/<pid>/stat: pgrp is field 5 and
 // rss (pages) field 24.
+// A process can end between readdir listing it and the read of its stat
+// file, which then fails with ESRCH. std::ifstream turns that into an
+// exception (basic_filebuf::underflow), which ended a whole campaign as an
+// internal error; so the file is read with read(2), and a process that is
+// gone reads as empty.
+std::string read_proc_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return {};
+  std::string s;
+  char buf[512];
+  for (ssize_t got; (got = ::read(fd, buf, sizeof buf)) > 0;) s.append(buf, static_cast<std::size_t>(got));
+  ::close(fd);
+  return s;
+}
+
 double group_rss_mb(pid_t pgid) {
   static const double page_mb = static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
   double total = 0;
-  DIR* d = ::opendir("/proc");
+  const std::unique_ptr<DIR, int (*)(DIR*)> d(::opendir("/proc"), ::closedir);
   if (!d) return 0;
-  while (dirent* e = ::readdir(d)) {
+  while (dirent* e = ::readdir(d.get())) {
     if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
-    std::ifstream in(std::string("/proc/") + e->d_name + "/stat");
-    std::string s((std::istreambuf_iterator<char>(in)), {});
+    const std::string s = read_proc_file(std::string("/proc/") + e->d_name + "/stat");
     auto close = s.rfind(')');
     if (close == std::string::npos) continue;
     std::vector<std::string> f;
@@ -90,7 +104,6 @@ double group_rss_mb(pid_t pgid) {
     // After "pid (comm)": f[0] = state (field 3), f[2] = pgrp (field 5), f[21] = rss (field 24).
     if (f.size() >= 22 && std::atol(f[2].c_str()) == pgid) total += std::atof(f[21].c_str()) * page_mb;
   }
-  ::closedir(d);
   return total;
 }
 
