@@ -207,10 +207,10 @@ class LpIpopt final : public Solver {
       app->Options()->SetStringValue("hessian_constant", "yes");
       // MUMPS: approximate minimum degree ordering, and a fifth more working
       // memory than it estimates instead of ten times (Ipopt's default), which
-      // it zeroed at every factorisation. On the knot, full LP: 49 -> 28 s;
-      // on the first rows below MUMPS's automatic choice of ordering took
-      // 5-10 x longer (docs/performance.md, session 9). Ipopt grows the memory
-      // itself when MUMPS asks for more.
+      // it zeroed at every factorisation. On the knot's full LP (with
+      // OpenBLAS): 40 -> 28 s; on the first rows below MUMPS's automatic
+      // choice of ordering took 5-10 x longer (docs/performance.md, session
+      // 9). Ipopt grows the memory itself when MUMPS asks for more.
       app->Options()->SetIntegerValue("mumps_pivot_order", 0);
       app->Options()->SetIntegerValue("mumps_mem_percent", 20);
       // No ipopt.opt from the working directory: a run depends only on its
