@@ -36,3 +36,11 @@ target_link_libraries(vpbench_suitesparse INTERFACE ${CXSPARSE_LIB} ${SUITESPARS
 
 # stb is header-only (stb_image_write for PNG output).
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+
+# CaDiCaL (Debian's libcadical-dev: a static library and one header, no
+# CMake config or .pc file): the SAT oracle of the exact solver.
+find_path(CADICAL_INCLUDE_DIR cadical.hpp REQUIRED)
+find_library(CADICAL_LIB NAMES libcadical.a cadical REQUIRED)
+add_library(vpbench_cadical INTERFACE)
+target_include_directories(vpbench_cadical SYSTEM INTERFACE ${CADICAL_INCLUDE_DIR})
+target_link_libraries(vpbench_cadical INTERFACE ${CADICAL_LIB})

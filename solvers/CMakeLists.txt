@@ -1,10 +1,10 @@
 # vpsolvers: solver framework and solver families. Depends on vpcore's instance,
 # solution and verification only (never on mesh/visibility/Embree).
 add_library(vpsolvers STATIC
-  framework.cpp registry.cpp coverage.cpp quantize.cpp reduce.cpp boundary.cpp thread_sums.cpp
+  framework.cpp registry.cpp bounds.cpp cover_model.cpp exact.cpp coverage.cpp quantize.cpp reduce.cpp boundary.cpp thread_sums.cpp
   child.cpp components.cpp greedy.cpp lambda_greedy.cpp ilp_cbc.cpp lp_ipopt.cpp lagrangian.cpp local_search.cpp annealing.cpp
   rl/network.cpp rl/environment.cpp rl/agents.cpp
 )
 target_include_directories(vpsolvers PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(vpsolvers PUBLIC vpcore PRIVATE PkgConfig::CBC PkgConfig::IPOPT vpbench_suitesparse TBB::tbb)
+target_link_libraries(vpsolvers PUBLIC vpcore PRIVATE PkgConfig::CBC vpbench_cadical PkgConfig::IPOPT vpbench_suitesparse TBB::tbb)
 target_compile_options(vpsolvers PRIVATE -Wall -Wextra)

@@ -212,6 +212,8 @@ static SolverResult solve_components(const Instance& work, const Components& com
   }
   SolverResult merged;
   merged.status = SolveStatus::Optimal;
+  std::vector<double> multipliers(work.num_faces(), 0.0);
+  bool all_multipliers = true;
   double bound = 0;
   bool all_bounds = true;
   auto rank = [](SolveStatus s) {  // weakest wins
@@ -260,10 +262,27 @@ static SolverResult solve_components(const Instance& work, const Components& com
     for (ViewId v : r.selected) merged.selected.push_back(ViewId(views[c][v.index()]));
     if (r.lower_bound) bound += *r.lower_bound;
     else all_bounds = false;
+    // Faces and views of different components are disjoint, so L(u) of the
+    // union is the sum of the components' L(u).
+    if (r.multipliers.size() == faces[c].size())
+      for (std::size_t k = 0; k < faces[c].size(); ++k) multipliers[faces[c][k]] = r.multipliers[k];
+    else all_multipliers = false;
+    if (!r.bound_proof.empty()) merged.bound_proof = r.bound_proof;
   }
   if (all_bounds) merged.lower_bound = bound;
+  if (all_multipliers) merged.multipliers = std::move(multipliers);
   merged.extra["components"] = comps.count;
   return merged;
+}
+
+// The certificate of the original instance's faces: the nonzero multipliers
+// and the bound they prove (computed by the verifier's own function).
+static void attach_certificate(const Instance& inst, double rcc, const std::vector<double>& u, Solution& sol) {
+  BoundCertificate cert;
+  for (std::size_t i = 0; i < u.size(); ++i)
+    if (u[i] > 0) cert.multipliers.emplace_back(FaceId(static_cast<std::int32_t>(i)), u[i]);
+  cert.value = lagrangian_bound(inst, rcc, u);
+  sol.certificate = std::move(cert);
 }
 
 Solution run_solver(const Instance& inst, const std::string& label, const RunOptions& opt) {
@@ -319,6 +338,8 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   sol.status = r.status;
   for (ViewId v : r.selected) sol.selected.push_back(red.original_view(v));
   sol.lower_bound = r.lower_bound;
+  sol.bound_proof = r.bound_proof;
+  if (r.multipliers.size() == work.num_faces()) attach_certificate(inst, opt.rcc, red.lift_multipliers(inst, r.multipliers), sol);
   sol.trace = progress.trace();
   sol.extra = r.extra;
   if (red.reduced) sol.extra["reduction"] = red.summary;

@@ -204,10 +204,6 @@ std::vector<ViewId> greedy_ordering(const Instance& inst, std::vector<ViewId> le
   return out;
 }
 
-bool integral_costs(const Instance& inst) {
-  return std::all_of(inst.view_cost.begin(), inst.view_cost.end(), [](double c) { return c == std::floor(c); });
-}
-
 namespace {
 class Greedy final : public Solver {
  public:

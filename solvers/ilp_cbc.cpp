@@ -1,11 +1,8 @@
-// The exact ILP with COIN-OR CBC (branch and cut, with CBC's default cuts and
-// heuristics as run by its standalone solver), warm-started from greedy.
-//   rcc = 1:  min c^T x  s.t.  sum_{j ∋ i} x_j >= 1 for every coverable face i
-//   rcc < 1:  partial cover with covered-face variables y_i in [0, 1]:
-//             y_i <= sum_{j ∋ i} x_j,  sum_i a_i y_i >= rcc * A,  x binary
-// (y may stay continuous: with x integral, y_i <= 1 is reachable exactly when
-// some view covers i.) Status optimal only with CBC's proof; otherwise the best
-// solution and CBC's bound.
+// The exact ILP (solvers/cover_model.hpp) with COIN-OR CBC (branch and cut,
+// with CBC's default cuts and heuristics as run by its standalone solver),
+// warm-started from greedy. Status optimal only with CBC's proof; otherwise
+// the best solution and CBC's bound, with the root LP's duals as the bound's
+// certificate.
 #include <CbcEventHandler.hpp>
 #include <CbcModel.hpp>
 #include <CoinPackedMatrix.hpp>
@@ -18,6 +15,7 @@
 #include <string>
 
 #include "solvers/child.hpp"
+#include "solvers/cover_model.hpp"
 #include "solvers/coverage.hpp"
 #include "solvers/solvers.hpp"
 
@@ -60,70 +58,32 @@ class ReportHandler final : public CbcEventHandler {
   double last_bound_ = -1e300;
 };
 
-class IlpCbc final : public Solver {
- public:
-  SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
+// The LP's row duals as Lagrangian multipliers of the coverage rows (a line
+// "U u_0 u_1 ..."): >= 0 for the >= rows of full cover, the negated (<= 0)
+// duals of the linking rows y_i - sum x_j <= 0 of partial cover.
+std::string multiplier_line(const double* price, int rows, bool partial) {
+  std::string line = "U";
+  for (int k = 0; k < rows; ++k) line += fmt::format(" {}", std::max(0.0, partial ? -price[k] : price[k]));
+  return line + "\n";
+}
+
+}  // namespace
+
+SolverResult branch_and_cut(const Problem& p, const CoverState& s, int threads, int log, const Termination& term,
+                            Progress& progress) {
     const Instance& inst = p.inst;
-    const int n = static_cast<int>(inst.num_views());
-    const bool partial = p.rcc < 1.0;
-    std::vector<int> faces;  // coverable faces with a row / y variable
-    for (std::size_t i = 0; i < inst.num_faces(); ++i)
-      if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) faces.push_back(static_cast<int>(i));
+    const CoverModel model_data = build_cover_model(inst, p.rcc);
+    const int n = model_data.views;
+    const bool partial = model_data.partial;
+    const std::vector<int>& faces = model_data.faces;
     const int ny = partial ? static_cast<int>(faces.size()) : 0;
-    const int ncols = n + ny;
-
-    // Row-ordered CSR arrays, handed to CoinPackedMatrix in one call
-    // (appending rows one by one is quadratic in CoinUtils).
-    std::vector<double> rlo, rhi, elem;
-    std::vector<int> ind, len;
-    std::vector<CoinBigIndex> starts;
-    for (std::size_t k = 0; k < faces.size(); ++k) {
-      starts.push_back(static_cast<CoinBigIndex>(ind.size()));
-      for (ViewId v : inst.views_of(FaceId(faces[k]))) {
-        ind.push_back(v.value());
-        elem.push_back(partial ? -1.0 : 1.0);
-      }
-      if (partial) {
-        ind.push_back(n + static_cast<int>(k));
-        elem.push_back(1.0);
-        rlo.push_back(-COIN_DBL_MAX);
-        rhi.push_back(0.0);
-      } else {
-        rlo.push_back(1.0);
-        rhi.push_back(COIN_DBL_MAX);
-      }
-      len.push_back(static_cast<int>(ind.size() - starts.back()));
-    }
-    if (partial) {
-      starts.push_back(static_cast<CoinBigIndex>(ind.size()));
-      for (int k = 0; k < ny; ++k) {
-        ind.push_back(n + k);
-        elem.push_back(inst.face_weight[faces[k]]);
-      }
-      len.push_back(ny);
-      rlo.push_back(p.required);
-      rhi.push_back(COIN_DBL_MAX);
-    }
-    CoinPackedMatrix m(false, ncols, static_cast<int>(starts.size()), static_cast<CoinBigIndex>(ind.size()),
-                       elem.data(), ind.data(), starts.data(), len.data());
-    std::vector<double> clo(ncols, 0.0), chi(ncols, 1.0), obj(ncols, 0.0);
-    for (int j = 0; j < n; ++j) obj[j] = inst.view_cost[j];
-
+    const int ncols = model_data.columns();
     OsiClpSolverInterface solver;
     solver.messageHandler()->setLogLevel(0);
-    solver.loadProblem(m, clo.data(), chi.data(), obj.data(), rlo.data(), rhi.data());
+    solver.loadProblem(model_data.matrix, model_data.col_lo.data(), model_data.col_hi.data(), model_data.obj.data(),
+                       model_data.row_lo.data(), model_data.row_hi.data());
     for (int j = 0; j < n; ++j) solver.setInteger(j);
-
-    // Warm start: greedy, pruned.
-    CoverState s(inst);
-    greedy_order(inst, p.required, s);
     SolverResult r;
-    if (s.covered() < p.required) {
-      r.status = SolveStatus::Infeasible;
-      return r;
-    }
-    remove_redundant(s, p.required);
-    progress.improved(s.cost(), "greedy warm start");
     std::vector<double> start(ncols, 0.0);
     for (ViewId v : s.order()) start[v.index()] = 1.0;
     for (int k = 0; k < ny; ++k) start[n + k] = s.count(FaceId(faces[k])) > 0 ? 1.0 : 0.0;
@@ -140,17 +100,20 @@ class IlpCbc final : public Solver {
       model.setBestSolution(start.data(), ncols, s.cost(), true);
       ReportHandler handler(send, n);
       model.passInEventHandler(&handler);
-      std::string log = fmt::format("{}", params.get_int("log"));
+      std::string log_level = fmt::format("{}", log);
       std::string seconds = fmt::format("{}", budget);
       std::string seed = fmt::format("{}", static_cast<int>(p.seed % 1000000));
-      std::string threads = fmt::format("{}", params.get_int("threads"));
-      const char* argv[] = {"vpbench-cbc", "-log", log.c_str(), "-slog", log.c_str(), "-seconds", seconds.c_str(),
-                            "-randomCbcSeed", seed.c_str(), "-threads", threads.c_str(), "-solve", "-quit"};
+      std::string thread_count = fmt::format("{}", threads);
+      const char* argv[] = {"vpbench-cbc", "-log", log_level.c_str(), "-slog", log_level.c_str(), "-seconds", seconds.c_str(),
+                            "-randomCbcSeed", seed.c_str(), "-threads", thread_count.c_str(), "-solve", "-quit"};
       // The LP relaxation first: its value is a valid bound even when the
       // deadline comes before CBC's root cuts report one (large partial-cover
       // models); CBC then starts from this basis.
       model.solver()->initialSolve();
-      if (model.solver()->isProvenOptimal()) send(fmt::format("B {}\n", model.solver()->getObjValue()));
+      if (model.solver()->isProvenOptimal()) {
+        send(fmt::format("B {}\n", model.solver()->getObjValue()));
+        send(multiplier_line(model.solver()->getRowPrice(), static_cast<int>(faces.size()), partial));
+      }
       CbcMain1(static_cast<int>(std::size(argv)), argv, model);
       handler.send_incumbent(model);
       send(fmt::format("B {}\nF {} {}\n", model.getBestPossibleObjValue(), model.isProvenOptimal() ? 1 : 0,
@@ -159,6 +122,7 @@ class IlpCbc final : public Solver {
     // The report: incumbents (S cost views...), bounds (B b), the end (F proven nodes);
     // a line cut off by the deadline is ignored.
     std::vector<ViewId> chosen;
+    std::vector<double> row_u;
     double bound = -1e300;
     bool proven = false;
     long long nodes = 0;
@@ -178,6 +142,9 @@ class IlpCbc final : public Solver {
       } else if (tag == 'B') {
         double b;
         if (in >> b) bound = std::max(bound, b);
+      } else if (tag == 'U') {
+        row_u.clear();
+        for (double u; in >> u;) row_u.push_back(u);
       } else if (tag == 'F') {
         int pr = 0;
         in >> pr >> nodes;
@@ -209,9 +176,31 @@ class IlpCbc final : public Solver {
       r.lower_bound = bound;
       proven = proven || cost <= bound + 1e-9;
     }
+    if (row_u.size() == faces.size()) {
+      r.multipliers.assign(inst.num_faces(), 0.0);
+      for (std::size_t k = 0; k < faces.size(); ++k) r.multipliers[faces[k]] = row_u[k];
+    }
+    if (have_bound) r.bound_proof = proof_beyond(inst, p.rcc, r.multipliers, bound, "branch-and-cut (CBC)");
     r.status = proven ? SolveStatus::Optimal : SolveStatus::TimeLimit;
     r.extra["cbc_nodes"] = nodes;
     return r;
+}
+
+namespace {
+class IlpCbc final : public Solver {
+ public:
+  SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
+    CoverState s(p.inst);
+    greedy_order(p.inst, p.required, s);
+    if (s.covered() < p.required) {
+      SolverResult r;
+      r.status = SolveStatus::Infeasible;
+      return r;
+    }
+    remove_redundant(s, p.required);
+    progress.improved(s.cost(), "greedy warm start");
+    return branch_and_cut(p, s, static_cast<int>(params.get_int("threads")), static_cast<int>(params.get_int("log")),
+                          term, progress);
   }
 };
 }  // namespace

@@ -207,6 +207,7 @@ class Lagrangian final : public Solver {
     }
     r.selected = best;
     r.lower_bound = std::min(tighten(lb), ub);
+    r.multipliers = best_u;
     r.status = tighten(lb) >= ub - 1e-9 ? SolveStatus::Optimal
                : term.timed_out()       ? SolveStatus::TimeLimit
                                         : SolveStatus::Feasible;

@@ -134,12 +134,20 @@ class CoverLp final : public Ipopt::TNLP {
     obj_ = obj;
   }
 
+  // Ipopt's multipliers of the coverage rows, by face (0 for the rows left
+  // out): the bound certificate (solution.hpp).
+  std::vector<double> multipliers() const {
+    std::vector<double> u(p_.inst.num_faces(), 0.0);
+    if (!lambda_.empty())
+      for (std::size_t k = 0; k < rows_.size(); ++k) u[rows_[k]] = std::abs(lambda_[k]);
+    return u;
+  }
+
   // The weak-duality bound of the header comment from the multipliers.
   double dual_bound() const {
     const Instance& inst = p_.inst;
     if (lambda_.empty()) return 0;
-    std::vector<double> u(inst.num_faces(), 0.0);
-    for (std::size_t k = 0; k < rows_.size(); ++k) u[rows_[k]] = std::abs(lambda_[k]);
+    const std::vector<double> u = multipliers();
     double lb = 0;
     if (!partial_) {
       for (std::size_t k = 0; k < rows_.size(); ++k) lb += u[rows_[k]];
@@ -250,7 +258,7 @@ class LpIpopt final : public Solver {
       // 57 -> 38 s (1.1 / half at full cover: 10.3 -> 12.3 s, so not there).
       const double near_coverage = p.rcc < 1.0 ? 1.1 : 1.05;
       const std::size_t few = p.rcc < 1.0 ? 2 : 8;
-      std::vector<double> round_log, x;  // per round: rows, seconds, Ipopt status, objective
+      std::vector<double> round_log, x, best_u;  // per round: rows, seconds, Ipopt status, objective
       double bound = 0;
       for (bool complete = false; !complete;) {
         const double t0 = term.elapsed();
@@ -259,7 +267,10 @@ class LpIpopt final : public Solver {
         app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, deadline - term.elapsed()));
         const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(lp);
         const bool solved = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
-        bound = std::max(bound, lp->dual_bound());
+        if (const double b = lp->dual_bound(); b > bound || best_u.empty()) {
+          bound = std::max(bound, b);
+          best_u = lp->multipliers();
+        }
         if (!lp->x().empty()) x = lp->x();
         round_log.insert(round_log.end(), {static_cast<double>(rows.size()), term.elapsed() - t0,
                                            static_cast<double>(st), lp->objective()});
@@ -276,11 +287,13 @@ class LpIpopt final : public Solver {
         // One frame per round, so that a child ended at the deadline still
         // hands over its last round: the frame's length, then whether the
         // LP is complete, the last status and objective, the best dual bound,
-        // the round count, the rounds, and x.
+        // the round count, the rounds, x, and the multipliers of the best bound.
         std::vector<double> out = {0, static_cast<double>(complete), static_cast<double>(st), lp->objective(), bound,
                                    static_cast<double>(round_log.size() / 4)};
         out.insert(out.end(), round_log.begin(), round_log.end());
+        x.resize(inst.num_views(), 0.0);
         out.insert(out.end(), x.begin(), x.end());
+        out.insert(out.end(), best_u.begin(), best_u.end());
         out[0] = static_cast<double>(out.size());
         send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
         if (!solved || complete) break;
@@ -322,7 +335,10 @@ class LpIpopt final : public Solver {
                              {"objective", frame[9 + 4 * k]}});
         round_s.push_back(frame[7 + 4 * k]);
       }
-      x.assign(frame.begin() + 6 + 4 * static_cast<std::ptrdiff_t>(nr), frame.end());
+      const auto x_at = frame.begin() + 6 + 4 * static_cast<std::ptrdiff_t>(nr);
+      const auto u_at = x_at + static_cast<std::ptrdiff_t>(inst.num_views());
+      x.assign(x_at, u_at);
+      r.multipliers.assign(u_at, frame.end());
     }
     r.extra["timing"] = {{"lp_s", term.elapsed() - lp_start}, {"lp_rounds_s", round_s}};
     // The optimum is positive (positive costs, rcc > 0): a bound <= 0 means
@@ -371,6 +387,7 @@ class LpIpopt final : public Solver {
     }
     r.selected = best;
     if (have_bound) r.lower_bound = std::min(bound, best_cost);
+    if (r.multipliers.size() != inst.num_faces()) r.multipliers.clear();
     r.status = have_bound && best_cost <= bound + 1e-9 ? SolveStatus::Optimal
                : term.timed_out()        ? SolveStatus::TimeLimit
                                          : SolveStatus::Feasible;

@@ -9,6 +9,7 @@ const std::vector<SolverEntry>& solver_registry() {
       lambda_greedy_entry(),
       alternating_lambda_entry(),
       ilp_cbc_entry(),
+      exact_entry(),
       lp_ipopt_entry(),
       lagrangian_entry(),
       local_search_entry(),

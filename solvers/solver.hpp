@@ -129,6 +129,11 @@ struct SolverResult {
   SolveStatus status = SolveStatus::Error;
   std::vector<ViewId> selected;          // in selection order
   std::optional<double> lower_bound;
+  // Lagrangian multipliers u >= 0 by face of the solver's instance (empty:
+  // none) that certify lower_bound or part of it (solution.hpp,
+  // BoundCertificate); run_solver maps them to the original faces.
+  std::vector<double> multipliers;
+  std::string bound_proof;  // the search that proves lower_bound beyond L(u); "" when L(u) does
   nlohmann::json extra = nlohmann::json::object();
 };
 

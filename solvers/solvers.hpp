@@ -15,6 +15,7 @@ SolverEntry lp_ipopt_entry();
 SolverEntry annealing_entry();
 SolverEntry lagrangian_entry();
 SolverEntry local_search_entry();
+SolverEntry exact_entry();
 SolverEntry rl_sarsa_entry();
 SolverEntry rl_watkins_q_entry();
 SolverEntry rl_td_entry();
@@ -31,7 +32,19 @@ bool pruned_greedy(const Problem& p, CoverState& s, Progress& progress);
 // ties by id): the selection order recorded for solvers that find a set.
 std::vector<ViewId> greedy_ordering(const Instance& inst, std::vector<ViewId> views);
 
+// CBC's branch and cut on the cover model (solvers/cover_model.hpp), started
+// from the feasible cover `start` (kept when CBC finds nothing better), in a
+// child process under the deadline; the root LP's duals certify its bound.
+SolverResult branch_and_cut(const Problem& p, const CoverState& start, int threads, int log, const Termination& term,
+                            Progress& progress);
+
 // All costs integral: then any lower bound may be rounded up.
 bool integral_costs(const Instance& inst);
+
+// `method` when `bound` exceeds what the multipliers certify (L(u), rounded
+// up for integral costs; nothing without multipliers), else "": the value of
+// SolverResult::bound_proof for a bound found by a search.
+std::string proof_beyond(const Instance& inst, double rcc, const std::vector<double>& multipliers, double bound,
+                         const std::string& method);
 
 }  // namespace vp

@@ -185,10 +185,11 @@ int verify(const VerifyArgs& a) {
   Solution sol = read_solution(a.solution);
   Verdict v = verify(inst, sol);
   if (!a.quiet) {
-    if (v.ok)
+    if (v.ok) {
       fmt::print("OK: {} views, objective {}, coverage {:.6f} (rcc {}), solver {}\n", sol.selected.size(), v.objective,
                  v.coverage, sol.rcc, sol.solver);
-    else
+      if (sol.lower_bound) fmt::print("    lower bound {}: {}\n", *sol.lower_bound, v.bound_note);
+    } else
       for (const auto& p : v.problems) fmt::print("FAIL: {}: {}\n", a.solution, p);
   }
   return v.ok ? kExitOk : kExitFailed;

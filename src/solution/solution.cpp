@@ -50,6 +50,12 @@ nlohmann::json to_json(const Solution& s) {
   j["coverage"] = s.coverage;
   j["rcc"] = s.rcc;
   j["lower_bound"] = s.lower_bound ? nlohmann::json(*s.lower_bound) : nlohmann::json(nullptr);
+  if (s.certificate) {
+    auto mult = nlohmann::json::array();
+    for (const auto& [f, u] : s.certificate->multipliers) mult.push_back({f.value(), u});
+    j["bound_certificate"] = {{"kind", "lagrangian"}, {"value", s.certificate->value}, {"multipliers", mult}};
+  }
+  if (!s.bound_proof.empty()) j["bound_proof"] = s.bound_proof;
   j["time_s"] = s.time_s;
   auto tr = nlohmann::json::array();
   for (const auto& p : s.trace)
@@ -63,6 +69,30 @@ void drop_measurements(Solution& s) {
   s.time_s = 0;
   for (auto& p : s.trace) p.time_s = 0;
   s.extra.erase("timing");
+}
+
+template <class Bad>
+static BoundCertificate certificate_from_json(const nlohmann::json& c, const Bad& bad) {
+  const char* field = "bound_certificate";
+  if (!c.is_object()) bad(field, "must be an object");
+  if (!c.contains("kind") || c["kind"] != "lagrangian") bad(field, "kind must be \"lagrangian\"");
+  if (!c.contains("value") || !c["value"].is_number() || !std::isfinite(c["value"].get<double>()))
+    bad(field, "value must be a finite number");
+  if (!c.contains("multipliers") || !c["multipliers"].is_array()) bad(field, "multipliers must be an array");
+  BoundCertificate cert;
+  cert.value = c["value"].get<double>();
+  const auto& mult = c["multipliers"];
+  for (std::size_t k = 0; k < mult.size(); ++k) {
+    const auto& e = mult[k];
+    if (!e.is_array() || e.size() != 2 || !e[0].is_number_integer() || !e[1].is_number())
+      bad(field, fmt::format("multiplier {} is not [face, value]", k));
+    const auto f = e[0].get<std::int64_t>();
+    const double u = e[1].get<double>();
+    if (f < 0 || f > std::numeric_limits<std::int32_t>::max()) bad(field, fmt::format("multiplier {}: face {} is not a valid id", k, f));
+    if (!std::isfinite(u) || u < 0) bad(field, fmt::format("multiplier {}: value {} is not finite and >= 0", k, u));
+    cert.multipliers.emplace_back(FaceId(static_cast<std::int32_t>(f)), u);
+  }
+  return cert;
 }
 
 Solution solution_from_json(const nlohmann::json& j, const std::string& src) {
@@ -118,8 +148,14 @@ Solution solution_from_json(const nlohmann::json& j, const std::string& src) {
     s.lower_bound = lb.get<double>();
   }
   s.time_s = num("time_s");
+  if (j.contains("bound_certificate")) s.certificate = certificate_from_json(j["bound_certificate"], bad);
+  if (j.contains("bound_proof")) {
+    if (!j["bound_proof"].is_string()) bad("bound_proof", "must be a string");
+    s.bound_proof = j["bound_proof"].get<std::string>();
+  }
   static const char* known[] = {"format", "instance", "instance_fingerprint", "solver", "params", "seed", "status",
-                                "selected", "objective", "coverage", "rcc", "lower_bound", "time_s", "trace"};
+                                "selected", "objective", "coverage", "rcc", "lower_bound", "time_s", "trace",
+                                "bound_certificate", "bound_proof"};
   for (const auto& [k, v] : j.items())
     if (std::find(std::begin(known), std::end(known), k) == std::end(known)) s.extra[k] = v;
   if (j.contains("trace") && j["trace"].is_array())

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/ids.hpp"
@@ -21,6 +22,19 @@ struct TracePoint {
   std::optional<double> bound;       // best lower bound so far
 };
 
+// What proves a lower bound that can be checked without the solver: Lagrangian
+// multipliers u >= 0 of the coverage rows, one per face (sparse: the faces
+// with u_i > 0). Any such u gives the bound (Lagrangian relaxation of the
+// coverage rows, x in [0,1]):
+//   L(u) = sum_j min(0, c_j - sum_{i in S_j} u_i) + min { u^T y : a^T y >= R, 0 <= y <= 1 }
+// with R the verifier's coverage target (solution/verify.hpp); at rcc = 1
+// every y_i = 1 and the second term is sum_i u_i. For an LP dual solution
+// (sum_{i in S_j} u_i <= c_j) it is the LP bound. Rounded up for integral costs.
+struct BoundCertificate {
+  std::vector<std::pair<FaceId, double>> multipliers;
+  double value = 0;  // L(u) as the solver computed it (before rounding)
+};
+
 struct Solution {
   std::string instance;              // instance name or path
   std::string instance_fingerprint;
@@ -33,6 +47,11 @@ struct Solution {
   double coverage = 0;               // covered fraction of the coverable weight
   double rcc = 1.0;
   std::optional<double> lower_bound;
+  std::optional<BoundCertificate> certificate;  // proves lower_bound up to its value (rounded up)
+  // What proves lower_bound beyond the certificate: "" when the certificate
+  // alone does, else the search that proved it (e.g. "sat (CaDiCaL)",
+  // "branch-and-cut (CBC)"); such proofs are re-proved in the tests.
+  std::string bound_proof;
   double time_s = 0;
   std::vector<TracePoint> trace;
   nlohmann::json extra = nlohmann::json::object();  // solver-specific fields (e.g. best_during_training)

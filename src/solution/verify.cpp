@@ -2,13 +2,89 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace vp {
 
 bool meets_target(double covered, double coverable, double rcc) {
   return covered >= rcc * coverable * (1.0 - kCoverageTolerance);
 }
+
+double lagrangian_bound(const Instance& inst, double rcc, const std::vector<double>& u) {
+  double bound = 0;
+  for (std::size_t j = 0; j < inst.num_views(); ++j) {
+    double reduced = inst.view_cost[j];
+    for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) reduced -= u[f.index()];
+    bound += std::min(0.0, reduced);
+  }
+  // min { u^T y : a^T y >= R, 0 <= y <= 1 }: the fractional knapsack, faces
+  // taken by u_i / a_i ascending (weightless faces never help: y_i = 0).
+  const double required = rcc * inst.coverable_weight() * (1.0 - kCoverageTolerance);
+  std::vector<std::int32_t> order;
+  for (std::size_t i = 0; i < inst.num_faces(); ++i)
+    if (inst.coverable(FaceId(static_cast<std::int32_t>(i))) && inst.face_weight[i] > 0)
+      order.push_back(static_cast<std::int32_t>(i));
+  std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+    const double ra = u[a] / inst.face_weight[a], rb = u[b] / inst.face_weight[b];
+    return ra != rb ? ra < rb : a < b;
+  });
+  double need = required;
+  for (auto i : order) {
+    if (need <= 0) break;
+    const double w = inst.face_weight[i];
+    const double y = w <= need ? 1.0 : need / w;
+    need -= w * y;
+    bound += u[i] * y;
+  }
+  return bound;
+}
+
+namespace {
+bool integral(const std::vector<double>& costs) {
+  return std::all_of(costs.begin(), costs.end(), [](double c) { return c == std::floor(c); });
+}
+
+// Checks the certificate and the claimed bound against it; fills the verdict's
+// certified_bound and bound_note.
+void check_bound(const Instance& inst, const Solution& sol, double objective, Verdict& v) {
+  auto problem = [&](std::string s) { v.problems.push_back(std::move(s)); };
+  if (sol.certificate) {
+    std::vector<double> u(inst.num_faces(), 0.0);
+    bool ids_ok = true;
+    for (const auto& [f, value] : sol.certificate->multipliers) {
+      if (f.value() < 0 || f.index() >= inst.num_faces()) {
+        problem(fmt::format("bound certificate names face {} (instance has {} faces)", f.value(), inst.num_faces()));
+        ids_ok = false;
+        break;
+      }
+      u[f.index()] += value;
+    }
+    if (ids_ok) {
+      const double bound = lagrangian_bound(inst, sol.rcc, u);
+      if (std::abs(bound - sol.certificate->value) > 1e-6 * std::max(1.0, std::abs(bound)))
+        problem(fmt::format("bound certificate records L(u) = {}, recomputed {}", sol.certificate->value, bound));
+      v.certified_bound = integral(inst.view_cost) ? std::ceil(bound - 1e-6) : bound;
+    }
+  }
+  if (!sol.lower_bound) return;
+  const double lb = *sol.lower_bound;
+  if (lb > objective * (1 + 1e-9) + 1e-9) problem(fmt::format("lower bound {} exceeds the objective {}", lb, objective));
+  if (v.certified_bound && lb <= *v.certified_bound + 1e-9 * std::max(1.0, std::abs(*v.certified_bound))) {
+    v.bound_note = fmt::format("certified by the Lagrangian multipliers (L(u) proves {})", *v.certified_bound);
+  } else if (!sol.bound_proof.empty()) {
+    v.bound_note = v.certified_bound ? fmt::format("proven by {} (the multipliers alone prove {})", sol.bound_proof,
+                                                   *v.certified_bound)
+                                     : fmt::format("proven by {}", sol.bound_proof);
+  } else if (v.certified_bound) {
+    problem(fmt::format("lower bound {} is not certified: its multipliers prove only {}, and no search proof is named",
+                        lb, *v.certified_bound));
+  } else {
+    problem(fmt::format("lower bound {} comes with neither a certificate nor a named proof", lb));
+  }
+}
+}  // namespace
 
 Verdict verify(const Instance& inst, const Solution& sol) {
   Verdict v;
@@ -43,8 +119,11 @@ Verdict verify(const Instance& inst, const Solution& sol) {
       problem(fmt::format("objective {} recorded, {} recomputed", sol.objective, v.objective));
     if (std::abs(v.coverage - sol.coverage) > 1e-6)
       problem(fmt::format("coverage {} recorded, {} recomputed", sol.coverage, v.coverage));
-    if (sol.lower_bound && *sol.lower_bound > v.objective * (1 + 1e-9) + 1e-9)
-      problem(fmt::format("lower bound {} exceeds the objective {}", *sol.lower_bound, v.objective));
+    check_bound(inst, sol, v.objective, v);
+    if (sol.status == SolveStatus::Optimal &&
+        !(sol.lower_bound && *sol.lower_bound >= v.objective * (1 - 1e-9) - 1e-9))
+      problem(fmt::format("status optimal, but the lower bound ({}) does not reach the objective {}",
+                          sol.lower_bound ? fmt::format("{}", *sol.lower_bound) : "none", v.objective));
   } else if (feasible_status) {
     if (!(inst.coverable_weight() == 0)) problem("status claims a solution but no view is selected");
   } else {

@@ -1,6 +1,7 @@
 // The independent verifier: recomputes coverage and objective of a solution
 // from the instance alone, sharing no code with the solvers' bookkeeping.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,9 @@ struct Verdict {
   double objective = 0;       // recomputed sum of costs
   double coverage = 0;        // recomputed covered fraction of the coverable weight
   double covered_weight = 0;
-  std::vector<std::string> problems;  // empty when ok
+  std::optional<double> certified_bound;  // what the bound certificate proves (rounded up for integral costs)
+  std::string bound_note;                 // how the lower bound is proven (empty without a bound)
+  std::vector<std::string> problems;      // empty when ok
 };
 
 // Relative tolerance on the coverage target: areas summed in another order
@@ -23,6 +26,10 @@ inline constexpr double kCoverageTolerance = 1e-9;
 
 // The target is met when covered >= rcc * coverable * (1 - tolerance).
 bool meets_target(double covered_weight, double coverable_weight, double rcc);
+
+// The bound L(u) that multipliers u >= 0 (one per face) prove for target rcc
+// (solution.hpp, BoundCertificate), before rounding. Any u gives a valid bound.
+double lagrangian_bound(const Instance& inst, double rcc, const std::vector<double>& u);
 
 Verdict verify(const Instance& inst, const Solution& sol);
 

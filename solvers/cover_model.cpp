@@ -1,0 +1,134 @@
+#include "solvers/cover_model.hpp"
+
+#include <CoinFinite.hpp>
+#include <CoinLpIO.hpp>
+#include <CoinMpsIO.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "solution/verify.hpp"
+
+namespace vp {
+
+CoverModel build_cover_model(const Instance& inst, double rcc) {
+  CoverModel m;
+  m.views = static_cast<int>(inst.num_views());
+  m.partial = rcc < 1.0;
+  m.required = rcc * inst.coverable_weight() * (1.0 - kCoverageTolerance);
+  for (std::size_t i = 0; i < inst.num_faces(); ++i)
+    if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) m.faces.push_back(static_cast<int>(i));
+  const int ny = m.partial ? static_cast<int>(m.faces.size()) : 0;
+  // Row-ordered CSR arrays, handed to CoinPackedMatrix in one call
+  // (appending rows one by one is quadratic in CoinUtils).
+  std::vector<double> elem;
+  std::vector<int> ind, len;
+  std::vector<CoinBigIndex> starts;
+  for (std::size_t k = 0; k < m.faces.size(); ++k) {
+    starts.push_back(static_cast<CoinBigIndex>(ind.size()));
+    for (ViewId v : inst.views_of(FaceId(m.faces[k]))) {
+      ind.push_back(v.value());
+      elem.push_back(m.partial ? -1.0 : 1.0);
+    }
+    if (m.partial) {
+      ind.push_back(m.views + static_cast<int>(k));
+      elem.push_back(1.0);
+      m.row_lo.push_back(-COIN_DBL_MAX);
+      m.row_hi.push_back(0.0);
+    } else {
+      m.row_lo.push_back(1.0);
+      m.row_hi.push_back(COIN_DBL_MAX);
+    }
+    len.push_back(static_cast<int>(ind.size() - static_cast<std::size_t>(starts.back())));
+  }
+  if (m.partial) {
+    starts.push_back(static_cast<CoinBigIndex>(ind.size()));
+    for (int k = 0; k < ny; ++k) {
+      ind.push_back(m.views + k);
+      elem.push_back(inst.face_weight[m.faces[k]]);
+    }
+    len.push_back(ny);
+    m.row_lo.push_back(m.required);
+    m.row_hi.push_back(COIN_DBL_MAX);
+  }
+  const int ncols = m.views + ny;
+  m.matrix = CoinPackedMatrix(false, ncols, static_cast<int>(starts.size()), static_cast<CoinBigIndex>(ind.size()),
+                              elem.data(), ind.data(), starts.data(), len.data());
+  m.col_lo.assign(ncols, 0.0);
+  m.col_hi.assign(ncols, 1.0);
+  m.obj.assign(ncols, 0.0);
+  m.integer.assign(ncols, 0);
+  for (int j = 0; j < m.views; ++j) {
+    m.obj[j] = inst.view_cost[j];
+    m.integer[j] = 1;
+  }
+  return m;
+}
+
+namespace {
+std::vector<std::string> column_names(const CoverModel& m) {
+  std::vector<std::string> names;
+  for (int j = 0; j < m.views; ++j) names.push_back(fmt::format("x{}", j));
+  if (m.partial)
+    for (int f : m.faces) names.push_back(fmt::format("y{}", f));
+  return names;
+}
+std::vector<std::string> row_names(const CoverModel& m) {
+  std::vector<std::string> names;
+  for (int f : m.faces) names.push_back(fmt::format("{}{}", m.partial ? "link" : "cover", f));
+  if (m.partial) names.push_back("coverage");
+  return names;
+}
+std::vector<const char*> pointers(const std::vector<std::string>& names) {
+  std::vector<const char*> p;
+  for (const auto& s : names) p.push_back(s.c_str());
+  return p;
+}
+}  // namespace
+
+void write_cover_model(const Instance& inst, double rcc, ModelFormat format, const std::string& path) {
+  if (!(rcc > 0 && rcc <= 1)) throw InputError(path, "", fmt::format("--rcc {} must be in (0, 1]", rcc));
+  if (inst.num_coverable() == 0 || !(inst.coverable_weight() > 0))
+    throw InputError(path, "", "the instance cannot be covered: no view sees a face of positive weight");
+  const CoverModel m = build_cover_model(inst, rcc);
+  const auto cols = column_names(m), rows = row_names(m);
+  // CoinUtils writes to a file name: a temporary beside `path`, renamed over
+  // it once complete (as write_file_atomic does for streams).
+  const std::string tmp = fmt::format("{}.tmp-{}", path, ::getpid());
+  int rc = 0;
+  if (format == ModelFormat::Mps) {
+    CoinMpsIO io;
+    io.messageHandler()->setLogLevel(0);
+    io.setProblemName("vpbench");
+    io.setMpsData(m.matrix, COIN_DBL_MAX, m.col_lo.data(), m.col_hi.data(), m.obj.data(), m.integer.data(),
+                  m.row_lo.data(), m.row_hi.data(), cols, rows);
+    rc = io.writeMps(tmp.c_str(), 0, 1, 2);  // formatType 1: values with full precision
+  } else {
+    CoinLpIO io;
+    io.messageHandler()->setLogLevel(0);
+    io.setDecimals(17);
+    io.setEpsilon(0.0);  // write every coefficient as it is (no snapping to integers)
+    io.setNumberAcross(8);
+    io.setLpDataWithoutRowAndColNames(m.matrix, m.col_lo.data(), m.col_hi.data(), m.obj.data(), m.integer.data(),
+                                      m.row_lo.data(), m.row_hi.data());
+    auto row_ptrs = pointers(rows), col_ptrs = pointers(cols);
+    row_ptrs.push_back("cost");  // CoinLpIO takes the objective's name after the rows'
+    io.setLpDataRowAndColNames(row_ptrs.data(), col_ptrs.data());
+    rc = io.writeLp(tmp.c_str(), true) == 1 ? 0 : 1;
+  }
+  std::error_code ec;
+  if (rc != 0 || !std::filesystem::exists(tmp, ec)) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(path, "", "could not write the model file");
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(path, "", fmt::format("could not write: {}", ec.message()));
+  }
+}
+
+}  // namespace vp

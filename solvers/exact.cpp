@@ -1,0 +1,261 @@
+// The exact solver: the optimum with its proof, or else the best cover found
+// and a lower bound, both verified (anytime: a run ended by its time limit
+// returns what it has). On the reduced instance (solvers/reduce.hpp: merged and
+// dominated rows, dominated columns, independent components), in three steps:
+//  1. An upper bound: pruned greedy, then row-weighting local search (RWLS,
+//     Gao, Weise & Li 2015) for a share of the time.
+//  2. A certified lower bound: the LP relaxation by Clp's dual simplex. Its
+//     row duals are the multipliers of the bound certificate (solution.hpp),
+//     which `vpbench verify` re-evaluates.
+//  3. The proof, by `method`:
+//     - sat (every cost equal, rcc = 1): linear search from below on the
+//       number of views with a CDCL SAT solver (CaDiCaL; Biere et al.
+//       2020). Clauses: one per row, "some view that sees face i is chosen";
+//       the count of chosen views by Sinz's sequential counter (Sinz 2005,
+//       "Towards an optimal CNF encoding of Boolean cardinality constraints").
+//       "At most k views?" is asked with the counter's output k+1 false
+//       (a fresh solver for each k), for k = LB, LB+1, ...: each UNSAT proves the
+//       bound k+1, and the first SAT answer is an optimal cover (the
+//       lower-bounding linear search of SAT-based MaxSAT solvers). The
+//       unit-cost set cover is a minimum hitting set, for which core-guided
+//       and implicit-hitting-set MaxSAT methods are the state of the art
+//       (Davies & Bacchus 2011; Morgado et al. 2014); on the rows of a view
+//       planning instance (every row a short clause of the views that see one
+//       face) CDCL on the direct encoding refutes k directly.
+//     - cbc: CBC's branch and cut (ilp-cbc) from the local-search cover; for
+//       weighted costs, where a cardinality does not express the objective,
+//       and for partial cover (rcc < 1), whose coverage row is a knapsack over
+//       real face areas. There the proof is CBC's, with the LP bound as the
+//       certificate: partial cover is the weaker case.
+#include <ClpSimplex.hpp>
+#include <OsiClpSolverInterface.hpp>
+#include <cadical.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "solution/verify.hpp"
+#include "solvers/cover_model.hpp"
+#include "solvers/coverage.hpp"
+#include "solvers/solvers.hpp"
+
+namespace vp {
+
+namespace {
+
+// CaDiCaL polls this between its steps: the run's deadline or Ctrl-C end the
+// search (the answer is then "unknown").
+class Deadline final : public CaDiCaL::Terminator {
+ public:
+  explicit Deadline(const Termination& term) : term_(term) {}
+  bool terminate() override { return term_.stop(); }
+
+ private:
+  const Termination& term_;
+};
+
+// The rows as clauses and a sequential counter over the views up to `width`:
+// register s(i, c) (c = 1..width) is implied true when at least c of the
+// first i views are chosen, so "s(n, k+1) false" allows at most k.
+class CardinalitySat {
+ public:
+  CardinalitySat(const Instance& inst, int width)
+      : n_(static_cast<int>(inst.num_views())), width_(std::max(1, width)) {
+    for (std::size_t i = 0; i < inst.num_faces(); ++i) {
+      const auto views = inst.views_of(FaceId(static_cast<std::int32_t>(i)));
+      if (views.empty()) continue;
+      for (ViewId v : views) sat_.add(x(v.value()));
+      sat_.add(0);
+    }
+    for (int i = 1; i <= n_; ++i) {
+      clause({-x(i - 1), reg(i, 1)});
+      if (i == 1) {
+        for (int c = 2; c <= width_; ++c) clause({-reg(1, c)});
+        continue;
+      }
+      clause({-reg(i - 1, 1), reg(i, 1)});
+      for (int c = 2; c <= width_; ++c) {
+        clause({-x(i - 1), -reg(i - 1, c - 1), reg(i, c)});
+        clause({-reg(i - 1, c), reg(i, c)});
+      }
+    }
+  }
+
+  // "A cover of at most k views?" (k < width: the counter's output k+1 is
+  // made false): 10 yes (cover filled), 20 no, 0 stopped.
+  int at_most(int k, const Termination& term, std::vector<ViewId>& cover) {
+    Deadline deadline(term);
+    sat_.connect_terminator(&deadline);
+    if (k < width_) clause({-reg(n_, k + 1)});
+    const int res = sat_.solve();
+    sat_.disconnect_terminator();
+    if (res == 10) {
+      cover.clear();
+      for (int j = 0; j < n_; ++j)
+        if (sat_.val(x(j)) > 0) cover.push_back(ViewId(j));
+    }
+    return res;
+  }
+
+ private:
+  int x(int j) const { return j + 1; }
+  int reg(int i, int c) const { return n_ + (i - 1) * width_ + c; }
+  void clause(std::initializer_list<int> lits) {
+    for (int l : lits) sat_.add(l);
+    sat_.add(0);
+  }
+  int n_, width_;
+  CaDiCaL::Solver sat_;
+};
+
+// The LP relaxation by Clp's dual simplex within the time left: its value and
+// the row duals as multipliers by face (empty when Clp did not finish).
+std::vector<double> lp_multipliers(const Problem& p, const Termination& term, double& lp_value) {
+  const CoverModel model = build_cover_model(p.inst, p.rcc);
+  OsiClpSolverInterface lp;
+  lp.messageHandler()->setLogLevel(0);
+  lp.getModelPtr()->setLogLevel(0);
+  lp.loadProblem(model.matrix, model.col_lo.data(), model.col_hi.data(), model.obj.data(), model.row_lo.data(),
+                 model.row_hi.data());
+  lp.getModelPtr()->setMaximumSeconds(std::max(0.01, term.remaining()));
+  lp.initialSolve();
+  if (!lp.isProvenOptimal()) return {};
+  lp_value = lp.getObjValue();
+  const double* price = lp.getRowPrice();
+  std::vector<double> u(p.inst.num_faces(), 0.0);
+  for (std::size_t k = 0; k < model.faces.size(); ++k)
+    u[model.faces[k]] = std::max(0.0, model.partial ? -price[k] : price[k]);
+  return u;
+}
+
+bool equal_costs(const Instance& inst) {
+  return std::all_of(inst.view_cost.begin(), inst.view_cost.end(), [&](double c) { return c == inst.view_cost[0]; });
+}
+
+class Exact final : public Solver {
+ public:
+  SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
+    SolverResult r;
+    CoverState best(p.inst);
+    if (!warm_start(p, params, term, progress, best)) {
+      r.status = SolveStatus::Infeasible;
+      return r;
+    }
+    double lp_value = 0;
+    r.multipliers = lp_multipliers(p, term, lp_value);
+    const bool integral = integral_costs(p.inst);
+    double lb = 0;
+    if (!r.multipliers.empty()) {
+      lb = lagrangian_bound(p.inst, p.rcc, r.multipliers);
+      if (integral) lb = std::ceil(lb - 1e-6);
+      progress.bound(lb, fmt::format("LP relaxation {:.6g} (Clp)", lp_value));
+      r.extra["lp_objective"] = lp_value;
+    }
+    const std::string method = choose_method(p, params.get_string("method"));
+    r.extra["method"] = method;
+    if (method == "cbc") return with_cbc(p, params, term, progress, best, std::move(r));
+    return with_sat(p, term, progress, best, lb, std::move(r));
+  }
+
+ private:
+  static std::string choose_method(const Problem& p, const std::string& method) {
+    const bool sat_applies = p.rcc >= 1.0 && equal_costs(p.inst);
+    if (method == "auto") return sat_applies ? "sat" : "cbc";
+    if (method == "sat" && !sat_applies)
+      throw InputError("", "", "--param method=sat needs rcc 1 and equal view costs (use cbc or auto)");
+    if (method != "sat" && method != "cbc")
+      throw InputError("", "", fmt::format("--param method={}: expected auto, sat or cbc", method));
+    return method;
+  }
+
+  // Pruned greedy, then RWLS for warm_share of the time; `best` is left holding
+  // the better cover.
+  static bool warm_start(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress,
+                         CoverState& best) {
+    if (!pruned_greedy(p, best, progress)) return false;
+    const double share = params.get_real("warm_share");
+    if (share <= 0) return true;
+    Termination warm(std::max(0.01, share * term.remaining()), -1, -1, term.external());
+    const SolverEntry& ls = find_solver("local-search");
+    Progress quiet(warm, false);
+    SolverResult found = ls.make()->solve(p, ParamSet::parse(ls.info, {}), warm, quiet);
+    CoverState s(p.inst);
+    for (ViewId v : found.selected) s.select(v);
+    if (s.covered() >= p.required && s.cost() < best.cost()) {
+      best.clear();
+      for (ViewId v : found.selected) best.select(v);
+      progress.improved(best.cost(), "local search (RWLS)");
+    }
+    return true;
+  }
+
+  static SolverResult with_cbc(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress,
+                               const CoverState& best, SolverResult r) {
+    SolverResult cbc = branch_and_cut(p, best, static_cast<int>(params.get_int("threads")), 0, term, progress);
+    cbc.extra.update(r.extra);
+    if (cbc.multipliers.empty()) cbc.multipliers = std::move(r.multipliers);
+    if (cbc.lower_bound)
+      cbc.bound_proof = proof_beyond(p.inst, p.rcc, cbc.multipliers, *cbc.lower_bound, "branch-and-cut (CBC)");
+    return cbc;
+  }
+
+  static SolverResult with_sat(const Problem& p, const Termination& term, Progress& progress, const CoverState& best,
+                               double lb, SolverResult r) {
+    const double unit = p.inst.view_cost.empty() ? 1.0 : p.inst.view_cost[0];
+    const int upper = static_cast<int>(std::llround(best.cost() / unit));
+    int k = std::max(1, static_cast<int>(std::ceil(lb / unit - 1e-9)));
+    std::vector<ViewId> answer = best.order();
+    bool proven = k >= upper;
+    std::vector<ViewId> cover;
+    int calls = 0;
+    while (!proven && k < upper && !term.stop()) {
+      // A fresh solver for each k, its counter only k + 1 wide with the
+      // bound as a unit clause: faster than one incremental solver asked
+      // under assumptions (docs/performance.md, "exact").
+      CardinalitySat sat(p.inst, k + 1);
+      const int res = sat.at_most(k, term, cover);
+      ++calls;
+      if (res == 20) {
+        ++k;
+        progress.bound(k * unit, fmt::format("SAT: no cover of {} views", k - 1));
+        r.bound_proof = "sat (CaDiCaL)";
+        proven = k >= upper;
+      } else if (res == 10) {
+        answer = greedy_ordering(p.inst, cover);
+        progress.improved(static_cast<double>(answer.size()) * unit, fmt::format("SAT: a cover of {} views", k));
+        proven = true;
+      } else {
+        break;
+      }
+    }
+    const double cost = static_cast<double>(answer.size()) * unit;
+    r.selected = answer;
+    r.lower_bound = proven ? cost : std::min(cost, k * unit);
+    if (proven && r.bound_proof.empty())
+      r.bound_proof = proof_beyond(p.inst, p.rcc, r.multipliers, cost, "sat (CaDiCaL)");
+    r.status = proven ? SolveStatus::Optimal : term.timed_out() ? SolveStatus::TimeLimit : SolveStatus::Feasible;
+    r.extra["sat_calls"] = calls;
+    return r;
+  }
+};
+}  // namespace
+
+SolverEntry exact_entry() {
+  SolverInfo info{"exact",
+                  "proves the optimum or returns its best cover with a certified bound: local-search upper bound, LP "
+                  "lower bound (Clp, dual certificate), then a SAT linear search on the view count (CaDiCaL, unit "
+                  "costs at full cover) or CBC branch and cut (weighted costs, partial cover)",
+                  "Sinz 2005 (sequential counter); Biere et al. 2020 (CaDiCaL); Gao, Weise & Li 2015 (RWLS); "
+                  "COIN-OR Clp/CBC",
+                  {{"method", ParamType::String, "auto", 0, 0,
+                    "auto (sat at rcc 1 with equal costs, else cbc), sat, or cbc"},
+                   {"warm_share", ParamType::Real, "0.05", 0, 0.9,
+                    "share of the time for the local-search upper bound before the proof"},
+                   {"threads", ParamType::Int, "1", 1, 64, "CBC threads (method cbc)"}},
+                  {true, true, true, false, true}};
+  return {info, [] { return std::make_unique<Exact>(); }};
+}
+
+}  // namespace vp
