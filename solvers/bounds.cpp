@@ -19,4 +19,20 @@ std::string proof_beyond(const Instance& inst, double rcc, const std::vector<dou
   return bound > certified + 1e-9 * std::max(1.0, std::abs(certified)) ? method : "";
 }
 
+std::vector<ViewId> excluded_by_reduced_cost(const Instance& inst, double rcc, const std::vector<double>& u,
+                                             double limit) {
+  std::vector<ViewId> out;
+  if (u.size() != inst.num_faces()) return out;
+  const double base = lagrangian_bound(inst, rcc, u);
+  const bool integral = integral_costs(inst);
+  for (std::size_t j = 0; j < inst.num_views(); ++j) {
+    double reduced = inst.view_cost[j];
+    for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) reduced -= u[f.index()];
+    double with_j = base + std::max(0.0, reduced);
+    if (integral) with_j = std::ceil(with_j - 1e-6);
+    if (with_j > limit + 1e-9 * std::max(1.0, std::abs(limit))) out.push_back(ViewId(static_cast<std::int32_t>(j)));
+  }
+  return out;
+}
+
 }  // namespace vp

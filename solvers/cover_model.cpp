@@ -3,6 +3,7 @@
 #include <CoinFinite.hpp>
 #include <CoinLpIO.hpp>
 #include <CoinMpsIO.hpp>
+#include <OsiClpSolverInterface.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "solution/verify.hpp"
+#include "solvers/solvers.hpp"
 
 namespace vp {
 
@@ -68,6 +70,27 @@ CoverModel build_cover_model(const Instance& inst, double rcc) {
   return m;
 }
 
+std::optional<LpBound> lp_bound(const Instance& inst, double rcc, double seconds) {
+  const CoverModel model = build_cover_model(inst, rcc);
+  OsiClpSolverInterface lp;
+  lp.messageHandler()->setLogLevel(0);
+  lp.getModelPtr()->setLogLevel(0);
+  lp.loadProblem(model.matrix, model.col_lo.data(), model.col_hi.data(), model.obj.data(), model.row_lo.data(),
+                 model.row_hi.data());
+  lp.getModelPtr()->setMaximumSeconds(std::max(0.01, seconds));
+  lp.initialSolve();
+  if (!lp.isProvenOptimal()) return std::nullopt;
+  LpBound b;
+  b.value = lp.getObjValue();
+  const double* price = lp.getRowPrice();
+  b.multipliers.assign(inst.num_faces(), 0.0);
+  // >= rows of full cover have duals >= 0; the linking rows y_i - sum x <= 0
+  // of partial cover have duals <= 0, negated.
+  for (std::size_t k = 0; k < model.faces.size(); ++k)
+    b.multipliers[model.faces[k]] = std::max(0.0, model.partial ? -price[k] : price[k]);
+  return b;
+}
+
 namespace {
 std::vector<std::string> column_names(const CoverModel& m) {
   std::vector<std::string> names;
@@ -117,7 +140,7 @@ void write_cover_model(const Instance& inst, double rcc, ModelFormat format, con
     auto row_ptrs = pointers(rows), col_ptrs = pointers(cols);
     row_ptrs.push_back("cost");  // CoinLpIO takes the objective's name after the rows'
     io.setLpDataRowAndColNames(row_ptrs.data(), col_ptrs.data());
-    rc = io.writeLp(tmp.c_str(), true) == 1 ? 0 : 1;
+    rc = io.writeLp(tmp.c_str(), true);  // 0 on success
   }
   std::error_code ec;
   if (rc != 0 || !std::filesystem::exists(tmp, ec)) {

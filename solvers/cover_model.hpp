@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "instance/instance.hpp"
+#include "solvers/model_export.hpp"
 
 namespace vp {
 
@@ -32,11 +33,5 @@ struct CoverModel {
 
 CoverModel build_cover_model(const Instance& inst, double rcc);
 
-enum class ModelFormat { Mps, Lp };
-
-// Writes the model (names x<j>, y<i>, cover<i> / link<i>, coverage; i and j
-// are the instance's face and view ids) atomically. InputError when rcc is
-// outside (0, 1] or nothing is coverable.
-void write_cover_model(const Instance& inst, double rcc, ModelFormat format, const std::string& path);
 
 }  // namespace vp

@@ -2,11 +2,14 @@
 // and a lower bound, both verified (anytime: a run ended by its time limit
 // returns what it has). On the reduced instance (solvers/reduce.hpp: merged and
 // dominated rows, dominated columns, independent components), in three steps:
-//  1. An upper bound: pruned greedy, then row-weighting local search (RWLS,
-//     Gao, Weise & Li 2015) for a share of the time.
-//  2. A certified lower bound: the LP relaxation by Clp's dual simplex. Its
-//     row duals are the multipliers of the bound certificate (solution.hpp),
-//     which `vpbench verify` re-evaluates.
+//  1. Pruned greedy for a first cover, and a certified lower bound: the LP
+//     relaxation by Clp's dual simplex, whose row duals are the multipliers
+//     of the bound certificate (solution.hpp) that `vpbench verify`
+//     re-evaluates.
+//  2. (method sat) A better cover by row-weighting local search (RWLS, Gao,
+//     Weise & Li 2015) for a share of the time, or until it meets the LP bound.
+//     Reduced-cost fixing: a view whose Lagrangian bound with x_j = 1
+//     exceeds the cost asked for is excluded from that question.
 //  3. The proof, by `method`:
 //     - sat (every cost equal, rcc = 1): linear search from below on the
 //       number of views with a CDCL SAT solver (CaDiCaL; Biere et al.
@@ -27,8 +30,6 @@
 //       and for partial cover (rcc < 1), whose coverage row is a knapsack over
 //       real face areas. There the proof is CBC's, with the LP bound as the
 //       certificate: partial cover is the weaker case.
-#include <ClpSimplex.hpp>
-#include <OsiClpSolverInterface.hpp>
 #include <cadical.hpp>
 #include <fmt/format.h>
 
@@ -83,6 +84,8 @@ class CardinalitySat {
     }
   }
 
+  void exclude(ViewId v) { clause({-x(v.value())}); }
+
   // "A cover of at most k views?" (k < width: the counter's output k+1 is
   // made false): 10 yes (cover filled), 20 no, 0 stopped.
   int at_most(int k, const Termination& term, std::vector<ViewId>& cover) {
@@ -110,26 +113,6 @@ class CardinalitySat {
   CaDiCaL::Solver sat_;
 };
 
-// The LP relaxation by Clp's dual simplex within the time left: its value and
-// the row duals as multipliers by face (empty when Clp did not finish).
-std::vector<double> lp_multipliers(const Problem& p, const Termination& term, double& lp_value) {
-  const CoverModel model = build_cover_model(p.inst, p.rcc);
-  OsiClpSolverInterface lp;
-  lp.messageHandler()->setLogLevel(0);
-  lp.getModelPtr()->setLogLevel(0);
-  lp.loadProblem(model.matrix, model.col_lo.data(), model.col_hi.data(), model.obj.data(), model.row_lo.data(),
-                 model.row_hi.data());
-  lp.getModelPtr()->setMaximumSeconds(std::max(0.01, term.remaining()));
-  lp.initialSolve();
-  if (!lp.isProvenOptimal()) return {};
-  lp_value = lp.getObjValue();
-  const double* price = lp.getRowPrice();
-  std::vector<double> u(p.inst.num_faces(), 0.0);
-  for (std::size_t k = 0; k < model.faces.size(); ++k)
-    u[model.faces[k]] = std::max(0.0, model.partial ? -price[k] : price[k]);
-  return u;
-}
-
 bool equal_costs(const Instance& inst) {
   return std::all_of(inst.view_cost.begin(), inst.view_cost.end(), [&](double c) { return c == inst.view_cost[0]; });
 }
@@ -138,23 +121,25 @@ class Exact final : public Solver {
  public:
   SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
     SolverResult r;
+    const std::string method = choose_method(p, params.get_string("method"));
+    r.extra["method"] = method;
     CoverState best(p.inst);
-    if (!warm_start(p, params, term, progress, best)) {
+    if (!pruned_greedy(p, best, progress)) {
       r.status = SolveStatus::Infeasible;
       return r;
     }
-    double lp_value = 0;
-    r.multipliers = lp_multipliers(p, term, lp_value);
-    const bool integral = integral_costs(p.inst);
     double lb = 0;
-    if (!r.multipliers.empty()) {
+    if (auto lp = lp_bound(p.inst, p.rcc, term.remaining())) {
+      r.multipliers = std::move(lp->multipliers);
       lb = lagrangian_bound(p.inst, p.rcc, r.multipliers);
-      if (integral) lb = std::ceil(lb - 1e-6);
-      progress.bound(lb, fmt::format("LP relaxation {:.6g} (Clp)", lp_value));
-      r.extra["lp_objective"] = lp_value;
+      if (integral_costs(p.inst)) lb = std::ceil(lb - 1e-6);
+      progress.bound(lb, fmt::format("LP relaxation {:.6g} (Clp)", lp->value));
+      r.extra["lp_objective"] = lp->value;
     }
-    const std::string method = choose_method(p, params.get_string("method"));
-    r.extra["method"] = method;
+    // CBC brings its own primal heuristics; the SAT search needs a good
+    // cover first, since each k below it is a question to refute.
+    if (method == "sat" && best.cost() > lb + 1e-9)
+      local_search(p, params.get_real("warm_share"), lb, term, progress, best);
     if (method == "cbc") return with_cbc(p, params, term, progress, best, std::move(r));
     return with_sat(p, term, progress, best, lb, std::move(r));
   }
@@ -170,17 +155,15 @@ class Exact final : public Solver {
     return method;
   }
 
-  // Pruned greedy, then RWLS for warm_share of the time; `best` is left holding
-  // the better cover.
-  static bool warm_start(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress,
-                         CoverState& best) {
-    if (!pruned_greedy(p, best, progress)) return false;
-    const double share = params.get_real("warm_share");
-    if (share <= 0) return true;
-    Termination warm(std::max(0.01, share * term.remaining()), -1, -1, term.external());
+  // RWLS for `share` of the time left, or until it reaches the bound `lb`;
+  // `best` is left holding the better cover.
+  static void local_search(const Problem& p, double share, double lb, const Termination& term, Progress& progress,
+                           CoverState& best) {
+    if (share <= 0) return;
+    Termination warm(std::max(0.01, share * term.remaining()), -1, lb, term.external());
     const SolverEntry& ls = find_solver("local-search");
     Progress quiet(warm, false);
-    SolverResult found = ls.make()->solve(p, ParamSet::parse(ls.info, {}), warm, quiet);
+    const SolverResult found = ls.make()->solve(p, ParamSet::parse(ls.info, {}), warm, quiet);
     CoverState s(p.inst);
     for (ViewId v : found.selected) s.select(v);
     if (s.covered() >= p.required && s.cost() < best.cost()) {
@@ -188,7 +171,6 @@ class Exact final : public Solver {
       for (ViewId v : found.selected) best.select(v);
       progress.improved(best.cost(), "local search (RWLS)");
     }
-    return true;
   }
 
   static SolverResult with_cbc(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress,
@@ -215,11 +197,14 @@ class Exact final : public Solver {
       // bound as a unit clause: faster than one incremental solver asked
       // under assumptions (docs/performance.md, "exact").
       CardinalitySat sat(p.inst, k + 1);
+      const auto excluded = excluded_by_reduced_cost(p.inst, p.rcc, r.multipliers, k * unit);
+      for (ViewId v : excluded) sat.exclude(v);
       const int res = sat.at_most(k, term, cover);
       ++calls;
       if (res == 20) {
         ++k;
-        progress.bound(k * unit, fmt::format("SAT: no cover of {} views", k - 1));
+        progress.bound(k * unit, fmt::format("SAT: no cover of {} views ({} excluded by reduced cost)", k - 1,
+                                             excluded.size()));
         r.bound_proof = "sat (CaDiCaL)";
         proven = k >= upper;
       } else if (res == 10) {
@@ -252,7 +237,7 @@ SolverEntry exact_entry() {
                   {{"method", ParamType::String, "auto", 0, 0,
                     "auto (sat at rcc 1 with equal costs, else cbc), sat, or cbc"},
                    {"warm_share", ParamType::Real, "0.05", 0, 0.9,
-                    "share of the time for the local-search upper bound before the proof"},
+                    "method sat: share of the time for the local-search cover before the proof"},
                    {"threads", ParamType::Int, "1", 1, 64, "CBC threads (method cbc)"}},
                   {true, true, true, false, true}};
   return {info, [] { return std::make_unique<Exact>(); }};

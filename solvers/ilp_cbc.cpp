@@ -155,7 +155,7 @@ SolverResult branch_and_cut(const Problem& p, const CoverState& s, int threads, 
     // means CBC reported none before the deadline (its root LP unfinished on
     // large partial-cover models). Then there is no bound, rather than a
     // vacuous 0.
-    const bool have_bound = bound > 0;
+    bool have_bound = bound > 0;
     if (have_bound && integral_costs(inst)) bound = std::ceil(bound - 1e-6);  // integral objective
     // Keep the better of CBC's incumbent and the warm start (CBC may return
     // none when stopped before it accepted one).
@@ -170,6 +170,13 @@ SolverResult branch_and_cut(const Problem& p, const CoverState& s, int threads, 
     for (ViewId v : chosen) cost += inst.view_cost[v.index()];
     progress.improved(cost, "cbc");
     r.selected = chosen;
+    // CBC's proof with integral costs may rest on the cutoff (no cover
+    // below the incumbent minus one) while its best possible value stays at
+    // the root's: a proven optimum is its own bound.
+    if (proven) {
+      bound = cost;
+      have_bound = true;
+    }
     if (have_bound) {
       bound = std::min(bound, cost);
       progress.bound(bound, "cbc bound");

@@ -220,8 +220,9 @@ std::vector<char> dominated_columns(const Lists& rows, const Lists& cols, const 
 }
 }  // namespace
 
-Reduction reduce_instance(const Instance& inst, double rcc) {
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
+// One pass of every reduction.
+Reduction reduce_once(const Instance& inst, double rcc) {
   const std::size_t n = inst.num_views();
   Reduction red;
   red.stats.views = n;
@@ -252,12 +253,38 @@ Reduction reduce_instance(const Instance& inst, double rcc) {
     }
   out->face_weight = std::move(rows.weights);
   out->finalize("reduction");
+  red.reduced = std::move(out);
+  return red;
+}
+}  // namespace
+
+// At full cover a removed column can make rows identical or dominated, and a
+// removed row columns dominated: the passes repeat until a pass removes no
+// column (the reductions of CFT, Caprara, Fischetti & Toth 1999, to their
+// fixpoint). The maps of the passes compose.
+Reduction reduce_instance(const Instance& inst, double rcc) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Reduction red = reduce_once(inst, rcc);
+  for (std::size_t removed = red.stats.views - red.reduced->num_views(); rcc >= 1.0 && removed > 0;) {
+    Reduction next = reduce_once(*red.reduced, rcc);
+    removed = next.stats.views - next.reduced->num_views();
+    if (removed == 0 && next.stats.rows_dominated == 0 && next.stats.rows_merged == red.reduced->num_faces()) break;
+    for (auto& v : next.view_map) v = red.view_map[v.index()];
+    for (auto& r : red.row_of_face)
+      if (r >= 0) r = next.row_of_face[static_cast<std::size_t>(r)];
+    red.stats.rows_dominated += next.stats.rows_dominated + (red.reduced->num_faces() - next.stats.rows_merged);
+    red.stats.cols_dominated += next.stats.cols_dominated;
+    red.stats.cols_empty += next.stats.cols_empty;
+    red.stats.complete = red.stats.complete && next.stats.complete;
+    red.view_map = std::move(next.view_map);
+    red.reduced = std::move(next.reduced);
+  }
   red.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   red.summary = fmt::format("{} coverable faces merged into {} distinct rows, {} dominated rows and {} dominated "
                             "columns removed{}",
                             inst.num_coverable(), red.stats.rows_merged, red.stats.rows_dominated,
                             red.stats.cols_dominated, red.stats.complete ? "" : " (dominance stopped by its budget)");
-  red.reduced = std::move(out);
+  red.reduced->name = inst.name + " (reduced)";
   return red;
 }
 

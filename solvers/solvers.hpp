@@ -2,6 +2,8 @@
 // building blocks that other solvers reuse (greedy completion, the lambda-greedy
 // next-best-view step of Kaba Alg. 1).
 #pragma once
+#include <optional>
+
 #include "solvers/coverage.hpp"
 #include "solvers/solver.hpp"
 
@@ -31,6 +33,22 @@ bool pruned_greedy(const Problem& p, CoverState& s, Progress& progress);
 // `views` in the order greedy would pick them (most new weight per cost first,
 // ties by id): the selection order recorded for solvers that find a set.
 std::vector<ViewId> greedy_ordering(const Instance& inst, std::vector<ViewId> views);
+
+// The LP relaxation by Clp's dual simplex within `seconds`: its value and the
+// row duals as Lagrangian multipliers by face (solution.hpp); nullopt when Clp
+// did not finish.
+struct LpBound {
+  double value = 0;
+  std::vector<double> multipliers;
+};
+std::optional<LpBound> lp_bound(const Instance& inst, double rcc, double seconds);
+
+// Reduced-cost fixing: the views that no cover of cost <= limit contains.
+// With x_j fixed to 1 the Lagrangian bound of multipliers u becomes
+// L(u) + max(0, c_j - sum_{i in S_j} u_i) (solution.hpp); a view whose bound
+// then exceeds `limit` (rounded up for integral costs) is excluded.
+std::vector<ViewId> excluded_by_reduced_cost(const Instance& inst, double rcc, const std::vector<double>& u,
+                                             double limit);
 
 // CBC's branch and cut on the cover model (solvers/cover_model.hpp), started
 // from the feasible cover `start` (kept when CBC finds nothing better), in a

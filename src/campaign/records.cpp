@@ -32,12 +32,12 @@ void check_record(const json& j, const std::string& path, std::size_t line) {
                         "coverage", "lower_bound", "time_s", "time_to_best_s", "wall_s", "solution"})
     if (!j.contains(k)) bad(k, "missing");
   for (const char* k : {"run_id", "campaign", "campaign_hash", "instance", "instance_key", "solver", "label", "status",
-                        "commit", "vpbench_version", "host", "message"})
+                        "commit", "vpbench_version", "host", "message", "bound_proof"})
     if (j.contains(k) && !j[k].is_string()) bad(k, "expected a string");
   for (const char* k : {"instance_fingerprint", "started", "solution", "log"})
     if (j.contains(k) && !j[k].is_string() && !j[k].is_null()) bad(k, "expected a string or null");
-  for (const char* k : {"objective", "coverage", "lower_bound", "time_s", "time_to_best_s", "wall_s", "memory_peak_mb",
-                        "time_limit"})
+  for (const char* k : {"objective", "coverage", "lower_bound", "certified_bound", "time_s", "time_to_best_s", "wall_s",
+                        "memory_peak_mb", "time_limit"})
     if (j.contains(k) && !j[k].is_number() && !j[k].is_null()) bad(k, "expected a number or null");
   if (!j["rcc"].is_number()) bad("rcc", "expected a number");
   if (!j["seed"].is_number_unsigned()) bad("seed", "expected a non-negative integer");

@@ -466,6 +466,8 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
         rec["instance_fingerprint"] = inst->fingerprint();
         rec["solution"] = fs::relative(a.solution, dir).string();
         rec["lower_bound"] = sol.lower_bound ? json(*sol.lower_bound) : json(nullptr);
+        rec["certified_bound"] = v.certified_bound ? json(*v.certified_bound) : json(nullptr);
+        rec["bound_proof"] = sol.bound_proof;
         rec["time_s"] = sol.time_s;
         rec["params"] = sol.params;
         // The verifier's own figures, not the solver's.

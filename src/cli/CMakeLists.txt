@@ -1,4 +1,4 @@
-add_executable(vpbench main.cpp commands.cpp commands_solve.cpp commands_campaign.cpp commands_tour.cpp commands_explore.cpp version.cpp)
+add_executable(vpbench main.cpp commands.cpp commands_solve.cpp commands_campaign.cpp commands_tour.cpp commands_explore.cpp commands_suite.cpp version.cpp)
 target_link_libraries(vpbench PRIVATE vpexplore vpcampaign vptours vpsolvers vpcore CLI11::CLI11)
 target_include_directories(vpbench PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(vpbench vpbench_version)

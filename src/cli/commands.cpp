@@ -15,6 +15,9 @@
 #include "mesh/scenes.hpp"
 #include "report/render.hpp"
 #include "solution/verify.hpp"
+#include "solvers/model_export.hpp"
+#include "solvers/reduce.hpp"
+#include "solvers/solvers.hpp"
 #include "tours/tour.hpp"
 #include "visibility/build.hpp"
 
@@ -66,8 +69,56 @@ int extract(const ExtractArgs& a) {
   return kExitOk;
 }
 
+namespace {
+// `info --reductions`: the sizes after each exact reduction, and how many
+// views reduced-cost fixing removes against greedy's pruned cover.
+nlohmann::json reduction_report(const Instance& inst, double rcc) {
+  if (!(rcc > 0 && rcc <= 1)) throw InputError("", "", fmt::format("--rcc {} must be in (0, 1]", rcc));
+  const Reduction red = reduce_instance(inst, rcc);
+  const ReductionStats& st = red.stats;
+  nlohmann::json j = {{"rcc", rcc},
+                      {"rows", {{"coverable", st.coverable_faces},
+                                {"distinct", st.rows_merged},
+                                {"dominated", st.rows_dominated},
+                                {"left", red.reduced->num_faces()}}},
+                      {"views", {{"total", st.views},
+                                 {"empty", st.cols_empty},
+                                 {"dominated", st.cols_dominated},
+                                 {"left", red.reduced->num_views()}}},
+                      {"complete", st.complete},
+                      {"seconds", st.seconds}};
+  const Instance& work = *red.reduced;
+  const double required = rcc * work.coverable_weight() * (1.0 - kCoverageTolerance);
+  CoverState s(work);
+  greedy_order(work, required, s);
+  remove_redundant(s, required);
+  if (auto lp = lp_bound(work, rcc, 60.0)) {
+    const auto out = excluded_by_reduced_cost(work, rcc, lp->multipliers, s.cost() - (integral_costs(work) ? 1 : 0));
+    j["reduced_cost_fixing"] = {{"lp", lp->value}, {"greedy_cost", s.cost()}, {"excluded_views", out.size()}};
+  }
+  return j;
+}
+
+void print_reductions(const nlohmann::json& r) {
+  fmt::print("reductions    at rcc {}{}, {:.3f} s:\n", r["rcc"].get<double>(),
+             r["complete"].get<bool>() ? "" : " (dominance stopped by its work budget)", r["seconds"].get<double>());
+  const auto& rows = r["rows"];
+  const auto& views = r["views"];
+  fmt::print("  rows        {} coverable -> {} distinct -> {} after {} dominated\n", rows["coverable"].get<std::size_t>(),
+             rows["distinct"].get<std::size_t>(), rows["left"].get<std::size_t>(), rows["dominated"].get<std::size_t>());
+  fmt::print("  views       {} -> {} ({} see no row, {} dominated)\n", views["total"].get<std::size_t>(),
+             views["left"].get<std::size_t>(), views["empty"].get<std::size_t>(), views["dominated"].get<std::size_t>());
+  if (r.contains("reduced_cost_fixing")) {
+    const auto& f = r["reduced_cost_fixing"];
+    fmt::print("  fixing      LP {:.6g}, greedy's cover {}: {} views in no better cover (LP reduced costs)\n",
+               f["lp"].get<double>(), f["greedy_cost"].get<double>(), f["excluded_views"].get<std::size_t>());
+  }
+}
+}  // namespace
+
 int info(const InfoArgs& a) {
   Instance inst = read_instance(a.instance, parse_instance_format(a.format));
+  const nlohmann::json reductions = a.reductions ? reduction_report(inst, a.rcc) : nlohmann::json();
   std::size_t mn = SIZE_MAX, mx = 0;
   double area_mn = 1e300, area_mx = 0, area_sum = 0;
   std::size_t empty_views = 0;
@@ -108,6 +159,7 @@ int info(const InfoArgs& a) {
     nlohmann::json meta = nlohmann::json::object();
     for (const auto& [k, v] : inst.meta) meta[k] = v;
     j["meta"] = meta;
+    if (a.reductions) j["reductions"] = reductions;
     fmt::print("{}\n", j.dump(2));
     return kExitOk;
   }
@@ -133,15 +185,42 @@ int info(const InfoArgs& a) {
     fmt::print("camera        hfov {} vfov {} near {:.4g} far {:.4g} incidence {}\n", inst.camera->hfov_deg,
                inst.camera->vfov_deg, inst.camera->near, inst.camera->far, inst.camera->incidence_deg);
   for (const auto& [k, v] : inst.meta) fmt::print("meta          {} = {}\n", k, v);
+  if (a.reductions) print_reductions(reductions);
   return kExitOk;
 }
 
+namespace {
+// The format an output name implies ("" when its extension implies none).
+std::string format_of_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".vpi") return "vpi";
+  if (ext == ".scp") return "orlib";
+  if (ext == ".mps") return "mps";
+  if (ext == ".lp") return "lp";
+  return "";
+}
+}  // namespace
+
 int convert(const ConvertArgs& a) {
+  const std::string implied = format_of_extension(a.output);
+  const std::string to = a.to.empty() ? implied : a.to;
+  if (to.empty())
+    throw InputError(a.output, "", "no format given: use --to vpi|orlib|mps|lp or a .vpi .scp .mps .lp name");
+  if (!implied.empty() && implied != to)
+    throw InputError(a.output, "", fmt::format("the extension says {}, --to says {}", implied, to));
+  if (a.rcc_given && to != "mps" && to != "lp")
+    throw InputError("", "", fmt::format("--rcc applies to the mps and lp models, not to {}", to));
   Instance inst = read_instance(a.input, parse_instance_format(a.from));
-  if (a.to == "vpi") {
+  if (to == "vpi") {
     write_vpi(inst, a.output);
-  } else {
+  } else if (to == "orlib") {
     for (const auto& w : write_orlib_scp(inst, a.output)) fmt::print(stderr, "convert: warning: {}\n", w);
+  } else {
+    write_cover_model(inst, a.rcc, to == "mps" ? ModelFormat::Mps : ModelFormat::Lp, a.output);
+    if (inst.num_coverable() < inst.num_faces())
+      fmt::print(stderr, "convert: {} faces seen by no view are not in the model (rcc counts the coverable area)\n",
+                 inst.num_faces() - inst.num_coverable());
   }
   fmt::print(stderr, "convert: {} -> {} ({} views, {} faces, {} nonzeros)\n", a.input, a.output, inst.num_views(),
              inst.num_faces(), inst.nnz());

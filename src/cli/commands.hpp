@@ -43,11 +43,15 @@ int extract(const ExtractArgs& a);
 struct InfoArgs {
   std::string instance, format = "auto";
   bool json = false;
+  bool reductions = false;
+  double rcc = 1.0;
 };
 int info(const InfoArgs& a);
 
 struct ConvertArgs {
-  std::string input, output, to = "vpi", from = "auto";
+  std::string input, output, to, from = "auto";
+  double rcc = 1.0;
+  bool rcc_given = false;
 };
 int convert(const ConvertArgs& a);
 
@@ -97,10 +101,21 @@ struct CompareArgs {
 int compare(const CompareArgs& a);
 
 struct ReportArgs {
-  std::string results, output_dir, optima;
+  std::string results, output_dir, optima, reference;
   bool no_plots = false, quiet = false;
 };
 int report(const ReportArgs& a);
+
+struct SuiteBuildArgs {
+  std::string suite, output_dir, reference;
+};
+int suite_build(const SuiteBuildArgs& a);
+
+struct SuiteReferenceArgs {
+  std::vector<std::string> results;
+  std::string output;
+};
+int suite_reference(const SuiteReferenceArgs& a);
 
 struct MergeArgs {
   std::vector<std::string> inputs;

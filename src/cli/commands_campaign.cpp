@@ -65,6 +65,7 @@ int report(const ReportArgs& a) {
   opt.results = a.results;
   opt.output_dir = a.output_dir;
   opt.optima = a.optima;
+  opt.reference = a.reference;
   opt.plots = !a.no_plots;
   opt.quiet = a.quiet;
   ReportSummary s = write_report(opt);

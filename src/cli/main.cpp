@@ -70,12 +70,20 @@ int main(int argc, char** argv) {
   info_c->add_option("instance", info_a.instance, "Instance file (.vpi, OR-Library scp/rail, .gz)")->required();
   info_c->add_option("--format", info_a.format, "auto, vpi, orlib, rail")->capture_default_str();
   info_c->add_flag("--json", info_a.json, "Print JSON instead of text");
+  info_c->add_flag("--reductions", info_a.reductions,
+                   "Also apply the exact reductions (merged, dominated rows and columns; reduced-cost fixing against "
+                   "greedy's cover with the LP's duals) and report the sizes after each");
+  info_c->add_option("--rcc", info_a.rcc, "Coverage target for --reductions, in (0, 1]")->capture_default_str();
 
   ConvertArgs conv;
-  auto* conv_c = app.add_subcommand("convert", "Convert between the native format and OR-Library scp");
+  auto* conv_c = app.add_subcommand("convert", "Convert an instance: native format, OR-Library scp, or its exact "
+                                              "integer program as MPS or CPLEX-LP (any MIP solver reads them)");
   conv_c->add_option("input", conv.input, "Input instance")->required();
   conv_c->add_option("output", conv.output, "Output file")->required();
-  conv_c->add_option("--to", conv.to, "vpi or orlib")->check(CLI::IsMember({"vpi", "orlib"}))->capture_default_str();
+  conv_c->add_option("--to", conv.to, "vpi, orlib, mps or lp (default: from the output's extension .vpi .scp .mps .lp)")
+      ->check(CLI::IsMember({"vpi", "orlib", "mps", "lp"}));
+  conv_c->add_option("--rcc", conv.rcc, "mps/lp: coverage target in (0, 1]; below 1 the partial-cover model")
+      ->capture_default_str();
   conv_c->add_option("--from", conv.from, "auto, vpi, orlib, rail")->capture_default_str();
 
   bool solvers_json = false;
@@ -229,11 +237,30 @@ int main(int argc, char** argv) {
   merge_c->add_option("-o,--output", mg.output, "Merged .jsonl file")->required();
 
   ReportArgs rp;
+  auto* suite_c = app.add_subcommand("suite", "The view-planning instance suite: build its instances, derive its "
+                                             "reference values");
+  suite_c->require_subcommand(1);
+  SuiteBuildArgs sb;
+  auto* suite_build_c = suite_c->add_subcommand(
+      "build", "Extract every instance of a suite file (bench/suite/suite.json); refuse one whose fingerprint differs "
+               "from the reference beside it");
+  suite_build_c->add_option("suite", sb.suite, "Suite file (a campaign file: its instances are the suite)")->required();
+  suite_build_c->add_option("-o,--output-dir", sb.output_dir, "Folder for the instance files and suite.tsv")->required();
+  suite_build_c->add_option("--reference", sb.reference, "Reference values to check against (default: REFERENCE.tsv "
+                                                         "beside the suite file, when present)");
+  SuiteReferenceArgs sr;
+  auto* suite_ref_c = suite_c->add_subcommand(
+      "reference", "Reference values (best cover, best certified bound, per instance and rcc) from campaign results");
+  suite_ref_c->add_option("results", sr.results, "Result folders or .jsonl files of `vpbench compare`")->required();
+  suite_ref_c->add_option("-o,--output", sr.output, "REFERENCE.tsv to write")->required();
+
   auto* report_c = app.add_subcommand("report", "Tables (Markdown, CSV) in the papers' layout and plots (PNG, gnuplot) "
                                                 "from a result folder");
   report_c->add_option("results", rp.results, "Result folder of `vpbench compare` (or a .jsonl file)")->required();
   report_c->add_option("-o,--output-dir", rp.output_dir, "Report folder")->required();
   report_c->add_option("--optima", rp.optima, "TSV of best-known values (columns instance, best_known), e.g. OR-Library OPTIMA.tsv");
+  report_c->add_option("--reference", rp.reference,
+                       "Reference values of an instance suite (bench/suite/REFERENCE.tsv): gaps to certified bounds");
   report_c->add_flag("--no-plots", rp.no_plots, "Tables only");
   report_c->add_flag("-q,--quiet", rp.quiet, "No summary on stderr");
 
@@ -249,8 +276,17 @@ int main(int argc, char** argv) {
     if (*scene_c) return scene(scene_a);
     if (*scenes_c) return scenes();
     if (*ex_c) return extract(ex);
-    if (*info_c) return info(info_a);
-    if (*conv_c) return convert(conv);
+    if (*info_c) {
+      if (info_c->count("--rcc") > 0 && !info_a.reductions)
+        throw vp::InputError("", "", "--rcc applies to --reductions only");
+      return info(info_a);
+    }
+    if (*suite_build_c) return suite_build(sb);
+    if (*suite_ref_c) return suite_reference(sr);
+    if (*conv_c) {
+      conv.rcc_given = conv_c->count("--rcc") > 0;
+      return convert(conv);
+    }
     if (*solvers_c) return solvers(solvers_json);
     if (*solve_c) return solve(sv);
     if (*verify_c) return verify(vf);

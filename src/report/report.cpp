@@ -1,5 +1,7 @@
 #include "report/report.hpp"
 
+#include "campaign/reference.hpp"
+
 #include <fmt/format.h>
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -123,6 +125,58 @@ std::map<std::string, double> read_optima(const std::string& path) {
 }
 
 }  // namespace
+
+// "Gap to the reference values": per suite instance and rcc, each solver's best
+// cover against the reference's certified lower bound (the optimum where it
+// is proven). A record whose instance fingerprint differs from the
+// reference's gets no gap, and a warning naming the instance.
+static std::string reference_section(const std::vector<json>& recs, const std::string& path, std::vector<std::string>& warnings) {
+  const Reference ref = read_reference(path);
+  std::map<std::pair<std::string, double>, std::map<std::string, double>> best;  // (instance, rcc) -> label -> best
+  std::set<std::string> labels, warned;
+  for (const auto& r : recs) {
+    if (!answered(r.value("status", "")) || !r["objective"].is_number()) continue;
+    const std::string inst = r["instance"].get<std::string>();
+    const double rcc = r["rcc"].get<double>();
+    const ReferenceRow* row = ref.find(inst, rcc);
+    if (!row) continue;
+    const std::string fp = r["instance_fingerprint"].is_string() ? r["instance_fingerprint"].get<std::string>() : "";
+    if (fp != row->fingerprint) {
+      if (warned.insert(inst).second)
+        warnings.push_back(fmt::format("instance {}: fingerprint {} in the results, {} in {}: no gap computed", inst,
+                                       fp, row->fingerprint, path));
+      continue;
+    }
+    const std::string label = r["label"].get<std::string>();
+    labels.insert(label);
+    auto [it, fresh] = best[{inst, rcc}].try_emplace(label, r["objective"].get<double>());
+    if (!fresh) it->second = std::min(it->second, r["objective"].get<double>());
+  }
+  std::string md = fmt::format("## Gap to the reference values (from {}), in %\n\n"
+                               "Gap = (best cover - lower bound) / lower bound; **bold** bounds are proven optima.\n\n"
+                               "| instance | rcc | best known | lower bound |",
+                               path);
+  for (const auto& l : labels) md += " " + l + " |";
+  md += "\n|---|---:|---:|---:|";
+  for (std::size_t k = 0; k < labels.size(); ++k) md += "---:|";
+  md += "\n";
+  for (const auto& [key, per_label] : best) {
+    const ReferenceRow* row = ref.find(key.first, key.second);
+    auto value = [](const std::optional<double>& v) { return v ? num(*v) : std::string("-"); };
+    md += fmt::format("| {} | {} | {} | {} |", key.first, rcc_text(key.second), value(row->best_known),
+                      row->proven ? "**" + value(row->lower_bound) + "**" : value(row->lower_bound));
+    for (const auto& l : labels) {
+      auto it = per_label.find(l);
+      if (it == per_label.end() || !row->lower_bound || *row->lower_bound <= 0) {
+        md += " - |";
+        continue;
+      }
+      md += fmt::format(" {} ({:.1f}) |", num(it->second), 100.0 * (it->second - *row->lower_bound) / *row->lower_bound);
+    }
+    md += "\n";
+  }
+  return md + "\n";
+}
 
 ReportSummary write_report(const ReportOptions& opt) {
   std::vector<json> recs = load_results(opt.results);
@@ -311,6 +365,8 @@ ReportSummary write_report(const ReportOptions& opt) {
     }
     md += "\n";
   }
+
+  if (!opt.reference.empty()) md += reference_section(recs, opt.reference, sum.warnings);
 
   // OR-Library: gaps to the best-known values.
   if (!opt.optima.empty()) {

@@ -1,0 +1,293 @@
+// The exact solver, the exported models and the bound certificates, each
+// against an independent oracle: enumeration of every subset of views, CBC
+// reading the exported model files with its own MPS / LP readers, and the
+// proven optima of instances/OPTIMA.tsv and OR-Library.
+#include <CbcModel.hpp>
+#include <OsiClpSolverInterface.hpp>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "instance/formats.hpp"
+#include "solution/verify.hpp"
+#include "solvers/model_export.hpp"
+#include "solvers/reduce.hpp"
+#include "solvers/solvers.hpp"
+#include "random_instances.hpp"
+#include "test_util.hpp"
+
+namespace vp {
+namespace {
+
+struct KnownOptimum {
+  std::string file;
+  double rcc, optimum;
+};
+
+std::vector<KnownOptimum> shipped_optima() {
+  const std::string dir = std::string(VPBENCH_SOURCE_DIR) + "/instances/";
+  std::ifstream tsv(dir + "OPTIMA.tsv");
+  std::vector<KnownOptimum> out;
+  std::string line;
+  std::getline(tsv, line);
+  while (std::getline(tsv, line)) {
+    std::istringstream in(line);
+    KnownOptimum k;
+    in >> k.file >> k.rcc >> k.optimum;
+    k.file = dir + k.file;
+    out.push_back(k);
+  }
+  return out;
+}
+
+Solution run_exact(const Instance& inst, double rcc, double time_limit, std::vector<std::string> params = {}) {
+  RunOptions o;
+  o.solver = "exact";
+  o.rcc = rcc;
+  o.time_limit = time_limit * test::time_scale();
+  o.params = std::move(params);
+  return run_solver(inst, "test", o);
+}
+
+// CBC's branch and bound on a model file read by CoinUtils' own readers.
+double cbc_optimum_of_file(const std::string& path, bool lp_format) {
+  OsiClpSolverInterface solver;
+  solver.messageHandler()->setLogLevel(0);
+  const int errors = lp_format ? (solver.readLp(path.c_str()), 0) : solver.readMps(path.c_str(), "");
+  EXPECT_EQ(errors, 0) << path;
+  CbcModel model(solver);
+  model.setLogLevel(0);
+  model.messageHandler()->setLogLevel(0);
+  model.branchAndBound();
+  EXPECT_TRUE(model.isProvenOptimal()) << path;
+  return model.getObjValue();
+}
+
+void PrintTo(const KnownOptimum& k, std::ostream* os) {
+  *os << std::filesystem::path(k.file).filename().string() << " rcc " << k.rcc << " optimum " << k.optimum;
+}
+
+class ShippedOptimum : public ::testing::TestWithParam<KnownOptimum> {};
+
+// One CTest per known optimum: the exported MPS and LP models solve to it in
+// CBC, and `exact` proves it with a verified bound.
+TEST_P(ShippedOptimum, ModelFilesAndExactReachIt) {
+  const KnownOptimum& k = GetParam();
+  const Instance inst = read_instance(k.file);
+  const auto dir = test::temp_dir();
+  const std::string mps = (dir / "model.mps").string(), lp = (dir / "model.lp").string();
+  write_cover_model(inst, k.rcc, ModelFormat::Mps, mps);
+  write_cover_model(inst, k.rcc, ModelFormat::Lp, lp);
+  EXPECT_NEAR(cbc_optimum_of_file(mps, false), k.optimum, 1e-6) << k.file << " rcc " << k.rcc;
+  EXPECT_NEAR(cbc_optimum_of_file(lp, true), k.optimum, 1e-6) << k.file << " rcc " << k.rcc;
+  const Solution s = run_exact(inst, k.rcc, 120);
+  EXPECT_EQ(s.status, SolveStatus::Optimal) << k.file << " rcc " << k.rcc;
+  EXPECT_DOUBLE_EQ(s.objective, k.optimum);
+  ASSERT_TRUE(s.lower_bound);
+  EXPECT_DOUBLE_EQ(*s.lower_bound, k.optimum);
+  const Verdict v = verify(inst, s);
+  EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems[0]);
+  ASSERT_TRUE(v.certified_bound) << "no certificate";
+  EXPECT_LE(*v.certified_bound, k.optimum);
+}
+
+INSTANTIATE_TEST_SUITE_P(Instances, ShippedOptimum, ::testing::ValuesIn(shipped_optima()),
+                         [](const ::testing::TestParamInfo<KnownOptimum>& info) {
+                           std::string name = std::filesystem::path(info.param.file).stem().string() + "_rcc" +
+                                              std::to_string(static_cast<int>(std::lround(info.param.rcc * 100)));
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+// OR-Library files with proven optima: the exported MPS model and `exact`
+// both reach them (weighted costs: exact proves them by CBC).
+TEST(Exact, OrLibraryOptimaThroughTheMpsModelAndExact) {
+  const std::pair<const char*, double> optima[] = {{"scp41", 429}, {"scp51", 253}};
+  for (auto [name, optimum] : optima) {
+    const std::string path = test::shared_data() + "/orlib/" + name + ".txt";
+    VP_REQUIRE_SHARED(path);
+    const Instance inst = read_instance(path);
+    const std::string mps = (test::temp_dir() / (std::string(name) + ".mps")).string();
+    write_cover_model(inst, 1.0, ModelFormat::Mps, mps);
+    EXPECT_NEAR(cbc_optimum_of_file(mps, false), optimum, 1e-6) << name;
+    const Solution s = run_exact(inst, 1.0, 120);
+    EXPECT_EQ(s.status, SolveStatus::Optimal) << name;
+    EXPECT_DOUBLE_EQ(s.objective, optimum) << name;
+    EXPECT_TRUE(verify(inst, s).ok) << name;
+  }
+}
+
+// On random instances at full and partial cover, unit and weighted costs,
+// exact's optimum equals enumeration's, with both methods where they apply.
+TEST(Exact, EqualsEnumerationOnRandomInstances) {
+  std::mt19937 rng(71);
+  for (int trial = 0; trial < 24; ++trial) {
+    const bool unit = trial % 2 == 0;
+    const Instance inst = random_instance(rng, 8 + trial % 9, 30, unit);
+    for (double rcc : {1.0, 0.8}) {
+      const double opt = brute_force(inst, rcc);
+      std::vector<std::string> methods = {"method=auto", "method=cbc"};
+      if (unit && rcc == 1.0) methods.push_back("method=sat");
+      for (const auto& m : methods) {
+        const Solution s = run_exact(inst, rcc, 30, {m, "warm_share=0"});
+        EXPECT_EQ(s.status, SolveStatus::Optimal) << "trial " << trial << " rcc " << rcc << " " << m << " "
+                                                  << s.extra.dump();
+        EXPECT_NEAR(s.objective, opt, 1e-9) << "trial " << trial << " rcc " << rcc << " " << m;
+        const Verdict v = verify(inst, s);
+        EXPECT_TRUE(v.ok) << "trial " << trial << " " << m << ": " << (v.problems.empty() ? "" : v.problems[0]);
+      }
+    }
+  }
+}
+
+TEST(Exact, SatMethodRefusesWhatItCannotProve) {
+  std::mt19937 rng(5);
+  const Instance weighted = random_instance(rng, 8, 20, false);
+  EXPECT_THROW(run_exact(weighted, 1.0, 5, {"method=sat"}), InputError);
+  const Instance unit = random_instance(rng, 8, 20, true);
+  EXPECT_THROW(run_exact(unit, 0.9, 5, {"method=sat"}), InputError);
+}
+
+// A run ended by its time limit still returns a verified cover and a bound no
+// greater than the optimum (knot sphere:40 at full cover, optimum 12).
+TEST(Exact, TimeLimitedRunReturnsAVerifiedCoverAndAValidBound) {
+  const Instance inst = read_instance(std::string(VPBENCH_SOURCE_DIR) + "/instances/knot-small-sphere40.vpi");
+  const Solution s = run_exact(inst, 1.0, 0.3);
+  EXPECT_TRUE(verify(inst, s).ok);
+  EXPECT_GE(s.objective, 12);
+  ASSERT_TRUE(s.lower_bound);
+  EXPECT_LE(*s.lower_bound, 12);
+}
+
+// Every bound needs what proves it: the certificate's L(u) is recomputed, a
+// bound beyond it needs a named search proof, and a tampered certificate fails.
+TEST(Verify, LowerBoundsNeedACertificateOrANamedProof) {
+  std::mt19937 rng(9);
+  const Instance inst = random_instance(rng, 10, 30, true);
+  RunOptions o;
+  o.solver = "lagrangian";
+  o.time_limit = 5;
+  o.iteration_limit = 200;
+  Solution s = run_solver(inst, "random", o);
+  ASSERT_TRUE(s.lower_bound);
+  ASSERT_TRUE(s.certificate);
+  Verdict v = verify(inst, s);
+  ASSERT_TRUE(v.ok) << v.problems[0];
+  ASSERT_TRUE(v.certified_bound);
+  EXPECT_LE(*s.lower_bound, *v.certified_bound);
+
+  Solution beyond = s;
+  beyond.lower_bound = *v.certified_bound + 1;
+  beyond.selected.clear();  // a large enough objective: every view
+  for (std::size_t j = 0; j < inst.num_views(); ++j) beyond.selected.push_back(ViewId(static_cast<std::int32_t>(j)));
+  beyond.objective = static_cast<double>(inst.num_views());
+  beyond.coverage = 1.0;
+  beyond.status = SolveStatus::Feasible;
+  EXPECT_FALSE(verify(inst, beyond).ok) << "a bound above its certificate with no proof";
+  beyond.bound_proof = "sat (CaDiCaL)";
+  EXPECT_TRUE(verify(inst, beyond).ok);
+
+  Solution tampered = s;
+  tampered.certificate->value += 0.5;
+  EXPECT_FALSE(verify(inst, tampered).ok) << "recorded L(u) no longer matches";
+
+  Solution foreign = s;
+  foreign.certificate->multipliers.emplace_back(FaceId(static_cast<std::int32_t>(inst.num_faces())), 1.0);
+  EXPECT_FALSE(verify(inst, foreign).ok) << "a face the instance does not have";
+
+  Solution bare = s;
+  bare.certificate.reset();
+  EXPECT_FALSE(verify(inst, bare).ok) << "a bound with neither certificate nor proof";
+}
+
+// L(u) is a lower bound for any u >= 0, at full and partial cover: checked
+// against enumeration with random multipliers.
+TEST(Verify, LagrangianBoundOfAnyMultipliersIsBelowTheOptimum) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> uni(0, 0.6);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Instance inst = random_instance(rng, 9, 25, trial % 2 == 0);
+    for (double rcc : {1.0, 0.7}) {
+      const double opt = brute_force(inst, rcc);
+      for (int k = 0; k < 10; ++k) {
+        std::vector<double> u(inst.num_faces());
+        for (double& x : u) x = uni(rng);
+        EXPECT_LE(lagrangian_bound(inst, rcc, u), opt + 1e-9) << "trial " << trial << " rcc " << rcc;
+      }
+    }
+  }
+}
+
+// After the full-cover reduction no row's views contain another row's views,
+// and no view's rows are contained in a view's of no greater cost.
+TEST(Reduce, RemovesEveryDominatedRowAndColumn) {
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 12; ++trial) {
+    const Instance inst = random_instance(rng, 12, 60, trial % 2 == 0);
+    const Reduction red = reduce_instance(inst, 1.0);
+    ASSERT_TRUE(red.reduced);
+    const Instance& r = *red.reduced;
+    EXPECT_TRUE(red.stats.complete);
+    auto views = [&](std::size_t i) {
+      std::vector<std::int32_t> vs;
+      for (ViewId v : r.views_of(FaceId(static_cast<std::int32_t>(i)))) vs.push_back(v.value());
+      return vs;
+    };
+    for (std::size_t a = 0; a < r.num_faces(); ++a)
+      for (std::size_t b = 0; b < r.num_faces(); ++b) {
+        if (a == b) continue;
+        const auto va = views(a), vb = views(b);
+        EXPECT_FALSE(std::includes(va.begin(), va.end(), vb.begin(), vb.end())) << "row " << a << " contains " << b;
+      }
+    for (std::size_t j = 0; j < r.num_views(); ++j)
+      for (std::size_t k = 0; k < r.num_views(); ++k) {
+        if (j == k || r.view_cost[k] > r.view_cost[j]) continue;
+        const auto fj = r.faces_of(ViewId(static_cast<std::int32_t>(j)));
+        const auto fk = r.faces_of(ViewId(static_cast<std::int32_t>(k)));
+        EXPECT_FALSE(std::includes(fk.begin(), fk.end(), fj.begin(), fj.end())) << "view " << j << " within " << k;
+      }
+    EXPECT_NEAR(brute_force(r, 1.0), brute_force(inst, 1.0), 1e-9);
+  }
+}
+
+// The multipliers of a reduced instance, lifted to the original faces, prove
+// the same bound there.
+TEST(Reduce, LiftedMultipliersKeepTheirBound) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> uni(0, 0.5);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Instance inst = random_instance(rng, 10, 40, trial % 2 == 0);
+    for (double rcc : {1.0, 0.85}) {
+      const Reduction red = reduce_instance(inst, rcc);
+      std::vector<double> u(red.reduced->num_faces());
+      for (double& x : u) x = uni(rng);
+      // Equal up to the verifier's relative tolerance on the target, which
+      // applies to the original's larger coverable weight.
+      EXPECT_NEAR(lagrangian_bound(inst, rcc, red.lift_multipliers(inst, u)), lagrangian_bound(*red.reduced, rcc, u),
+                  1e-6)
+          << "trial " << trial << " rcc " << rcc;
+    }
+  }
+}
+
+TEST(ExactModels, RefusesAnInstanceWithNothingToCover) {
+  Instance inst;
+  inst.view_cost = {1.0};
+  inst.face_weight = {1.0};
+  inst.set_offsets = {0, 0};
+  inst.finalize("empty view");
+  const std::string out = (test::temp_dir() / "nothing.mps").string();
+  EXPECT_THROW(write_cover_model(inst, 1.0, ModelFormat::Mps, out), InputError);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(test::run_cmd(test::vpbench() + " convert " + std::string(VPBENCH_SOURCE_DIR) +
+                          "/instances/cube-sphere12.vpi " + out + " --rcc 1.5"),
+            2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace vp
