@@ -6,12 +6,13 @@
 //     relaxation by Clp's dual simplex, whose row duals are the multipliers
 //     of the bound certificate (solution.hpp) that `vpbench verify`
 //     re-evaluates.
-//  2. (method sat) A better cover by row-weighting local search (RWLS, Gao,
-//     Weise & Li 2015) for a share of the time, or until it meets the LP bound.
+//  2. (method sat, and partial cover) A better cover by row-weighting local
+//     search (RWLS, Gao, Weise & Li 2015) for a share of the time, or until it
+//     meets the LP bound.
 //     Reduced-cost fixing: a view whose Lagrangian bound with x_j = 1
 //     exceeds the cost asked for is excluded from that question.
 //  3. The proof, by `method`:
-//     - sat (every cost equal, rcc = 1): linear search from below on the
+//     - sat (every cost equal): linear search from below on the
 //       number of views with a CDCL SAT solver (CaDiCaL; Biere et al.
 //       2020). Clauses: one per row, "some view that sees face i is chosen";
 //       the count of chosen views by Sinz's sequential counter (Sinz 2005,
@@ -25,16 +26,22 @@
 //       (Davies & Bacchus 2011; Morgado et al. 2014); on the rows of a view
 //       planning instance (every row a short clause of the views that see one
 //       face) CDCL on the direct encoding refutes k directly.
-//     - cbc: CBC's branch and cut (ilp-cbc) from the local-search cover; for
-//       weighted costs, where a cardinality does not express the objective,
-//       and for partial cover (rcc < 1), whose coverage row is a knapsack over
-//       real face areas. There the proof is CBC's, with the LP bound as the
-//       certificate: partial cover is the weaker case.
+//       At partial cover the coverage knapsack over real face areas is not a
+//       clause set: the rows are replaced by clauses learnt from the covers
+//       that miss the target (uncovered_groups below), a complete but slowly
+//       converging refinement.
+//     - cbc: CBC's branch and cut (ilp-cbc) from the best cover; for weighted
+//       costs, where a cardinality does not express the objective, and by
+//       default for partial cover (rcc < 1). There the proof is CBC's, with
+//       the LP bound as the certificate: partial cover is the weaker case.
 #include <cadical.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <limits>
+#include <span>
 
 #include "core/error.hpp"
 #include "solution/verify.hpp"
@@ -57,19 +64,13 @@ class Deadline final : public CaDiCaL::Terminator {
   const Termination& term_;
 };
 
-// The rows as clauses and a sequential counter over the views up to `width`:
-// register s(i, c) (c = 1..width) is implied true when at least c of the
-// first i views are chosen, so "s(n, k+1) false" allows at most k.
+// Clauses "some view of this list is chosen" and a sequential counter over
+// the n views up to `width`: register s(i, c) (c = 1..width) is implied true
+// when at least c of the first i views are chosen, so "s(n, k+1) false"
+// allows at most k.
 class CardinalitySat {
  public:
-  CardinalitySat(const Instance& inst, int width)
-      : n_(static_cast<int>(inst.num_views())), width_(std::max(1, width)) {
-    for (std::size_t i = 0; i < inst.num_faces(); ++i) {
-      const auto views = inst.views_of(FaceId(static_cast<std::int32_t>(i)));
-      if (views.empty()) continue;
-      for (ViewId v : views) sat_.add(x(v.value()));
-      sat_.add(0);
-    }
+  CardinalitySat(int n, int width) : n_(n), width_(std::max(1, width)) {
     for (int i = 1; i <= n_; ++i) {
       clause({-x(i - 1), reg(i, 1)});
       if (i == 1) {
@@ -84,14 +85,20 @@ class CardinalitySat {
     }
   }
 
+  void add_row(std::span<const ViewId> views) {
+    for (ViewId v : views) sat_.add(x(v.value()));
+    sat_.add(0);
+  }
   void exclude(ViewId v) { clause({-x(v.value())}); }
+  // At most k views from now on (k < width: the counter's output k+1 false).
+  void at_most(int k) {
+    if (k < width_) clause({-reg(n_, k + 1)});
+  }
 
-  // "A cover of at most k views?" (k < width: the counter's output k+1 is
-  // made false): 10 yes (cover filled), 20 no, 0 stopped.
-  int at_most(int k, const Termination& term, std::vector<ViewId>& cover) {
+  // Satisfiable? 10 yes (cover: the chosen views), 20 no, 0 stopped.
+  int solve(const Termination& term, std::vector<ViewId>& cover) {
     Deadline deadline(term);
     sat_.connect_terminator(&deadline);
-    if (k < width_) clause({-reg(n_, k + 1)});
     const int res = sat_.solve();
     sat_.disconnect_terminator();
     if (res == 10) {
@@ -112,6 +119,68 @@ class CardinalitySat {
   int n_, width_;
   CaDiCaL::Solver sat_;
 };
+
+// Partial cover (Tamassia-style area targets): a cover X that misses the
+// target leaves uncovered faces U(X) of weight above the budget B = coverable
+// weight - R. Any group G of faces heavier than B contains a face that every
+// feasible cover sees (else more than B stays uncovered), so "some view that
+// sees a face of G is chosen" is a valid clause, and X breaks it when G lies
+// in U(X). Groups are grown greedily inside U(X), disjoint, each from the
+// face fewest views see, by the face adding the fewest new views: short
+// clauses. This is counterexample-guided abstraction refinement of the
+// coverage knapsack (the implicit-hitting-set scheme of Davies & Bacchus
+// 2011 with these groups as cores). Returns no group when X meets the target.
+std::vector<std::vector<ViewId>> uncovered_groups(const Problem& p, const std::vector<ViewId>& cover) {
+  const Instance& inst = p.inst;
+  CoverState s(inst);
+  for (ViewId v : cover) s.select(v);
+  if (s.covered() >= p.required) return {};
+  const double budget = inst.coverable_weight() - p.required;
+  const std::size_t words = (inst.num_views() + 63) / 64;
+  std::vector<std::int32_t> pool;
+  for (std::size_t i = 0; i < inst.num_faces(); ++i)
+    if (inst.coverable(FaceId(static_cast<std::int32_t>(i))) && s.count(FaceId(static_cast<std::int32_t>(i))) == 0)
+      pool.push_back(static_cast<std::int32_t>(i));
+  std::vector<std::uint64_t> bits(pool.size() * words, 0);
+  for (std::size_t k = 0; k < pool.size(); ++k)
+    for (ViewId v : inst.views_of(FaceId(pool[k]))) bits[k * words + v.index() / 64] |= std::uint64_t(1) << (v.index() % 64);
+  double pool_weight = 0;
+  for (auto f : pool) pool_weight += inst.face_weight[f];
+  std::vector<char> used(pool.size(), 0);
+  std::vector<std::vector<ViewId>> groups;
+  while (pool_weight > budget) {
+    std::vector<std::uint64_t> views(words, 0);
+    auto new_views = [&](std::size_t k) {
+      int c = 0;
+      for (std::size_t w = 0; w < words; ++w) c += std::popcount(bits[k * words + w] & ~views[w]);
+      return c;
+    };
+    double weight = 0;
+    while (weight <= budget) {
+      std::size_t pick = pool.size();
+      int fewest = std::numeric_limits<int>::max();
+      for (std::size_t k = 0; k < pool.size(); ++k) {
+        if (used[k]) continue;
+        const int c = new_views(k);
+        if (c < fewest || (c == fewest && inst.face_weight[pool[k]] > inst.face_weight[pool[pick]])) {
+          fewest = c;
+          pick = k;
+        }
+      }
+      if (pick == pool.size()) break;
+      used[pick] = 1;
+      weight += inst.face_weight[pool[pick]];
+      pool_weight -= inst.face_weight[pool[pick]];
+      for (std::size_t w = 0; w < words; ++w) views[w] |= bits[pick * words + w];
+    }
+    if (weight <= budget) break;
+    std::vector<ViewId> clause;
+    for (std::size_t j = 0; j < inst.num_views(); ++j)
+      if ((views[j / 64] >> (j % 64)) & 1) clause.push_back(ViewId(static_cast<std::int32_t>(j)));
+    groups.push_back(std::move(clause));
+  }
+  return groups;
+}
 
 bool equal_costs(const Instance& inst) {
   return std::all_of(inst.view_cost.begin(), inst.view_cost.end(), [&](double c) { return c == inst.view_cost[0]; });
@@ -136,9 +205,11 @@ class Exact final : public Solver {
       progress.bound(lb, fmt::format("LP relaxation {:.6g} (Clp)", lp->value));
       r.extra["lp_objective"] = lp->value;
     }
-    // CBC brings its own primal heuristics; the SAT search needs a good
-    // cover first, since each k below it is a question to refute.
-    if (method == "sat" && best.cost() > lb + 1e-9)
+    // The SAT search needs a good cover first, since each k below it is a
+    // question to refute; at partial cover RWLS finds better covers than
+    // CBC's heuristics. At full cover with weighted costs CBC's own
+    // heuristics suffice (OR-Library: proofs in a fraction of a second).
+    if ((method == "sat" || p.rcc < 1.0) && best.cost() > lb + 1e-9)
       local_search(p, params.get_real("warm_share"), lb, term, progress, best);
     if (method == "cbc") return with_cbc(p, params, term, progress, best, std::move(r));
     return with_sat(p, term, progress, best, lb, std::move(r));
@@ -146,10 +217,13 @@ class Exact final : public Solver {
 
  private:
   static std::string choose_method(const Problem& p, const std::string& method) {
-    const bool sat_applies = p.rcc >= 1.0 && equal_costs(p.inst);
-    if (method == "auto") return sat_applies ? "sat" : "cbc";
+    const bool sat_applies = equal_costs(p.inst);
+    // At partial cover the SAT search refines its clauses slowly (no bound
+    // above the LP's on knot sphere:100 at rcc 0.99 in 300 s, as CBC), so
+    // auto takes CBC there (docs/performance.md, "exact").
+    if (method == "auto") return sat_applies && p.rcc >= 1.0 ? "sat" : "cbc";
     if (method == "sat" && !sat_applies)
-      throw InputError("", "", "--param method=sat needs rcc 1 and equal view costs (use cbc or auto)");
+      throw InputError("", "", "--param method=sat needs equal view costs (use cbc or auto)");
     if (method != "sat" && method != "cbc")
       throw InputError("", "", fmt::format("--param method={}: expected auto, sat or cbc", method));
     return method;
@@ -186,25 +260,43 @@ class Exact final : public Solver {
   static SolverResult with_sat(const Problem& p, const Termination& term, Progress& progress, const CoverState& best,
                                double lb, SolverResult r) {
     const double unit = p.inst.view_cost.empty() ? 1.0 : p.inst.view_cost[0];
+    const int n = static_cast<int>(p.inst.num_views());
     const int upper = static_cast<int>(std::llround(best.cost() / unit));
     int k = std::max(1, static_cast<int>(std::ceil(lb / unit - 1e-9)));
     std::vector<ViewId> answer = best.order();
     bool proven = k >= upper;
+    const bool partial = p.rcc < 1.0;
+    std::vector<std::vector<ViewId>> groups;  // partial cover: the clauses learnt so far, valid for every k
     std::vector<ViewId> cover;
     int calls = 0;
     while (!proven && k < upper && !term.stop()) {
       // A fresh solver for each k, its counter only k + 1 wide with the
       // bound as a unit clause: faster than one incremental solver asked
       // under assumptions (docs/performance.md, "exact").
-      CardinalitySat sat(p.inst, k + 1);
+      CardinalitySat sat(n, k + 1);
+      if (!partial)
+        for (std::size_t i = 0; i < p.inst.num_faces(); ++i) sat.add_row(p.inst.views_of(FaceId(static_cast<std::int32_t>(i))));
+      for (const auto& g : groups) sat.add_row(g);
       const auto excluded = excluded_by_reduced_cost(p.inst, p.rcc, r.multipliers, k * unit);
       for (ViewId v : excluded) sat.exclude(v);
-      const int res = sat.at_most(k, term, cover);
-      ++calls;
+      sat.at_most(k);
+      int res = 0;
+      for (;;) {
+        res = sat.solve(term, cover);
+        ++calls;
+        if (res != 10 || !partial) break;
+        auto found = uncovered_groups(p, cover);
+        if (found.empty()) break;  // the cover meets the target
+        for (auto& g : found) {
+          sat.add_row(g);
+          groups.push_back(std::move(g));
+        }
+      }
       if (res == 20) {
         ++k;
-        progress.bound(k * unit, fmt::format("SAT: no cover of {} views ({} excluded by reduced cost)", k - 1,
-                                             excluded.size()));
+        progress.bound(k * unit, fmt::format("SAT: no cover of {} views ({} excluded by reduced cost{})", k - 1,
+                                             excluded.size(),
+                                             partial ? fmt::format(", {} uncovered-area clauses", groups.size()) : ""));
         r.bound_proof = "sat (CaDiCaL)";
         proven = k >= upper;
       } else if (res == 10) {
@@ -215,6 +307,7 @@ class Exact final : public Solver {
         break;
       }
     }
+    r.extra["sat_clauses_learnt"] = groups.size();
     const double cost = static_cast<double>(answer.size()) * unit;
     r.selected = answer;
     r.lower_bound = proven ? cost : std::min(cost, k * unit);
@@ -235,9 +328,9 @@ SolverEntry exact_entry() {
                   "Sinz 2005 (sequential counter); Biere et al. 2020 (CaDiCaL); Gao, Weise & Li 2015 (RWLS); "
                   "COIN-OR Clp/CBC",
                   {{"method", ParamType::String, "auto", 0, 0,
-                    "auto (sat at rcc 1 with equal costs, else cbc), sat, or cbc"},
+                    "auto (sat at rcc 1 with equal costs, else cbc), sat (equal costs), or cbc"},
                    {"warm_share", ParamType::Real, "0.05", 0, 0.9,
-                    "method sat: share of the time for the local-search cover before the proof"},
+                    "method sat and partial cover: share of the time for the local-search cover before the proof"},
                    {"threads", ParamType::Int, "1", 1, 64, "CBC threads (method cbc)"}},
                   {true, true, true, false, true}};
   return {info, [] { return std::make_unique<Exact>(); }};

@@ -131,7 +131,7 @@ TEST(Exact, EqualsEnumerationOnRandomInstances) {
     for (double rcc : {1.0, 0.8}) {
       const double opt = brute_force(inst, rcc);
       std::vector<std::string> methods = {"method=auto", "method=cbc"};
-      if (unit && rcc == 1.0) methods.push_back("method=sat");
+      if (unit) methods.push_back("method=sat");
       for (const auto& m : methods) {
         const Solution s = run_exact(inst, rcc, 30, {m, "warm_share=0"});
         EXPECT_EQ(s.status, SolveStatus::Optimal) << "trial " << trial << " rcc " << rcc << " " << m << " "
@@ -144,12 +144,10 @@ TEST(Exact, EqualsEnumerationOnRandomInstances) {
   }
 }
 
-TEST(Exact, SatMethodRefusesWhatItCannotProve) {
+TEST(Exact, SatMethodRefusesWeightedCosts) {
   std::mt19937 rng(5);
   const Instance weighted = random_instance(rng, 8, 20, false);
   EXPECT_THROW(run_exact(weighted, 1.0, 5, {"method=sat"}), InputError);
-  const Instance unit = random_instance(rng, 8, 20, true);
-  EXPECT_THROW(run_exact(unit, 0.9, 5, {"method=sat"}), InputError);
 }
 
 // A run ended by its time limit still returns a verified cover and a bound no

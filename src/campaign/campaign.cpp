@@ -4,6 +4,7 @@
 #include <glob.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -146,6 +147,24 @@ Campaign read_campaign(const std::string& path) {
   return parse_campaign(read_file(path), path);
 }
 
+std::string unsafe_name(const std::string& name) {
+  if (name.empty() || name.size() > 100) return "a name must have 1 to 100 characters";
+  if (name == "." || name == ".." || name[0] == '.' || name[0] == '-')
+    return fmt::format("\"{}\" cannot be a name: it must not start with '.' or '-'", name);
+  for (unsigned char ch : name)
+    if (!std::isalnum(ch) && ch != '.' && ch != '_' && ch != '-' && ch != '+')
+      return "a name may hold only letters, digits and . _ - + (it becomes a file name and shell text)";
+  return "";
+}
+
+std::string safe_name(const std::string& raw) {
+  std::string out;
+  for (unsigned char ch : raw) out += std::isalnum(ch) || ch == '.' || ch == '_' || ch == '-' || ch == '+' ? static_cast<char>(ch) : '_';
+  while (!out.empty() && (out[0] == '.' || out[0] == '-')) out.erase(0, 1);
+  if (out.size() > 100) out.resize(100);
+  return out.empty() ? "instance" : out;
+}
+
 Campaign parse_campaign(const std::string& text_in, const std::string& path) {
   Ctx c{path};
   json j = parse_json(text_in, path);
@@ -158,6 +177,7 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
   camp.path = path;
   if (!j.contains("name")) c.fail("name", "missing the campaign name");
   camp.name = text(c, j["name"], "name");
+  if (const std::string why = unsafe_name(camp.name); !why.empty()) c.fail("name", why);
   if (j.contains("description")) camp.description = text(c, j["description"], "description");
   if (j.contains("rcc")) camp.rcc = rcc_list(c, j["rcc"], "rcc");
   if (j.contains("seeds")) {
@@ -213,7 +233,8 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
                 "sampling", "samples", "min_fraction", "min_hits", "min_clearance", "keep_inside", "detail", "seed"});
     int kinds = int(e.contains("file")) + int(e.contains("orlib")) + int(e.contains("mesh")) + int(e.contains("scene"));
     if (kinds != 1) c.fail(w, "give exactly one of \"file\", \"orlib\", \"mesh\", \"scene\"");
-    bool optional = e.contains("optional") && e["optional"].is_boolean() && e["optional"].get<bool>();
+    if (e.contains("optional") && !e["optional"].is_boolean()) c.fail(w + ".optional", "expected true or false");
+    bool optional = e.contains("optional") && e["optional"].get<bool>();
     std::optional<std::vector<double>> rcc;
     if (e.contains("rcc")) rcc = rcc_list(c, e["rcc"], w + ".rcc");
     bool unit_costs = false;
@@ -260,11 +281,14 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
       else if (ci.extract && !ci.spec.scene.empty()) ci.name = ci.spec.scene;
       else {
         fs::path p(ci.extract ? ci.spec.mesh : ci.file);
-        ci.name = p.extension() == ".gz" ? p.stem().stem().string() : p.stem().string();
+        ci.name = safe_name(p.extension() == ".gz" ? p.stem().stem().string() : p.stem().string());
         // OR-Library's name for the unit-cost variant (OPTIMA.tsv rows).
         if (ci.unit_costs) ci.name += "_unicost";
       }
       if (e.contains("prefix")) ci.name = text(c, e["prefix"], w + ".prefix") + ci.name;
+      // Instance names become file names in the output folder.
+      if (const std::string why = unsafe_name(ci.name); !why.empty())
+        c.fail(w + (e.contains("prefix") ? ".prefix" : ".name"), why);
       if (ci.extract) ci.spec.name = ci.name;
       if (!names.insert(ci.name).second)
         c.fail(w, fmt::format("two instances are named \"{}\"; give one a \"name\"", ci.name));

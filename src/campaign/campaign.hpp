@@ -66,6 +66,13 @@ struct Run {
   std::uint64_t seed = 1;
 };
 
+// Campaign and instance names become file names and shell text: 1-100
+// letters, digits and . _ - +, not starting with '.' or '-'. unsafe_name says
+// why a name breaks that ("" when it does not); safe_name makes a name from a
+// file's stem by replacing the other characters with '_'.
+std::string unsafe_name(const std::string& name);
+std::string safe_name(const std::string& raw);
+
 // Parses and validates a campaign file (InputError with file, JSON position or
 // the offending key, and reason). Relative paths are relative to the file.
 Campaign read_campaign(const std::string& path);

@@ -302,6 +302,11 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
     const std::string self = fs::absolute(opt.self_exe).string();
     const std::string camp = fs::absolute(c.path).string();
     const std::string out = fs::absolute(opt.output_dir).string();
+    // Every substitution below is quoted; a line break would still end a
+    // comment or an #SBATCH line, so paths holding control characters are refused.
+    for (const std::string* p : {&self, &camp, &out, &opt.emit_slurm, &opt.emit_jobs})
+      if (std::any_of(p->begin(), p->end(), [](unsigned char ch) { return ch < 0x20 || ch == 0x7f; }))
+        throw InputError(*p, "", "a path with control characters cannot be written into a job script");
     if (!opt.emit_jobs.empty())
       write_file_atomic(opt.emit_jobs, [&](std::ostream& o) {
         for (const auto& r : pending)
@@ -311,13 +316,13 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
     if (!opt.emit_slurm.empty()) {
       double minutes = std::ceil((c.time_limit * 1.1 + c.timeout_grace + 120) / 60.0);
       write_file_atomic(opt.emit_slurm, [&](std::ostream& o) {
-        o << "#!/bin/bash\n# vpbench campaign '" << c.name << "': " << pending.size()
-          << " runs as a Slurm job array. Submit with: sbatch " << opt.emit_slurm << "\n"
-          << "# then: vpbench merge " << out << " -o " << out << "/results.jsonl\n"
+        o << "#!/bin/bash\n# vpbench campaign " << quote(c.name) << ": " << pending.size()
+          << " runs as a Slurm job array. Submit with: sbatch " << quote(opt.emit_slurm) << "\n"
+          << "# then: vpbench merge " << quote(out) << " -o " << quote(out + "/results.jsonl") << "\n"
           << "#SBATCH --job-name=vpbench-" << c.name << "\n#SBATCH --array=0-"
           << (pending.empty() ? 0 : pending.size() - 1) << "\n#SBATCH --cpus-per-task=1\n#SBATCH --time="
           << static_cast<long>(minutes) << "\n#SBATCH --mem=" << static_cast<long>(c.memory_limit_mb.value_or(4096) + 512)
-          << "M\n#SBATCH --output=" << out << "/logs/slurm-%A_%a.out\nset -euo pipefail\nRUNS=(";
+          << "M\n#SBATCH --output=" << quote(out + "/logs/slurm-%A_%a.out") << "\nset -euo pipefail\nRUNS=(";
         for (const auto& r : pending) o << "\n  " << r.id;
         o << "\n)\nexec " << quote(self) << " compare " << quote(camp) << " -o " << quote(out)
           << " --run \"${RUNS[$SLURM_ARRAY_TASK_ID]}\"" << (opt.reproducible ? " --reproducible" : "") << " -q\n";

@@ -1,5 +1,7 @@
 #include "core/io.hpp"
 
+#include <sys/stat.h>
+
 #include <fmt/format.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -13,15 +15,24 @@
 #include <random>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 
 namespace vp {
 
 namespace fs = std::filesystem;
 
 std::string read_file(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(path, "", "is a directory, expected a file");
-  if (!fs::exists(path, ec)) throw InputError(path, "", "no such file");
+  // Only regular files: a FIFO or a device would block or never end. stat's
+  // own reason names a symlink loop or a missing permission.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw InputError(path, "", errno == ENOENT ? std::string("no such file") : std::string(std::strerror(errno)));
+  if (S_ISDIR(st.st_mode)) throw InputError(path, "", "is a directory, expected a file");
+  if (!S_ISREG(st.st_mode)) throw InputError(path, "", "is not a regular file (a FIFO, socket or device)");
+  // Decompressed input is admitted like any allocation (a gzip bomb stops at
+  // the memory limit, not in the allocator); the text is held twice at most
+  // while a reader parses it.
+  const double limit = memory_limit_bytes();
   gzFile f = gzopen(path.c_str(), "rb");
   if (!f) throw InputError(path, "", fmt::format("cannot open: {}", std::strerror(errno)));
   gzbuffer(f, 1 << 17);
@@ -37,6 +48,11 @@ std::string read_file(const std::string& path) {
     }
     if (n == 0) break;
     out.append(buf, static_cast<std::size_t>(n));
+    if (static_cast<double>(out.size()) * 2 > limit) {
+      gzclose(f);
+      admit_memory(static_cast<double>(out.size()) * 2, "reading the file (decompressed)", path,
+                   fmt::format("byte {}", out.size()));
+    }
   }
   // A truncated gzip stream reads as a short file with no error from gzread;
   // gzclose reports it.
