@@ -163,6 +163,10 @@ double Termination::remaining() const { return std::max(0.0, time_limit_ - elaps
 bool Termination::timed_out() const { return elapsed() >= time_limit_; }
 bool Termination::stop() const { return timed_out() || (external_ && external_->load(std::memory_order_relaxed)); }
 
+// Progress on stderr is advice: a stderr that cannot be written (a full
+// device) must not end the run, so its failures are ignored.
+static void say(const std::string& line) { std::fputs(line.c_str(), stderr); }
+
 void Progress::improved(double objective, const std::string& comment) {
   if (!(objective < best_)) return;
   best_ = objective;
@@ -182,7 +186,7 @@ void Progress::print(const std::string& comment) {
   std::string ub = std::isfinite(best_) ? fmt::format("{:.6g}", best_) : "-";
   std::string lb = bound_ ? fmt::format("{:.6g}", *bound_) : "-";
   std::string gap = (bound_ && std::isfinite(best_) && best_ > 0) ? fmt::format("{:.2f}%", 100 * (best_ - *bound_) / best_) : "-";
-  fmt::print(stderr, "{:>9.3f}s  ub {:>12}  lb {:>12}  gap {:>8}  {}\n", term_.elapsed(), ub, lb, gap, comment);
+  say(fmt::format("{:>9.3f}s  ub {:>12}  lb {:>12}  gap {:>8}  {}\n", term_.elapsed(), ub, lb, gap, comment));
 }
 
 const SolverEntry& find_solver(const std::string& name) {
@@ -256,8 +260,8 @@ static SolverResult solve_components(const Instance& work, const Components& com
       r = entry.make()->solve(q, params, t, quiet);
     }
     if (verbose)
-      fmt::print(stderr, "component {}/{}: {} views x {} faces -> {} views ({})\n", c + 1, comps.count,
-                 sub.num_views(), sub.num_faces(), r.selected.size(), to_string(r.status));
+      say(fmt::format("component {}/{}: {} views x {} faces -> {} views ({})\n", c + 1, comps.count,
+                 sub.num_views(), sub.num_faces(), r.selected.size(), to_string(r.status)));
     if (rank(r.status) > rank(merged.status)) merged.status = r.status;
     for (ViewId v : r.selected) merged.selected.push_back(ViewId(views[c][v.index()]));
     if (r.lower_bound) bound += *r.lower_bound;
@@ -303,8 +307,8 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   p.required = opt.rcc * work.coverable_weight() * (1.0 - kCoverageTolerance);
   Progress progress(term, opt.verbose);
   if (opt.verbose && red.reduced)
-    fmt::print(stderr, "reduce: {} views x {} faces -> {} x {} ({})\n", inst.num_views(), inst.num_coverable(),
-               work.num_views(), work.num_faces(), red.summary);
+    say(fmt::format("reduce: {} views x {} faces -> {} x {} ({})\n", inst.num_views(), inst.num_coverable(),
+               work.num_views(), work.num_faces(), red.summary));
 
   Solution sol;
   sol.instance = label;

@@ -1,5 +1,7 @@
 #include "campaign/runner.hpp"
 
+#include "core/lock.hpp"
+
 #include <dirent.h>
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -182,6 +184,9 @@ std::string instance_path(const CampaignInstance& ci, const std::string& output_
 
 CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
   const fs::path dir(opt.output_dir);
+  fs::create_directories(dir);
+  // A whole campaign owns the folder; single-run jobs share it.
+  const FolderLock lock(dir.string(), opt.only.empty() ? FolderLock::Mode::Exclusive : FolderLock::Mode::Shared);
   fs::create_directories(dir / "solutions");
   fs::create_directories(dir / "logs");
   fs::create_directories(dir / "cache");

@@ -50,6 +50,7 @@ int extract(const ExtractArgs& a) {
   spec.options.min_clearance = a.min_clearance;
   spec.options.drop_inside = !a.keep_inside;
   spec.options.threads = a.threads;
+  check_output_path(a.output);
   if (!a.quiet) fmt::print(stderr, "extract: {} ...\n", !a.scene.empty() ? "scene " + a.scene : a.mesh);
   BuildReport rep;
   Instance inst = build_instance(spec, &rep);
@@ -211,6 +212,7 @@ int convert(const ConvertArgs& a) {
     throw InputError(a.output, "", fmt::format("the extension says {}, --to says {}", implied, to));
   if (a.rcc_given && to != "mps" && to != "lp")
     throw InputError("", "", fmt::format("--rcc applies to the mps and lp models, not to {}", to));
+  check_output_path(a.output);
   Instance inst = read_instance(a.input, parse_instance_format(a.from));
   if (to == "vpi") {
     write_vpi(inst, a.output);

@@ -1,6 +1,9 @@
 // Campaign verbs: compare (run or emit), merge (shards -> one result set),
 // report (tables and plots).
 #include <fmt/format.h>
+
+#include <filesystem>
+#include <optional>
 #include <unistd.h>
 
 #include <filesystem>
@@ -8,6 +11,7 @@
 #include "campaign/records.hpp"
 #include "campaign/runner.hpp"
 #include "cli/commands.hpp"
+#include "core/lock.hpp"
 #include "core/error.hpp"
 #include "report/report.hpp"
 
@@ -54,6 +58,11 @@ int compare(const CompareArgs& a) {
 }
 
 int merge(const MergeArgs& a) {
+  // Merging into a result folder (its results.jsonl) needs the folder to itself.
+  namespace fs = std::filesystem;
+  const fs::path target_dir = fs::absolute(a.output).parent_path();
+  std::optional<FolderLock> lock;
+  if (fs::exists(target_dir / "campaign.json")) lock.emplace(target_dir.string(), FolderLock::Mode::Exclusive);
   auto recs = merge_records(a.inputs);
   write_records(recs, a.output);
   fmt::print(stderr, "merge: {} records -> {}\n", recs.size(), a.output);
@@ -68,7 +77,12 @@ int report(const ReportArgs& a) {
   opt.reference = a.reference;
   opt.plots = !a.no_plots;
   opt.quiet = a.quiet;
+  const bool running = std::filesystem::is_directory(a.results) && FolderLock::busy(a.results);
   ReportSummary s = write_report(opt);
+  if (running)
+    s.warnings.push_back(fmt::format("{} is still being written by a running campaign: the report has the complete "
+                                     "records so far",
+                                     a.results));
   if (!a.quiet) {
     for (const auto& w : s.warnings) fmt::print(stderr, "report: warning: {}\n", w);
     fmt::print(stderr, "report: wrote {} files; start with {}/report.md\n", s.files.size(), a.output_dir);

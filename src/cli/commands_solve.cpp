@@ -1,6 +1,8 @@
 // Verbs of the second half of the data flow: solver listing, solving (with
 // verification), and the end-to-end demo.
 #include <fmt/format.h>
+
+#include <system_error>
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -89,6 +91,8 @@ int solvers(bool json) {
 int solve(const SolveArgs& a) {
   if (!a.learning_log.empty() && a.solver.rfind("rl-", 0) != 0)
     throw InputError("", "--learning-log", "solver " + a.solver + " has no learning curve (RL agents only)");
+  for (const std::string* out : {&a.output, &a.save_model, &a.learning_log})
+    if (!out->empty()) check_output_path(*out);
   Instance inst = read_instance(a.instance, parse_instance_format(a.format));
   inject_fault(a.solver);
   RunOptions opt;
@@ -121,14 +125,18 @@ int solve(const SolveArgs& a) {
       for (const auto& p : sol.extra.value("learning_curve", nlohmann::json::object()).value("points", nlohmann::json::array())) o << p[0].dump() << ',' << p[1].dump() << '\n';
     });
   }
-  if (!a.quiet) {
-    std::string lb = sol.lower_bound ? fmt::format("{}", *sol.lower_bound) : "none";
-    fmt::print(stderr, "{}: status {}, {} views, objective {}, coverage {:.6f}, lower bound {}, {:.3f} s -> {}\n",
-               sol.solver, to_string(sol.status), sol.selected.size(), sol.objective, sol.coverage, lb, seconds,
-               a.output);
-    if (sol.extra.contains("verification"))
-      for (const auto& p : sol.extra["verification"]) fmt::print(stderr, "verification failed: {}\n", p.get<std::string>());
-  }
+  // The summary is advice: the solution is written, so a stderr that
+  // cannot be written (a full device) does not change the exit status.
+  if (!a.quiet) try {
+      std::string lb = sol.lower_bound ? fmt::format("{}", *sol.lower_bound) : "none";
+      fmt::print(stderr, "{}: status {}, {} views, objective {}, coverage {:.6f}, lower bound {}, {:.3f} s -> {}\n",
+                 sol.solver, to_string(sol.status), sol.selected.size(), sol.objective, sol.coverage, lb, seconds,
+                 a.output);
+      if (sol.extra.contains("verification"))
+        for (const auto& p : sol.extra["verification"])
+          fmt::print(stderr, "verification failed: {}\n", p.get<std::string>());
+    } catch (const std::system_error&) {
+    }
   return sol.status == SolveStatus::Error ? kExitFailed : kExitOk;
 }
 

@@ -11,6 +11,14 @@
 #include "core/error.hpp"
 #include "core/memory.hpp"
 
+// The last word of a failed command: written with stdio's own calls, whose
+// failure (stderr on a full device) is ignored rather than thrown from a
+// handler, which would abort.
+static void say_error(const char* prefix, const char* what) noexcept {
+  std::fputs(prefix, stderr);
+  std::fputs(what, stderr);
+  std::fputs("\n", stderr);
+}
 
 int main(int argc, char** argv) {
   using namespace vp::cli;
@@ -300,13 +308,13 @@ int main(int argc, char** argv) {
     if (*merge_c) return merge(mg);
     if (*report_c) return report(rp);
   } catch (const vp::InputError& e) {
-    fmt::print(stderr, "vpbench: error: {}\n", e.what());
+    say_error("vpbench: error: ", e.what());
     return vp::kExitBadInput;
   } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "vpbench: error: out of memory\n");
+    say_error("vpbench: error: ", "out of memory");
     return vp::kExitInternal;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "vpbench: internal error: {}\n", e.what());
+    say_error("vpbench: internal error: ", e.what());
     return vp::kExitInternal;
   }
   return vp::kExitInternal;

@@ -1,6 +1,8 @@
 #include "core/io.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -29,9 +31,10 @@ std::string read_file(const std::string& path) {
     throw InputError(path, "", errno == ENOENT ? std::string("no such file") : std::string(std::strerror(errno)));
   if (S_ISDIR(st.st_mode)) throw InputError(path, "", "is a directory, expected a file");
   if (!S_ISREG(st.st_mode)) throw InputError(path, "", "is not a regular file (a FIFO, socket or device)");
-  // Decompressed input is admitted like any allocation (a gzip bomb stops at
-  // the memory limit, not in the allocator); the text is held twice at most
-  // while a reader parses it.
+  // Decompressed input beyond the file's own size is admitted like any
+  // allocation (a gzip bomb stops at the memory limit, not in the
+  // allocator); the text is held twice at most while a reader parses it.
+  // Plain files are admitted by their readers, from the counts they declare.
   const double limit = memory_limit_bytes();
   gzFile f = gzopen(path.c_str(), "rb");
   if (!f) throw InputError(path, "", fmt::format("cannot open: {}", std::strerror(errno)));
@@ -48,7 +51,7 @@ std::string read_file(const std::string& path) {
     }
     if (n == 0) break;
     out.append(buf, static_cast<std::size_t>(n));
-    if (static_cast<double>(out.size()) * 2 > limit) {
+    if (out.size() > static_cast<std::size_t>(st.st_size) && static_cast<double>(out.size()) * 2 > limit) {
       gzclose(f);
       admit_memory(static_cast<double>(out.size()) * 2, "reading the file (decompressed)", path,
                    fmt::format("byte {}", out.size()));
@@ -62,6 +65,21 @@ std::string read_file(const std::string& path) {
   if (rc == Z_BUF_ERROR)
     throw InputError(path, fmt::format("byte {}", out.size()), "truncated gzip stream");
   return out;
+}
+
+void check_output_path(const std::string& path) {
+  fs::path target(path);
+  std::error_code ec;
+  if (path.empty()) throw InputError(path, "", "empty output path");
+  if (fs::is_directory(target, ec)) throw InputError(path, "", "output path is a directory");
+  fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec)) throw InputError(path, "", "output folder does not exist");
+  std::random_device rd;
+  const fs::path probe = dir / fmt::format(".{}.probe{:08x}", target.filename().string(), rd());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0) throw InputError(path, "", fmt::format("cannot write in {}: {}", dir.string(), std::strerror(errno)));
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {

@@ -18,6 +18,12 @@ std::string read_file(const std::string& path);
 // were flushed. A failure or interruption leaves no partial `path` behind.
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer);
 
+// Checks before any work that `path` can be written: its folder exists and
+// accepts a new file (a probe file is created and removed there), and it is
+// not a folder. InputError naming the path otherwise: a typo in -o costs
+// nothing rather than the run.
+void check_output_path(const std::string& path);
+
 // 64-bit FNV-1a; stable across platforms and versions (docs/formats.md).
 class Fnv1a {
  public:

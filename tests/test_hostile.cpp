@@ -1,0 +1,147 @@
+// Hostile inputs (tests/bad/ and files made here), one or more per class of
+// docs/reliability.md's threat model: each must end with exit 2 and a message
+// naming the file (and the position where there is one), leave no output
+// behind, and write nothing outside the output folder.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <zlib.h>
+
+#include <fstream>
+#include <thread>
+
+#include "test_util.hpp"
+
+namespace vp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string bad(const std::string& name) { return std::string(VPBENCH_SOURCE_DIR) + "/tests/bad/" + name; }
+
+// Runs a vpbench command line; returns the exit status and its stderr.
+std::pair<int, std::string> run_capture(const std::string& args) {
+  const fs::path err = test::temp_dir() / "hostile-stderr.txt";
+  const int st = std::system((test::vpbench() + " " + args + " > /dev/null 2> " + err.string()).c_str());
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, test::read_text(err)};
+}
+
+TEST(Hostile, CampaignNamesThatWouldEscapeOrInjectAreRefused) {
+  const fs::path dir = test::temp_dir() / "hostile-names";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const char* file : {"campaign-newline-name.json", "campaign-escaping-name.json", "campaign-absolute-name.json"}) {
+    const auto [rc, err] = run_capture("compare " + bad(file) + " -o " + (dir / "out").string() + " --emit-slurm " +
+                                       (dir / "job.sbatch").string());
+    EXPECT_EQ(rc, 2) << file << ": " << err;
+    EXPECT_NE(err.find(file), std::string::npos) << "names the file: " << err;
+    EXPECT_NE(err.find("name"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(dir / "job.sbatch")) << file;
+    EXPECT_FALSE(fs::exists(dir / "out")) << file;
+  }
+  EXPECT_FALSE(fs::exists(fs::path(VPBENCH_SOURCE_DIR).parent_path() / "ESCAPED-cache"));
+  EXPECT_FALSE(fs::exists("INJECTED"));
+}
+
+TEST(Hostile, WrongTypesAreRefusedWithTheirPlace) {
+  {
+    const auto [rc, err] = run_capture("compare " + bad("campaign-optional-string.json") + " --list");
+    EXPECT_EQ(rc, 2) << err;
+    EXPECT_NE(err.find("optional"), std::string::npos) << err;
+  }
+  {
+    const auto [rc, err] = run_capture("verify " + std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi " +
+                                       bad("solution-number-overflow.json"));
+    EXPECT_EQ(rc, 2) << err;
+    EXPECT_NE(err.find("byte"), std::string::npos) << "a position: " << err;
+  }
+  {
+    const fs::path out = test::temp_dir() / "merged-bad.jsonl";
+    const auto [rc, err] = run_capture("merge " + bad("records-unknown-status.jsonl") + " -o " + out.string());
+    EXPECT_EQ(rc, 2) << err;
+    EXPECT_NE(err.find("line 1"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST(Hostile, DeepJsonIsRefusedNotAStackOverflow) {
+  const fs::path deep = test::temp_dir() / "deep.json";
+  test::write_text(deep, std::string(150000, '[') + std::string(150000, ']'));
+  for (const std::string& cmd :
+       {"verify " + std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi " + deep.string(),
+        "compare " + deep.string() + " --list"}) {
+    const auto [rc, err] = run_capture(cmd);
+    EXPECT_EQ(rc, 2) << cmd << ": " << err;
+    EXPECT_NE(err.find("deeper"), std::string::npos) << err;
+  }
+}
+
+TEST(Hostile, SpecialFilesDoNotHang) {
+  const fs::path fifo = test::temp_dir() / "hostile.fifo";
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto [rc, err] = run_capture("info " + fifo.string());
+  EXPECT_EQ(rc, 2) << err;
+  EXPECT_NE(err.find("regular file"), std::string::npos) << err;
+  const auto [rc2, err2] = run_capture("info /dev/zero");
+  EXPECT_EQ(rc2, 2) << err2;
+}
+
+TEST(Hostile, GzipBombStopsAtTheMemoryLimit) {
+  const fs::path bomb = test::temp_dir() / "bomb.txt.gz";
+  gzFile f = gzopen(bomb.c_str(), "wb9");
+  ASSERT_TRUE(f);
+  const std::string zeros(1 << 20, '0');
+  for (int k = 0; k < 200; ++k) gzwrite(f, zeros.data(), static_cast<unsigned>(zeros.size()));  // 200 MB of text
+  gzclose(f);
+  const auto [rc, err] = run_capture("--memory-limit 100 info " + bomb.string());
+  EXPECT_EQ(rc, 2) << err;
+  EXPECT_NE(err.find("MB"), std::string::npos) << err;
+}
+
+TEST(Hostile, UnwritableOutputIsRefusedBeforeAnyWork) {
+  const std::string inst = std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi";
+  for (const char* out : {"/proc/vpbench-solution.json", "/nonexistent-folder/x.json"}) {
+    const auto [rc, err] = run_capture("solve " + inst + " --solver exact --time-limit 100 -o " + out);
+    EXPECT_EQ(rc, 2) << out << ": " << err;
+    EXPECT_NE(err.find(out), std::string::npos) << err;
+  }
+}
+
+TEST(Hostile, AFullStderrIsNotACrash) {
+  const fs::path out = test::temp_dir() / "full-stderr.json";
+  const int st = std::system((test::vpbench() + " solve " + std::string(VPBENCH_SOURCE_DIR) +
+                              "/instances/cube-sphere12.vpi --solver lagrangian -o " + out.string() + " 2>/dev/full")
+                                 .c_str());
+  ASSERT_TRUE(WIFEXITED(st)) << "killed by a signal";
+  EXPECT_EQ(WEXITSTATUS(st), 0);
+  EXPECT_TRUE(fs::exists(out));
+}
+
+// A second campaign on a busy folder is refused at once, naming the holder;
+// so is a merge into it; the first campaign completes.
+TEST(Hostile, BusyResultFolderIsRefusedAtOnce) {
+  const fs::path dir = test::temp_dir() / "busy";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path camp = dir / "c.json";
+  test::write_text(camp, R"({"format": "vpbench-campaign/1", "name": "busy", "instances": [{"scene": "cube"}],
+                             "solvers": [{"solver": "local-search"}], "time_limit": 3})");
+  const std::string out = (dir / "out").string();
+  std::thread first([&] { test::run_cmd(test::vpbench() + " compare " + camp.string() + " -o " + out + " -q"); });
+  for (int k = 0; k < 100 && !fs::exists(fs::path(out) / "logs"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto [rc, err] = run_capture("compare " + camp.string() + " -o " + out + " -q");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto [mrc, merr] = run_capture("merge " + out + " -o " + out + "/results.jsonl");
+  first.join();
+  EXPECT_EQ(rc, 2) << err;
+  EXPECT_NE(err.find("pid"), std::string::npos) << err;
+  EXPECT_LT(seconds, 3.0 * test::time_scale()) << "refused at once, not after the run";
+  EXPECT_EQ(mrc, 2) << merr;
+  EXPECT_EQ(run_capture("merge " + out + " -o " + out + "/results.jsonl").first, 0) << "free once the campaign ended";
+}
+
+}  // namespace
+}  // namespace vp
