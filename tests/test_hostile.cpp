@@ -145,3 +145,34 @@ TEST(Hostile, BusyResultFolderIsRefusedAtOnce) {
 
 }  // namespace
 }  // namespace vp
+
+namespace vp {
+namespace {
+
+// CLI conventions: a near-miss verb or option gets a suggestion, a negative
+// seed is refused rather than wrapped, and "-o -" writes to standard output.
+TEST(CliConventions, SuggestionsSeedsAndStdout) {
+  {
+    const auto [rc, err] = run_capture("solv");
+    EXPECT_EQ(rc, 2);
+    EXPECT_NE(err.find("did you mean: solve"), std::string::npos) << err;
+  }
+  const std::string inst = std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi";
+  {
+    const auto [rc, err] = run_capture("solve " + inst + " --solver greedy --time-limt 3 -o x.json");
+    EXPECT_EQ(rc, 2);
+    EXPECT_NE(err.find("did you mean: --time-limit"), std::string::npos) << err;
+  }
+  {
+    const auto [rc, err] = run_capture("solve " + inst + " --solver greedy --seed -3 -o x.json");
+    EXPECT_EQ(rc, 2);
+    EXPECT_NE(err.find("seed"), std::string::npos) << err;
+  }
+  const fs::path out = test::temp_dir() / "stdout-solution.json";
+  ASSERT_EQ(std::system((test::vpbench() + " solve " + inst + " --solver greedy -q -o - > " + out.string()).c_str()), 0);
+  EXPECT_NE(test::read_text(out).find("vpbench-solution/1"), std::string::npos);
+  EXPECT_FALSE(fs::exists("-"));
+}
+
+}  // namespace
+}  // namespace vp

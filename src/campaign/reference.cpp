@@ -124,7 +124,7 @@ Reference reference_from_records(const std::vector<nlohmann::json>& records) {
     if (rec["lower_bound"].is_number() && (!r.lower_bound || rec["lower_bound"].get<double>() > *r.lower_bound)) {
       r.lower_bound = rec["lower_bound"].get<double>();
       const std::string proof = rec.value("bound_proof", "");
-      r.bound_by = proof.empty() ? label + " (dual certificate)" : label + " (" + proof + ")";
+      r.bound_by = label + ": " + (proof.empty() ? std::string("LP dual certificate") : proof);
       r.seconds = rec["wall_s"].is_number() ? rec["wall_s"].get<double>() : 0.0;
     }
   }

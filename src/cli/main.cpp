@@ -4,7 +4,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 #include <exception>
 
 #include "cli/commands.hpp"
@@ -20,6 +23,57 @@ static void say_error(const char* prefix, const char* what) noexcept {
   std::fputs("\n", stderr);
 }
 
+// Levenshtein distance, for "did you mean".
+static std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// After a parse error: the nearest verb to an unknown first word, or the
+// nearest option of the verb to an unknown --option (distance <= 2).
+static void suggest(CLI::App& app, int argc, char** argv) {
+  auto nearest = [](const std::string& word, const std::vector<std::string>& names) {
+    std::string best;
+    std::size_t d = 3;
+    for (const auto& n : names)
+      if (const std::size_t e = edit_distance(word, n); e < d) d = e, best = n;
+    return best;
+  };
+  if (argc < 2) return;
+  const std::string verb = argv[1];
+  std::vector<std::string> verbs;
+  for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) verbs.push_back(sub->get_name());
+  CLI::App* sub = nullptr;
+  for (auto* c : app.get_subcommands([](CLI::App*) { return true; }))
+    if (c->get_name() == verb) sub = c;
+  if (!sub) {
+    if (verb.rfind("-", 0) != 0)
+      if (const std::string s = nearest(verb, verbs); !s.empty()) say_error("vpbench: did you mean: ", s.c_str());
+    return;
+  }
+  std::vector<std::string> options;
+  for (const auto* o : sub->get_options())
+    for (const auto& l : o->get_lnames()) options.push_back("--" + l);
+  for (int k = 2; k < argc; ++k) {
+    std::string word = argv[k];
+    if (word.rfind("--", 0) != 0) continue;
+    word = word.substr(0, word.find('='));
+    if (std::find(options.begin(), options.end(), word) != options.end()) continue;
+    if (const std::string s = nearest(word, options); !s.empty()) say_error("vpbench: did you mean: ", s.c_str());
+    return;
+  }
+}
+
 int main(int argc, char** argv) {
   using namespace vp::cli;
   CLI::App app{"vpbench: model-based view planning as a verified set-cover benchmark.\n"
@@ -31,6 +85,14 @@ int main(int argc, char** argv) {
                  "MB: refuse instances and extractions estimated above this (default: available memory)");
   app.footer("Exit status: 0 ok, 1 check failed (e.g. verify), 2 bad input, 3 internal error.\n"
              "Formats and semantics: docs/formats.md, docs/cli.md.");
+
+  // Seeds are unsigned 64-bit: "-3" would wrap around to 2^64 - 3.
+  const CLI::Validator seed_check(
+      [](std::string& v) {
+        const bool digits = !v.empty() && v.size() <= 20 && v.find_first_not_of("0123456789") == std::string::npos;
+        return digits ? std::string() : std::string("a seed is an integer from 0 to 2^64 - 1");
+      },
+      "SEED");
 
   DemoArgs demo_a;
   auto* demo_c = app.add_subcommand("demo", "Run the main job end to end on an embedded scene: scene -> views -> "
@@ -44,7 +106,7 @@ int main(int argc, char** argv) {
   scene_c->add_option("name", scene_a.name, "Scene name (see `vpbench scenes`)")->required();
   scene_c->add_option("-o,--output", scene_a.output, "Output mesh file")->required();
   scene_c->add_option("--detail", scene_a.detail, "Resolution multiplier in (0, 16]")->capture_default_str();
-  scene_c->add_option("--seed", scene_a.seed, "Seed for scenes with random parts")->capture_default_str();
+  scene_c->add_option("--seed", scene_a.seed, "Seed for scenes with random parts")->check(seed_check)->capture_default_str();
   scene_c->add_flag("--ascii", scene_a.ascii, "ASCII instead of binary PLY");
   auto* scenes_c = app.add_subcommand("scenes", "List the embedded procedural scenes");
 
@@ -53,7 +115,7 @@ int main(int argc, char** argv) {
   ex_c->add_option("mesh", ex.mesh, "Mesh file (any format assimp reads)");
   ex_c->add_option("--scene", ex.scene, "Use an embedded scene instead of a mesh file");
   ex_c->add_option("--detail", ex.detail, "Scene resolution multiplier")->capture_default_str();
-  ex_c->add_option("--scene-seed", ex.scene_seed, "Scene seed")->capture_default_str();
+  ex_c->add_option("--scene-seed", ex.scene_seed, "Scene seed")->check(seed_check)->capture_default_str();
   ex_c->add_option("--views", ex.views,
                    "Candidate views: sphere:N[,radius=F] | hemisphere:N[,radius=F,min_elevation=DEG] | "
                    "normals:N[,standoff=D,seed=S] | grid:spacing=D,height=H,yaw=K,pitch=A;B | file:PATH "
@@ -107,7 +169,7 @@ int main(int argc, char** argv) {
   solve_c->add_option("--time-limit", sv.time_limit, "Seconds")->capture_default_str();
   solve_c->add_option("--iteration-limit", sv.iteration_limit, "Solver iterations (-1 = none)")->capture_default_str();
   solve_c->add_option("--target", sv.target, "Stop once an objective <= this is found (-1 = none)")->capture_default_str();
-  solve_c->add_option("--seed", sv.seed, "Random seed")->capture_default_str();
+  solve_c->add_option("--seed", sv.seed, "Random seed")->check(seed_check)->capture_default_str();
   solve_c->add_option("--format", sv.format, "auto, vpi, orlib, rail")->capture_default_str();
   solve_c->add_flag("--no-reduce", sv.no_reduce, "Skip the exact instance reductions");
   solve_c->add_flag("--improve", sv.improve, "Afterwards: remove redundant views, then 2-for-1 swaps (any solver)");
@@ -166,7 +228,7 @@ int main(int argc, char** argv) {
   tour_c->add_option("--cell", tr.cell, "Ground: map cell size (default diagonal / 256)");
   tour_c->add_option("--height-limit", tr.height_limit, "Ground: obstacles up to this height above the floor (default all)");
   tour_c->add_option("--step", tr.step, "Ground: obstacles start this far above the floor (default 1 % of the height)");
-  tour_c->add_option("--seed", tr.seed, "Seed of OMPL's random numbers")->capture_default_str();
+  tour_c->add_option("--seed", tr.seed, "Seed of OMPL's random numbers")->check(seed_check)->capture_default_str();
   tour_c->add_option("--format", tr.format, "auto, vpi")->capture_default_str();
   tour_c->add_flag("-q,--quiet", tr.quiet, "No progress on stderr");
 
@@ -188,7 +250,7 @@ int main(int argc, char** argv) {
     c->add_option("--scene", xa.scene, "Embedded scene whose facades are sampled (default city)");
     c->add_option("--density", xa.density, "Scene points per square unit of facade")->capture_default_str();
     c->add_option("--detail", xa.detail, "Scene detail")->capture_default_str();
-    c->add_option("--scene-seed", xa.scene_seed, "Scene seed")->capture_default_str();
+    c->add_option("--scene-seed", xa.scene_seed, "Scene seed")->check(seed_check)->capture_default_str();
     c->add_option("--robots", xa.robots, "Robot count, or a list (1,2,3,5) for a sweep")->capture_default_str();
     c->add_option("--budget", xa.budget, "Travel budget per robot, metres")->capture_default_str();
     c->add_option("--metres-per-unit", xa.metres_per_unit, "Metres per scene unit (BAL gauges are arbitrary)")->capture_default_str();
@@ -198,7 +260,7 @@ int main(int argc, char** argv) {
     c->add_option("--B", xa.B, "Utility weight per metre travelled (eq. 9)");
     c->add_option("--C", xa.C, "Utility weight per radian turned (eq. 9)");
     c->add_option("--start", xa.start, "Start x,y (scene units); default the free cell nearest the cloud's centre");
-    c->add_option("--seed", xa.seed, "Seed (random strategies, OMPL)")->capture_default_str();
+    c->add_option("--seed", xa.seed, "Seed (random strategies, OMPL)")->check(seed_check)->capture_default_str();
     c->add_flag("-q,--quiet", xa.quiet, "No progress on stderr");
   };
   auto* explore_c = app.add_subcommand("explore", "Online multi-robot exploration with the directional visual descriptor "
@@ -276,6 +338,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);
+    if (rc != 0) suggest(app, argc, argv);
     return rc == 0 ? 0 : vp::kExitBadInput;
   }
   vp::set_memory_limit_mb(memory_limit_mb);

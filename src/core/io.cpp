@@ -9,6 +9,7 @@
 #include <zlib.h>
 
 #include <bit>
+#include <iostream>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -68,6 +69,7 @@ std::string read_file(const std::string& path) {
 }
 
 void check_output_path(const std::string& path) {
+  if (path == "-") return;  // standard output
   fs::path target(path);
   std::error_code ec;
   if (path.empty()) throw InputError(path, "", "empty output path");
@@ -83,6 +85,12 @@ void check_output_path(const std::string& path) {
 }
 
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  if (path == "-") {
+    writer(std::cout);
+    std::cout.flush();
+    if (!std::cout) throw InputError("-", "", "could not write to standard output");
+    return;
+  }
   fs::path target(path);
   std::error_code ec;
   if (fs::is_directory(target, ec)) throw InputError(path, "", "output path is a directory");

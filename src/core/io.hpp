@@ -16,6 +16,7 @@ std::string read_file(const std::string& path);
 // Writes a file atomically: the content goes to a temporary file in the same
 // folder, which is renamed over `path` only after `writer` returned and the data
 // were flushed. A failure or interruption leaves no partial `path` behind.
+// The path "-" is standard output.
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer);
 
 // Checks before any work that `path` can be written: its folder exists and

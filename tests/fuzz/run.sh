@@ -16,8 +16,11 @@ for t in "${TARGETS[@]}"; do
   work=build-fuzz/corpus-$t
   mkdir -p "$work"
   log=build-fuzz/fuzz-$t.log
+  # JSON inputs need room for deep nesting (the depth limit is 64 levels,
+  # nlohmann's own recursion would fail near 10^5): 1 MB inputs.
+  case $t in solution|view_json|rl_model|campaign|records|tour) max_len=1048576 ;; *) max_len=65536 ;; esac
   set +e
-  UBSAN_OPTIONS=halt_on_error=1 ./build-fuzz/tests/fuzz/fuzz_$t "$work" "$corpus" -max_total_time="$SECONDS_EACH" \
+  UBSAN_OPTIONS=halt_on_error=1 ./build-fuzz/tests/fuzz/fuzz_$t "$work" "$corpus" -max_total_time="$SECONDS_EACH" -max_len=$max_len \
     -artifact_prefix=build-fuzz/findings/$t- -print_final_stats=1 > "$log" 2>&1
   rc=$?
   set -e
