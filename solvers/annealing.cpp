@@ -113,7 +113,7 @@ SolverEntry annealing_entry() {
                    {"cooling", ParamType::Real, "0.95", 0.5, 0.99999, "geometric cooling factor"},
                    {"moves_per_temperature", ParamType::Int, "200", 1, 1e9, "moves between temperature steps"},
                    {"penalty", ParamType::Real, "1", 0.01, 1e6, "multiplier of the uncovered-weight penalty"}},
-                  {false, false, true, true, true}};
+                  {.anytime = true, .stochastic = true, .reduces = true}};
   return {info, [] { return std::make_unique<Annealing>(); }};
 }
 

@@ -30,8 +30,8 @@ void swap_blocks(std::uint64_t a[64], std::uint64_t m) {
 // Transposes a 64 x 64 bit matrix in place (bit c of row r <-> bit r of row c)
 // by swapping ever smaller off-diagonal blocks (Warren, Hacker's Delight,
 // §7-3): 6 rounds of 32 masked swaps instead of 4096 bit moves. Each round's
-// block size is a template constant so that its loop unrolls (2 000 blocks:
-// 448 us with the size as a loop variable, 199 us so).
+// block size is a template constant so that its loop unrolls (twice as fast
+// as with the size as a loop variable).
 void transpose64(std::uint64_t a[64]) {
   swap_blocks<32>(a, 0x00000000FFFFFFFFULL);
   swap_blocks<16>(a, 0x0000FFFF0000FFFFULL);
@@ -121,7 +121,7 @@ void BoundaryCover::build_symmetric_differences() {
   // with its edge's length, and the count advances only for a real one; the
   // perimeter sums follow in one loop over the piece. ctz of x | 2^63 is
   // ctz(x) for x != 0, and defined for x = 0 (std::countr_zero adds a test
-  // for 0 on baseline x86-64). Knot set-up 2.48 -> 2.12 ms (two cores).
+  // for 0 on baseline x86-64).
   constexpr std::size_t kSlots = 4;
   std::vector<Piece> piece(pieces);
   tbb::parallel_for(std::size_t(0), pieces, [&](std::size_t p) {
@@ -202,9 +202,8 @@ void BoundaryCover::build_view_bits() {
     std::fill(row, row + words_, std::uint64_t{0});
     // Without a branch on the word changing (the faces are sorted, but how
     // many share a word is irregular): the current word is stored after every
-    // face, and restarts when the face is in the next one. With four sums of
-    // the weights, a standalone loop over the knot on one core took 1.05 ms
-    // against 1.32 ms with the branch.
+    // face, and restarts when the face is in the next one: faster than the
+    // branch, which mispredicts.
     std::size_t word = 0;
     std::uint64_t cur = 0;
     gain0_[j] = inst_.visit_faces_of(ViewId(static_cast<std::int32_t>(j)), [&](auto faces) {
@@ -463,8 +462,8 @@ void BoundaryCover::select(ViewId v) {
   // run, as in greedy's covering), and its boundary gain moves by the change
   // of every edge around them (cover_faces), in one pass over the new faces.
   // (Marking the gains stale instead and re-evaluating lazily from the
-  // bitsets cost more on the knot: 417 re-evaluations over 882 000 bits,
-  // 1.6 ms a run.) A large selection (early in a run) splits the pass over
+  // bitsets cost more on the knot: hundreds of re-evaluations over the
+  // view bitsets a run.) A large selection (early in a run) splits the pass over
   // the cores, four chunks per core, each thread summing into its own arrays
   // (solvers/thread_sums.hpp): integer sums, the same for any split. Only
   // when the face-view pairs (estimated from the mean degree) outnumber the

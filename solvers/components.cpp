@@ -13,8 +13,8 @@ Components independent_components(const Instance& inst) {
   const int dim = n + m;
   // The pattern of [0 A; A^T 0] in compressed columns, written straight from
   // the instance's two incidence lists (view columns, then face columns; both
-  // sorted): no triplets to compress. Through cs_entry and cs_compress this
-  // took 0.33 s on the 300-view knot, 0.7 s on the bunny.
+  // sorted): no triplets to compress, which through cs_entry and
+  // cs_compress cost more than solving small instances.
   cs_di* a = cs_di_spalloc(dim, dim, static_cast<int>(2 * inst.nnz()), 0, 0);
   if (!a) throw std::bad_alloc();
   int k = 0;

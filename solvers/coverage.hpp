@@ -20,7 +20,7 @@ class CoverState {
   // caller computed: by face, count(f) plus the number of `views` that see
   // f. The covered weight is summed afresh over the faces. Greedy counts the
   // faces of its picks while it covers them, so it need not read the chosen
-  // views again (14 selects: 60 us of a 0.8 ms knot run).
+  // views again.
   void adopt(std::span<const ViewId> views, std::vector<int> counts);
   void clear();
   bool selected(ViewId v) const { return selected_[v.index()]; }

@@ -219,7 +219,7 @@ class Exact final : public Solver {
   static std::string choose_method(const Problem& p, const std::string& method) {
     const bool sat_applies = equal_costs(p.inst);
     // At partial cover the SAT search refines its clauses slowly (no bound
-    // above the LP's on knot sphere:100 at rcc 0.99 in 300 s, as CBC), so
+    // above the LP's on knot sphere:100 at rcc 0.99 in the time CBC had), so
     // auto takes CBC there (docs/performance.md, "exact").
     if (method == "auto") return sat_applies && p.rcc >= 1.0 ? "sat" : "cbc";
     if (method == "sat" && !sat_applies)
@@ -332,7 +332,7 @@ SolverEntry exact_entry() {
                    {"warm_share", ParamType::Real, "0.05", 0, 0.9,
                     "method sat and partial cover: share of the time for the local-search cover before the proof"},
                    {"threads", ParamType::Int, "1", 1, 64, "CBC threads (method cbc)"}},
-                  {true, true, true, false, true}};
+                  {.proves_optimality = true, .lower_bound = true, .anytime = true, .reduces = true}};
   return {info, [] { return std::make_unique<Exact>(); }};
 }
 

@@ -28,10 +28,8 @@ namespace {
 // heap: when covering a whole view reaches about as many face-view pairs as
 // there are views (mean set size x mean face degree >= views), nearly every
 // gain changes at every pick and the heap re-queues its stale entries by the
-// hundred (knot: 127 against 10 us per run; greedy on scpnre1, 5 000
-// columns: 682-696 -> 503-514 us); where coverings are sparse the heap wins
-// (scp41 50 against 99 us, scpa1 290 against 450 us, rail507 with 63 009
-// columns far more).
+// hundred (the knot, scpnre1); where coverings are sparse the heap wins
+// (scp41, scpa1, rail507 with 63 009 columns): docs/performance.md.
 bool scan_for_next(const Instance& inst) {
   const double n = static_cast<double>(inst.num_views()), m = static_cast<double>(inst.num_faces());
   const double nnz = static_cast<double>(inst.nnz());
@@ -68,9 +66,8 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   // Gains are integers in quanta, so "nothing left to gain" is exactly 0.
   // On large instances the passes run on all cores (integer sums: the same
   // result for any thread count). The 2^18-nonzero threshold is a guess, not
-  // a measurement; above it, two cores take the knot (1.6 M nonzeros) from
-  // 2.49 to 1.36 ms, and rail507 (0.4 M over 63 009 columns) neither gains
-  // nor loses (0.023 / 0.025 s).
+  // a measurement; above it two cores nearly halve the knot's passes, and
+  // rail507 (0.4 M nonzeros over 63 009 columns) neither gains nor loses.
   const std::size_t parts = inst.nnz() >= (std::size_t{1} << 18)
                                 ? static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()))
                                 : 1;
@@ -92,8 +89,7 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
   else
     for (std::size_t j = 0; j < n; ++j) gains(j);
   // Covering a view's new faces adds sign x weight to acc[view] for every
-  // view that sees one (the inner loop unrolled: 690 -> 570 us over a knot
-  // run's coverings). A large selection is split into four slices of its
+  // view that sees one (the inner loop unrolled). A large selection is split into four slices of its
   // faces per core (distinct, so the slices' cover counts never collide),
   // summed by thread (solvers/thread_sums.hpp: 3-4 % faster on the knot than
   // one slice per core). That costs one pass over the gains per core, so a

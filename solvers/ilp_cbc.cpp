@@ -219,7 +219,7 @@ SolverEntry ilp_cbc_entry() {
                   "COIN-OR CBC (Forrest et al.); standard set-cover ILP",
                   {{"threads", ParamType::Int, "1", 1, 64, "CBC threads"},
                    {"log", ParamType::Int, "0", 0, 3, "CBC log level (0 = silent)"}},
-                  {true, true, true, false, true}};
+                  {.proves_optimality = true, .lower_bound = true, .anytime = true, .reduces = true}};
   return {info, [] { return std::make_unique<IlpCbc>(); }};
 }
 

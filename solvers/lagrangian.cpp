@@ -224,7 +224,7 @@ SolverEntry lagrangian_entry() {
                   "Caprara, Fischetti & Toth 1999 (outline)",
                   {{"step", ParamType::Real, "0.1", 1e-4, 2, "initial subgradient step factor (CFT lambda)"},
                    {"heuristic_period", ParamType::Int, "5", 1, 1000, "subgradient iterations between greedy calls"}},
-                  {false, true, true, true, true}};
+                  {.lower_bound = true, .anytime = true, .stochastic = true, .reduces = true}};
   return {info, [] { return std::make_unique<Lagrangian>(); }};
 }
 

@@ -200,7 +200,7 @@ SolverEntry local_search_entry() {
                   "move; cost-weighted scores for weighted and partial cover; anytime until the time or iteration limit",
                   "Gao, Weise & Li 2015 (RWLS)",
                   {},
-                  {false, false, true, true, true}};
+                  {.anytime = true, .stochastic = true, .reduces = true}};
   return {info, [] { return std::make_unique<LocalSearch>(); }};
 }
 

@@ -215,10 +215,10 @@ class LpIpopt final : public Solver {
       app->Options()->SetStringValue("hessian_constant", "yes");
       // MUMPS: approximate minimum degree ordering, and a fifth more working
       // memory than it estimates instead of ten times (Ipopt's default), which
-      // it zeroed at every factorisation. On the knot's full LP (with
-      // OpenBLAS): 40 -> 28 s; on the first rows below MUMPS's automatic
-      // choice of ordering took 5-10 x longer (docs/performance.md, session
-      // 9). Ipopt grows the memory itself when MUMPS asks for more.
+      // it zeroed at every factorisation; on the first rows below MUMPS's
+      // automatic choice of ordering was several times slower
+      // (docs/performance.md, lp-ipopt). Ipopt grows the memory itself when
+      // MUMPS asks for more.
       app->Options()->SetIntegerValue("mumps_pivot_order", 0);
       app->Options()->SetIntegerValue("mumps_mem_percent", 20);
       // No ipopt.opt from the working directory: a run depends only on its
@@ -235,8 +235,8 @@ class LpIpopt final : public Solver {
       // rows bind: those of the faces that few views see. So the first rows
       // are the faces with the fewest views; a round at most doubles the
       // rows; and once few rows are violated, the rows only just covered come
-      // too, which ends the knot's tail of rounds that each added a handful
-      // (4 000 -> 4 151 -> 4 171 -> ... rows, ~2.7 s a round).
+      // too, which ends the knot's long tail of rounds that each added a
+      // handful of rows.
       const std::size_t m = inst.num_faces();
       std::vector<Index> candidates;
       for (std::size_t i = 0; i < m; ++i)
@@ -254,8 +254,8 @@ class LpIpopt final : public Solver {
       // "Few" violated rows and "only just covered": below an eighth of the
       // rows and coverage below 1.05 at full cover; at partial cover, where
       // the LP leaves many faces fractionally covered and so needs more rows
-      // (12 000 of the knot's 20 917), below half and 1.1. Knot at rcc 0.99:
-      // 57 -> 38 s (1.1 / half at full cover: 10.3 -> 12.3 s, so not there).
+      // (12 000 of the knot's 20 917), below half and 1.1; those settings at
+      // full cover were slower there (docs/performance.md, lp-ipopt).
       const double near_coverage = p.rcc < 1.0 ? 1.1 : 1.05;
       const std::size_t few = p.rcc < 1.0 ? 2 : 8;
       std::vector<double> round_log, x, best_u;  // per round: rows, seconds, Ipopt status, objective
@@ -408,7 +408,7 @@ SolverEntry lp_ipopt_entry() {
                    {"rows", ParamType::Int, "1000", 0, 1e9,
                     "coverage rows of the first LP (fewest views first; rows it violates are added); 0 = all"},
                    {"log", ParamType::Int, "0", 0, 12, "Ipopt print level (0 = silent)"}},
-                  {false, true, false, true, true}};
+                  {.lower_bound = true, .stochastic = true, .reduces = true}};
   return {info, [] { return std::make_unique<LpIpopt>(); }};
 }
 

@@ -19,8 +19,8 @@ namespace vp {
 
 // Sum of term(face index) over `faces` (FaceIds or the instance's 16-bit
 // indices: Instance::visit_faces_of) in four independent accumulators rather
-// than one floating-point add chain (bench_solvers: 0.44 against 0.94 ms over
-// the knot's nonzeros). term is called once per face, in order. Exact, and so
+// than one floating-point add chain, which halves the time of a pass over
+// the nonzeros (docs/performance.md). term is called once per face, in order. Exact, and so
 // independent of the order, when the terms are quantized (below).
 template <class Ids, class Term>
 double four_sums(Ids faces, Term term) {
@@ -40,8 +40,7 @@ double weight_sum(Ids faces, const std::vector<double>& weights) {
 
 // x rounded to the nearest integer, for 0 <= x < 2^51: adding and removing
 // 2^52 leaves no fraction bits. std::round is a libm call on baseline x86-64
-// (no SSE4.1), which made quantizing the knot's 25 600 weights and 38 400
-// edge lengths cost 0.3 ms, a tenth of a greedy run.
+// (no SSE4.1), which made quantizing a tenth of a greedy run.
 inline double round_quantum(double x) {
   constexpr double shift = 0x1p52;
   return (x + shift) - shift;

@@ -1,4 +1,4 @@
-// The solver framework (in the manner of OMPL's planners, ../shared/design/STYLE.md):
+// The solver framework (in the manner of OMPL's planners):
 // a solver is registered by name with a factory, self-describing typed
 // parameters and capability flags; it sees only a Problem (instance + coverage
 // target) and a Termination object, never meshes or Embree.

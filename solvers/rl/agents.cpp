@@ -424,7 +424,7 @@ SolverInfo rl_info(AgentKind k) {
   return {rl::to_string(k),
           "RL lambda-agent: learns which lambda to use at each NBV step (value network with sigmoid hidden layer, "
           "eligibility traces); answer = the greedy policy's plan, plus best_during_training",
-          cite, ps, {false, false, true, true, false}};
+          cite, ps, {.anytime = true, .stochastic = true}};
 }
 
 }  // namespace

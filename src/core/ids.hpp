@@ -1,5 +1,5 @@
 // Strong index types: a face id where a view id is expected does not compile
-// (the OR-tools SubsetIndex / ElementIndex idea, see ../shared/design/STYLE.md).
+// (the OR-tools SubsetIndex / ElementIndex idea).
 #pragma once
 #include <compare>
 #include <cstdint>
