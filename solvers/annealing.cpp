@@ -49,7 +49,8 @@ class Annealing final : public Solver {
     double e = energy(s);
     std::int64_t it = 0;
     int restarts = 0;
-    while (!term.stop() && !term.iteration_exhausted(it) && !term.target_reached(best_cost)) {
+    while (!term.done(it, best_cost)) {
+      progress.heartbeat(fmt::format("annealing step {}", it));
       for (std::int64_t k = 0; k < per_temp; ++k, ++it) {
         const auto& sel = s.order();
         double u = uniform();

@@ -57,11 +57,17 @@ namespace {
 // search (the answer is then "unknown").
 class Deadline final : public CaDiCaL::Terminator {
  public:
-  explicit Deadline(const Termination& term) : term_(term) {}
-  bool terminate() override { return term_.stop(); }
+  Deadline(const Termination& term, Progress& progress, std::string asking)
+      : term_(term), progress_(progress), asking_(std::move(asking)) {}
+  bool terminate() override {
+    progress_.heartbeat(asking_);
+    return term_.stop();
+  }
 
  private:
   const Termination& term_;
+  Progress& progress_;
+  std::string asking_;
 };
 
 // Clauses "some view of this list is chosen" and a sequential counter over
@@ -93,11 +99,12 @@ class CardinalitySat {
   // At most k views from now on (k < width: the counter's output k+1 false).
   void at_most(int k) {
     if (k < width_) clause({-reg(n_, k + 1)});
+    bound_ = k;
   }
 
   // Satisfiable? 10 yes (cover: the chosen views), 20 no, 0 stopped.
-  int solve(const Termination& term, std::vector<ViewId>& cover) {
-    Deadline deadline(term);
+  int solve(const Termination& term, Progress& progress, std::vector<ViewId>& cover) {
+    Deadline deadline(term, progress, fmt::format("SAT: a cover of at most {} views?", bound_));
     sat_.connect_terminator(&deadline);
     const int res = sat_.solve();
     sat_.disconnect_terminator();
@@ -116,7 +123,7 @@ class CardinalitySat {
     for (int l : lits) sat_.add(l);
     sat_.add(0);
   }
-  int n_, width_;
+  int n_, width_, bound_ = 0;
   CaDiCaL::Solver sat_;
 };
 
@@ -282,7 +289,7 @@ class Exact final : public Solver {
       sat.at_most(k);
       int res = 0;
       for (;;) {
-        res = sat.solve(term, cover);
+        res = sat.solve(term, progress, cover);
         ++calls;
         if (res != 10 || !partial) break;
         auto found = uncovered_groups(p, cover);

@@ -181,8 +181,13 @@ void Progress::bound(double lb, const std::string& comment) {
   print(comment);
 }
 
+void Progress::heartbeat(const std::string& comment) {
+  if (verbose_ && term_.elapsed() - last_print_ >= kHeartbeatSeconds) print(comment);
+}
+
 void Progress::print(const std::string& comment) {
   if (!verbose_) return;
+  last_print_ = term_.elapsed();
   std::string ub = std::isfinite(best_) ? fmt::format("{:.6g}", best_) : "-";
   std::string lb = bound_ ? fmt::format("{:.6g}", *bound_) : "-";
   std::string gap = (bound_ && std::isfinite(best_) && best_ > 0) ? fmt::format("{:.2f}%", 100 * (best_ - *bound_) / best_) : "-";

@@ -139,7 +139,8 @@ class Lagrangian final : public Solver {
     int since = 0;
     // Phase 1: subgradient optimisation of L(u) on the whole problem (the only
     // phase whose bound is valid), with the Lagrangian greedy every `period`.
-    while (!term.stop() && !term.iteration_exhausted(it) && !term.target_reached(ub) && step > 1e-4 && lb < ub - 1e-9) {
+    while (!term.done(it, ub) && step > 1e-4 && lb < ub - 1e-9) {
+      progress.heartbeat(fmt::format("subgradient it {}", it));
       double val = st.evaluate(sub, x);
       if (val > lb) {
         lb = val;
@@ -181,7 +182,8 @@ class Lagrangian final : public Solver {
       red[j] = inst.view_cost[j];
       for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) red[j] -= best_u[f.index()];
     }
-    while (!term.stop() && !term.iteration_exhausted(it) && !term.target_reached(ub) && tighten(lb) < ub - 1e-9) {
+    while (!term.done(it, ub) && tighten(lb) < ub - 1e-9) {
+      progress.heartbeat(fmt::format("column fixing it {}", it));
       std::vector<ViewId> fix = best;
       std::stable_sort(fix.begin(), fix.end(), [&](ViewId a, ViewId b) { return red[a.index()] < red[b.index()]; });
       s.clear();

@@ -156,7 +156,8 @@ class LocalSearch final : public Solver {
     for (ViewId v : best) ls.add(v.value(), ++now);
     std::int32_t last_added = -1, last_removed = -1;
     std::int64_t it = 0;
-    while (!term.stop() && !term.iteration_exhausted(it) && !term.target_reached(best_cost)) {
+    while (!term.done(it, best_cost)) {
+      progress.heartbeat(fmt::format("rwls step {}", it));
       while (ls.covered() >= p.required) {
         if (ls.cost() < best_cost - 1e-9) {
           best_cost = ls.cost();

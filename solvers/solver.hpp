@@ -77,6 +77,9 @@ class Termination {
               const std::atomic<bool>* external_stop = nullptr);
   bool stop() const;                        // time is up or an external stop
   bool iteration_exhausted(std::int64_t it) const { return iteration_limit_ >= 0 && it >= iteration_limit_; }
+  // Every limit at once, for an anytime loop at iteration `it` whose best
+  // objective so far is `best`: time, Ctrl-C, iterations, target.
+  bool done(std::int64_t it, double best) const { return stop() || iteration_exhausted(it) || target_reached(best); }
   bool target_reached(double objective) const { return target_ >= 0 && objective <= target_ + 1e-9; }
   double elapsed() const;
   double remaining() const;                 // seconds, >= 0
@@ -112,6 +115,11 @@ class Progress {
   Progress(const Termination& t, bool verbose) : term_(t), verbose_(verbose) {}
   void improved(double objective, const std::string& comment = "");
   void bound(double lower_bound, const std::string& comment = "");
+  // A line with the current state when nothing was printed for
+  // kHeartbeatSeconds (verbose runs only): long searches are never silent.
+  // Cheap enough to call every iteration.
+  void heartbeat(const std::string& comment);
+  static constexpr double kHeartbeatSeconds = 2.0;
   const std::vector<TracePoint>& trace() const { return trace_; }
   double best() const { return best_; }
   std::optional<double> best_bound() const { return bound_; }
@@ -120,6 +128,7 @@ class Progress {
   void print(const std::string& comment);
   const Termination& term_;
   bool verbose_;
+  double last_print_ = 0;
   double best_ = std::numeric_limits<double>::infinity();
   std::optional<double> bound_;
   std::vector<TracePoint> trace_;
