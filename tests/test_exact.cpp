@@ -289,3 +289,50 @@ TEST(ExactModels, RefusesAnInstanceWithNothingToCover) {
 
 }  // namespace
 }  // namespace vp
+
+namespace vp {
+namespace {
+
+// The suite end to end on a small scene: build, a campaign with exact,
+// reference values derived from it (proven), and a reference whose
+// fingerprint differs refused by `suite build` and warned about by `report`.
+TEST(Suite, BuildDeriveReferenceAndCheckFingerprints) {
+  namespace fs = std::filesystem;
+  const fs::path dir = test::temp_dir() / "suite";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path suite = dir / "suite.json";
+  test::write_text(suite, R"({"format": "vpbench-campaign/1", "name": "mini-suite",
+    "instances": [{"name": "cube-s12", "scene": "cube", "views": "sphere:12"}],
+    "solvers": [{"solver": "exact"}], "rcc": [0.99, 1.0], "time_limit": 30})");
+  const std::string bin = test::vpbench();
+  ASSERT_EQ(test::run_cmd(bin + " suite build " + suite.string() + " -o " + (dir / "built").string()), 0);
+  EXPECT_TRUE(fs::exists(dir / "built" / "cube-s12.vpi"));
+  EXPECT_NE(test::read_text(dir / "built" / "suite.tsv").find("cube-s12"), std::string::npos);
+  ASSERT_EQ(test::run_cmd(bin + " compare " + suite.string() + " -o " + (dir / "runs").string() + " -q"), 0);
+  const fs::path ref = dir / "REFERENCE.tsv";
+  ASSERT_EQ(test::run_cmd(bin + " suite reference " + (dir / "runs").string() + " -o " + ref.string()), 0);
+  const std::string text = test::read_text(ref);
+  EXPECT_NE(text.find("cube-s12\t"), std::string::npos) << text;
+  EXPECT_NE(text.find("\tyes\t"), std::string::npos) << "exact proves the 12-view cube: " << text;
+  // Now beside the suite file: suite build checks against it and passes.
+  ASSERT_EQ(test::run_cmd(bin + " suite build " + suite.string() + " -o " + (dir / "again").string()), 0);
+
+  std::string wrong = text;
+  const std::size_t at = wrong.find("cube-s12\t") + std::string("cube-s12\t").size();
+  wrong.replace(at, 16, "0123456789abcdef");
+  test::write_text(ref, wrong);
+  EXPECT_EQ(test::run_cmd(bin + " suite build " + suite.string() + " -o " + (dir / "refused").string()), 2);
+  EXPECT_FALSE(fs::exists(dir / "refused" / "cube-s12.vpi"));
+  const fs::path err = dir / "report-stderr.txt";
+  ASSERT_EQ(std::system((bin + " report " + (dir / "runs").string() + " -o " + (dir / "rep").string() +
+                         " --no-plots --reference " + ref.string() + " 2> " + err.string())
+                            .c_str()),
+            0);
+  const std::string warning = test::read_text(err);
+  EXPECT_NE(warning.find("cube-s12"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("no gap"), std::string::npos) << warning;
+}
+
+}  // namespace
+}  // namespace vp

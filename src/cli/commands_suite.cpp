@@ -37,10 +37,10 @@ int suite_build(const SuiteBuildArgs& a) {
   for (const auto& ci : suite.instances) {
     Instance inst = ci.extract ? build_instance(ci.spec) : read_instance(ci.file, parse_instance_format(ci.format));
     const std::string fp = inst.fingerprint();
-    std::string expected;
+    std::string expected;  // a reference fingerprint of this instance that differs, else the one that agrees
     if (ref)
       for (const auto& row : ref->rows)
-        if (row.instance == ci.name) expected = row.fingerprint;
+        if (row.instance == ci.name && (expected.empty() || row.fingerprint != fp)) expected = row.fingerprint;
     if (!expected.empty() && expected != fp) {
       fmt::print(stderr, "suite: {}: fingerprint {} differs from the reference's {}: not written\n", ci.name, fp,
                  expected);
