@@ -176,3 +176,36 @@ TEST(CliConventions, SuggestionsSeedsAndStdout) {
 
 }  // namespace
 }  // namespace vp
+
+namespace vp {
+namespace {
+
+// A sweep of 10^8 runs is refused from its count, before anything is
+// expanded; a null inside a sweep is a position, not an internal error;
+// weights that sum past the largest double are refused where they are read.
+TEST(Hostile, RunawayCampaignsAndOverflowingWeightsAreBadInput) {
+  {
+    const auto [rc, err] = run_capture("compare " + bad("campaign-huge-sweep.json") + " --list");
+    EXPECT_EQ(rc, 2) << err;
+    EXPECT_NE(err.find("100000000 runs"), std::string::npos) << err;
+  }
+  {
+    const auto [rc, err] = run_capture("compare " + bad("campaign-null-in-sweep.json") + " --list");
+    EXPECT_EQ(rc, 2) << err;
+    EXPECT_NE(err.find("params.t0[1]"), std::string::npos) << err;
+  }
+  std::string text = test::read_text(std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi");
+  const std::size_t faces = text.find("\nfaces\n") + 7;
+  const std::size_t second = text.find('\n', text.find('\n', faces) + 1);
+  text.replace(faces, second - faces, "1e308\n1e308");
+  const fs::path overflow = test::temp_dir() / "overflow.vpi";
+  test::write_text(overflow, text);
+  const fs::path out = test::temp_dir() / "overflow-solution.json";
+  const auto [rc, err] = run_capture("solve " + overflow.string() + " --solver greedy -o " + out.string());
+  EXPECT_EQ(rc, 2) << err;
+  EXPECT_NE(err.find("sum to more than the largest double"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace vp

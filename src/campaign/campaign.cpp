@@ -142,9 +142,9 @@ std::string param_text(const json& v) {
 
 }  // namespace
 
-Campaign read_campaign(const std::string& path) {
+Campaign read_campaign(const std::string& path, std::size_t max_runs) {
   if (fs::is_directory(path)) throw InputError(path, "", "is a directory, expected a campaign file (JSON)");
-  return parse_campaign(read_file(path), path);
+  return parse_campaign(read_file(path), path, max_runs);
 }
 
 std::string unsafe_name(const std::string& name) {
@@ -165,7 +165,7 @@ std::string safe_name(const std::string& raw) {
   return out.empty() ? "instance" : out;
 }
 
-Campaign parse_campaign(const std::string& text_in, const std::string& path) {
+Campaign parse_campaign(const std::string& text_in, const std::string& path, std::size_t max_runs) {
   Ctx c{path};
   json j = parse_json(text_in, path);
   check_keys(c, j, "top level",
@@ -331,11 +331,17 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
         std::vector<std::string> alts;
         if (v.is_array()) {
           if (v.empty()) c.fail(w + ".params." + k, "an empty sweep");
-          for (const auto& x : v) alts.push_back(param_text(x));
+          for (std::size_t q = 0; q < v.size(); ++q) {
+            if (!v[q].is_primitive() || v[q].is_null())
+              c.fail(fmt::format("{}.params.{}[{}]", w, k, q), "expected a number, a string or true/false");
+            alts.push_back(param_text(v[q]));
+          }
         } else if (v.is_primitive() && !v.is_null())
           alts.push_back(param_text(v));
         else
           c.fail(w + ".params." + k, "expected a value or an array of values");
+        if (static_cast<double>(points.size()) * static_cast<double>(alts.size()) > static_cast<double>(max_runs))
+          c.fail(w + ".params", fmt::format("the sweep expands to more than {} runs (compare --max-runs)", max_runs));
         std::vector<std::vector<std::string>> next;
         for (const auto& pt : points)
           for (const auto& a : alts) {
@@ -368,6 +374,13 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path) {
       camp.solvers.push_back(std::move(cs));
     }
   }
+  double count = 0;  // instances x rcc x solvers x seeds, without expanding
+  for (const auto& ci : camp.instances) {
+    const double rccs = static_cast<double>(ci.rcc ? ci.rcc->size() : camp.rcc.size());
+    for (const auto& cs : camp.solvers) count += rccs * static_cast<double>(cs.stochastic ? camp.seeds.size() : 1);
+  }
+  if (count > static_cast<double>(max_runs))
+    c.fail("top level", fmt::format("the campaign has {:.0f} runs, more than {} (compare --max-runs)", count, max_runs));
   Fnv1a h;
   h.str(camp.name);
   for (const Run& r : expand_runs(camp)) h.str(r.id);

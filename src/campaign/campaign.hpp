@@ -75,8 +75,11 @@ std::string safe_name(const std::string& raw);
 
 // Parses and validates a campaign file (InputError with file, JSON position or
 // the offending key, and reason). Relative paths are relative to the file.
-Campaign read_campaign(const std::string& path);
-Campaign parse_campaign(const std::string& text, const std::string& path);
+// A campaign expanding to more than `max_runs` runs is refused (the count is
+// computed before anything is expanded: `compare --max-runs`).
+inline constexpr std::size_t kDefaultMaxRuns = 100'000;
+Campaign read_campaign(const std::string& path, std::size_t max_runs = kDefaultMaxRuns);
+Campaign parse_campaign(const std::string& text, const std::string& path, std::size_t max_runs = kDefaultMaxRuns);
 
 // Every run, in the order instances x solvers x rcc x seeds. Deterministic
 // solvers (not "stochastic" in the registry) run with the first seed only.

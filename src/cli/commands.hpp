@@ -96,6 +96,7 @@ struct CompareArgs {
   std::string campaign, output_dir, emit_jobs, emit_slurm;
   std::vector<std::string> runs;
   int jobs = 1;
+  std::size_t max_runs = 100'000;
   bool quiet = false, list = false, reproducible = false;
 };
 int compare(const CompareArgs& a);

@@ -31,7 +31,7 @@ std::string self_exe() {
 }  // namespace
 
 int compare(const CompareArgs& a) {
-  Campaign c = read_campaign(a.campaign);
+  Campaign c = read_campaign(a.campaign, a.max_runs);
   if (a.list) {
     for (const auto& r : expand_runs(c))
       fmt::print("{} {} {} rcc={} seed={}\n", r.id, c.instances[r.instance].name, c.solvers[r.solver].label, r.rcc,

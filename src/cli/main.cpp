@@ -289,6 +289,9 @@ int main(int argc, char** argv) {
   compare_c->add_option("campaign", cmp.campaign, "Campaign file (JSON, docs/formats.md)")->required();
   compare_c->add_option("-o,--output-dir", cmp.output_dir, "Result folder (records, solutions, logs, instance cache); "
                                                            "default runs/<campaign name>");
+  compare_c->add_option("--max-runs", cmp.max_runs, "Refuse a campaign that expands to more runs than this")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40));
   compare_c->add_option("-j,--jobs", cmp.jobs, "Runs at once (1 gives the fairest timings)")->capture_default_str()->check(CLI::Range(1, 1024));
   compare_c->add_option("--run", cmp.runs, "Execute only this run id (repeatable); records go to DIR/shards/ID.jsonl");
   compare_c->add_option("--emit-jobs", cmp.emit_jobs, "Write one self-contained command per pending run to this file "

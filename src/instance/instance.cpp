@@ -103,6 +103,13 @@ void Instance::finalize(const std::string& source) {
       ++num_coverable_;
     }
   }
+  // Finite weights and costs can still sum to infinity (1e308 each): every
+  // coverage fraction and objective would then be NaN or infinite.
+  double cost_sum = 0;
+  for (double c : view_cost) cost_sum += c;
+  if (!std::isfinite(total_weight_))
+    throw InputError(source, "faces", "the face weights sum to more than the largest double");
+  if (!std::isfinite(cost_sum)) throw InputError(source, "views", "the view costs sum to more than the largest double");
 }
 
 std::string Instance::fingerprint() const {
