@@ -209,3 +209,39 @@ TEST(Hostile, RunawayCampaignsAndOverflowingWeightsAreBadInput) {
 
 }  // namespace
 }  // namespace vp
+
+namespace vp {
+namespace {
+
+// A binary PLY cut at 60 % is refused from its header before assimp reads
+// past its end; a glTF nested 100 000 deep crashes assimp, which runs in a
+// child process: exit 2 naming the file, no crash, no output.
+TEST(Hostile, MalformedMeshesAreBadInputNotCrashes) {
+  const fs::path dir = test::temp_dir() / "meshes";
+  fs::create_directories(dir);
+  const fs::path whole = dir / "knot.ply", cut = dir / "knot-cut.ply", out = dir / "out.vpi";
+  ASSERT_EQ(test::run_cmd(test::vpbench() + " scene knot -o " + whole.string()), 0);
+  const std::string bytes = test::read_text(whole);
+  test::write_text(cut, bytes.substr(0, bytes.size() * 6 / 10));
+  {
+    const auto [rc, err] = run_capture("extract " + cut.string() + " --views sphere:10 -o " + out.string());
+    EXPECT_EQ(rc, 2) << err;
+    EXPECT_NE(err.find("knot-cut.ply:header"), std::string::npos) << err;
+    EXPECT_NE(err.find("truncated"), std::string::npos) << err;
+  }
+  std::string gltf = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [)";
+  const int depth = 100000;
+  for (int k = 0; k < depth - 1; ++k) gltf += "{\"children\": [" + std::to_string(k + 1) + "]},";
+  gltf += "{}]}";
+  const fs::path deep = dir / "deep.gltf";
+  test::write_text(deep, gltf);
+  {
+    const auto [rc, err] = run_capture("extract " + deep.string() + " --views sphere:10 -o " + out.string());
+    EXPECT_EQ(rc, 2) << err;
+    EXPECT_NE(err.find("deep.gltf"), std::string::npos) << err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace vp
