@@ -2,10 +2,11 @@
 // and a lower bound, both verified (anytime: a run ended by its time limit
 // returns what it has). On the reduced instance (solvers/reduce.hpp: merged and
 // dominated rows, dominated columns, independent components), in three steps:
-//  1. Pruned greedy for a first cover, and a certified lower bound: the LP
-//     relaxation by Clp's dual simplex, whose row duals are the multipliers
-//     of the bound certificate (solution.hpp) that `vpbench verify`
-//     re-evaluates.
+//  1. Pruned greedy for a first cover, and (method sat) a certified lower
+//     bound: the LP relaxation by Clp's dual simplex, whose row duals are the
+//     multipliers of the bound certificate (solution.hpp) that `vpbench
+//     verify` re-evaluates; CBC (method cbc) computes the same LP at its root
+//     and certifies its bound with those duals.
 //  2. (method sat, and partial cover) A better cover by row-weighting local
 //     search (RWLS, Gao, Weise & Li 2015) for a share of the time, or until it
 //     meets the LP bound.
@@ -204,9 +205,14 @@ class Exact final : public Solver {
       r.status = SolveStatus::Infeasible;
       return r;
     }
+    // The LP's duals certify the bound that the SAT search starts from; CBC
+    // solves the same LP at its root and hands over its duals itself.
     double lb = 0;
-    if (auto lp = lp_bound(p.inst, p.rcc, term.remaining())) {
-      r.multipliers = std::move(lp->multipliers);
+    // At most half the time, so that a short run still has a local search.
+    const Termination lp_term(0.5 * term.remaining(), -1, -1, term.external());
+    const std::optional<LpBound> lp = method == "sat" ? lp_bound(p.inst, p.rcc, lp_term) : std::nullopt;
+    if (lp) {
+      r.multipliers = lp->multipliers;
       lb = lagrangian_bound(p.inst, p.rcc, r.multipliers);
       if (integral_costs(p.inst)) lb = std::ceil(lb - 1e-6);
       progress.bound(lb, fmt::format("LP relaxation {:.6g} (Clp)", lp->value));
@@ -317,7 +323,9 @@ class Exact final : public Solver {
     r.extra["sat_clauses_learnt"] = groups.size();
     const double cost = static_cast<double>(answer.size()) * unit;
     r.selected = answer;
-    r.lower_bound = proven ? cost : std::min(cost, k * unit);
+    // A bound only with what proves it: the optimum, a SAT refutation, or
+    // the LP's multipliers (k is then their rounded bound).
+    if (proven || !r.bound_proof.empty() || !r.multipliers.empty()) r.lower_bound = proven ? cost : std::min(cost, k * unit);
     if (proven && r.bound_proof.empty())
       r.bound_proof = proof_beyond(p.inst, p.rcc, r.multipliers, cost, "sat (CaDiCaL)");
     r.status = proven ? SolveStatus::Optimal : term.timed_out() ? SolveStatus::TimeLimit : SolveStatus::Feasible;

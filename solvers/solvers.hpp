@@ -34,14 +34,14 @@ bool pruned_greedy(const Problem& p, CoverState& s, Progress& progress);
 // ties by id): the selection order recorded for solvers that find a set.
 std::vector<ViewId> greedy_ordering(const Instance& inst, std::vector<ViewId> views);
 
-// The LP relaxation by Clp's dual simplex within `seconds`: its value and the
+// The LP relaxation by Clp's dual simplex before term's deadline: its value and the
 // row duals as Lagrangian multipliers by face (solution.hpp); nullopt when Clp
 // did not finish.
 struct LpBound {
   double value = 0;
   std::vector<double> multipliers;
 };
-std::optional<LpBound> lp_bound(const Instance& inst, double rcc, double seconds);
+std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term);
 
 // Reduced-cost fixing: the views that no cover of cost <= limit contains.
 // With x_j fixed to 1 the Lagrangian bound of multipliers u becomes

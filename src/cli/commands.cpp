@@ -93,7 +93,8 @@ nlohmann::json reduction_report(const Instance& inst, double rcc) {
   CoverState s(work);
   greedy_order(work, required, s);
   remove_redundant(s, required);
-  if (auto lp = lp_bound(work, rcc, 60.0)) {
+  const Termination minute(60.0);
+  if (auto lp = lp_bound(work, rcc, minute)) {
     const auto out = excluded_by_reduced_cost(work, rcc, lp->multipliers, s.cost() - (integral_costs(work) ? 1 : 0));
     j["reduced_cost_fixing"] = {{"lp", lp->value}, {"greedy_cost", s.cost()}, {"excluded_views", out.size()}};
   }
