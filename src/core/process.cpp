@@ -10,10 +10,9 @@
 
 namespace vp {
 
-IsolatedResult run_isolated(const std::function<void(const std::function<void(const void*, std::size_t)>& write)>& work) {
+Spawned spawn_writer(const ChildWork& work) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
-  // Nothing left in stdio's buffers for the child to write a second time.
   std::fflush(nullptr);
   std::cout.flush();
   std::cerr.flush();
@@ -42,16 +41,21 @@ IsolatedResult run_isolated(const std::function<void(const std::function<void(co
     ::_exit(0);
   }
   ::close(fds[1]);
+  return {pid, fds[0]};
+}
+
+IsolatedResult run_isolated(const ChildWork& work) {
+  const Spawned child = spawn_writer(work);
   IsolatedResult r;
   char buf[1 << 16];
   for (;;) {
-    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    const ssize_t n = ::read(child.fd, buf, sizeof buf);
     if (n > 0) r.output.append(buf, static_cast<std::size_t>(n));
     else if (n == 0 || errno != EINTR) break;
   }
-  ::close(fds[0]);
+  ::close(child.fd);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
   }
   r.finished = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   r.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;

@@ -7,6 +7,21 @@
 
 namespace vp {
 
+using WriteFn = std::function<void(const void*, std::size_t)>;
+using ChildWork = std::function<void(const WriteFn& write)>;
+
+// Forks a child that calls work(write) and exits 0 (1 when work throws or a
+// write fails); the parent gets the child's pid and the read end of the
+// pipe it writes to. stdio's buffers are flushed first, so that the child
+// never writes the parent's pending output a second time (a library that
+// flushes stdout in the child, as Ipopt does, repeated `vpbench demo > log`'s
+// table header).
+struct Spawned {
+  int pid = -1;
+  int fd = -1;
+};
+Spawned spawn_writer(const ChildWork& work);
+
 struct IsolatedResult {
   std::string output;     // every byte the child wrote
   bool finished = false;  // the child returned from `work` and exited 0
@@ -15,6 +30,6 @@ struct IsolatedResult {
 
 // Calls work(write) in a child; `write` sends bytes to the parent. The
 // parent waits for the child's end (no deadline: callers bound the input).
-IsolatedResult run_isolated(const std::function<void(const std::function<void(const void*, std::size_t)>& write)>& work);
+IsolatedResult run_isolated(const ChildWork& work);
 
 }  // namespace vp

@@ -142,7 +142,7 @@ TriMesh import_with_assimp(const std::string& path) {
 
 // The child's answer on the pipe: 'M', the counts, vertices and triangles;
 // or 'E', then the position and the reason of its InputError.
-using Write = std::function<void(const void*, std::size_t)>;
+using Write = WriteFn;
 void send_text(const Write& write, const std::string& s) {
   const std::uint64_t n = s.size();
   write(&n, sizeof n);
