@@ -106,6 +106,12 @@ TEST(Hostile, UnwritableOutputIsRefusedBeforeAnyWork) {
     EXPECT_EQ(rc, 2) << out << ": " << err;
     EXPECT_NE(err.find(out), std::string::npos) << err;
   }
+  const fs::path camp = test::temp_dir() / "unwritable-campaign.json";
+  test::write_text(camp, R"({"format": "vpbench-campaign/1", "name": "u", "instances": [{"scene": "cube"}],
+                             "solvers": [{"solver": "greedy"}]})");
+  const auto [rc, err] = run_capture("compare " + camp.string() + " -o /proc/vpbench-runs");
+  EXPECT_EQ(rc, 2) << err;
+  EXPECT_NE(err.find("/proc/vpbench-runs"), std::string::npos) << err;
 }
 
 TEST(Hostile, AFullStderrIsNotACrash) {

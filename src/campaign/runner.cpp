@@ -184,7 +184,10 @@ std::string instance_path(const CampaignInstance& ci, const std::string& output_
 
 CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
   const fs::path dir(opt.output_dir);
-  fs::create_directories(dir);
+  std::error_code made;
+  fs::create_directories(dir, made);
+  if (made || !fs::is_directory(dir)) throw InputError(opt.output_dir, "", "cannot create the result folder: " + made.message());
+  check_output_path((dir / "campaign.json").string());
   // A whole campaign owns the folder; single-run jobs share it.
   const FolderLock lock(dir.string(), opt.only.empty() ? FolderLock::Mode::Exclusive : FolderLock::Mode::Shared);
   fs::create_directories(dir / "solutions");
