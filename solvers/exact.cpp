@@ -247,7 +247,9 @@ class Exact final : public Solver {
   static void local_search(const Problem& p, double share, double lb, const Termination& term, Progress& progress,
                            CoverState& best) {
     if (share <= 0) return;
-    Termination warm(std::max(0.01, share * term.remaining()), -1, lb, term.external());
+    // The run's iteration limit bounds it too: runs bounded by iterations are
+    // reproducible (solve --reproducible).
+    Termination warm(std::max(0.01, share * term.remaining()), term.iteration_limit(), lb, term.external());
     const SolverEntry& ls = find_solver("local-search");
     Progress quiet(warm, false);
     const SolverResult found = ls.make()->solve(p, ParamSet::parse(ls.info, {}), warm, quiet);
