@@ -336,3 +336,21 @@ TEST(Suite, BuildDeriveReferenceAndCheckFingerprints) {
 
 }  // namespace
 }  // namespace vp
+
+namespace vp {
+namespace {
+
+// The shipped reference values stay valid only while extraction reproduces
+// the suite's instances: every instance built here must have the fingerprint
+// REFERENCE.tsv records (the shared meshes are skipped where absent).
+TEST(Suite, ShippedInstancesHaveTheReferenceFingerprints) {
+  const std::string dir = (test::temp_dir() / "shipped-suite").string();
+  EXPECT_EQ(test::run_cmd(test::vpbench() + " suite build " + std::string(VPBENCH_SOURCE_DIR) +
+                          "/bench/suite/suite.json -o " + dir),
+            0)
+      << "a fingerprint differs from bench/suite/REFERENCE.tsv (see stderr.log)";
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(dir) / "knot-s300.vpi"));
+}
+
+}  // namespace
+}  // namespace vp
