@@ -139,8 +139,11 @@ void write_cover_model(const Instance& inst, double rcc, ModelFormat format, con
     CoinMpsIO io;
     io.messageHandler()->setLogLevel(0);
     io.setProblemName("vpbench");
+    // The overload taking char* name arrays: CoinUtils 2.11's std::vector
+    // overload leaks the names it copies (LeakSanitizer, ctest under ASan).
+    const auto col_ptrs = pointers(cols), row_ptrs = pointers(rows);
     io.setMpsData(m.matrix, COIN_DBL_MAX, m.col_lo.data(), m.col_hi.data(), m.obj.data(), m.integer.data(),
-                  m.row_lo.data(), m.row_hi.data(), cols, rows);
+                  m.row_lo.data(), m.row_hi.data(), col_ptrs.data(), row_ptrs.data());
     rc = io.writeMps(tmp.c_str(), 0, 1, 2);  // formatType 1: values with full precision
   } else {
     CoinLpIO io;
