@@ -208,4 +208,6 @@ json outcome_fields(const json& record) {
   return o;
 }
 
+bool answered(const std::string& s) { return s == "OPTIMAL" || s == "FEASIBLE" || s == "TIME_LIMIT"; }
+
 }  // namespace vp

@@ -50,6 +50,10 @@ std::vector<nlohmann::json> merge_records(const std::vector<std::string>& inputs
 void sort_records(std::vector<nlohmann::json>& records);
 void write_records(const std::vector<nlohmann::json>& records, const std::string& path);
 
+// Is the status an answer that holds (a verified cover: OPTIMAL, FEASIBLE,
+// TIME_LIMIT)? The one definition, for the runner, reports and references.
+bool answered(const std::string& status);
+
 // The fields that describe the outcome of a run, without the ones that vary
 // between executions (times, memory, host): what "the same results" means.
 nlohmann::json outcome_fields(const nlohmann::json& record);

@@ -8,7 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
-#include "report/report.hpp"
+#include "campaign/records.hpp"
 
 namespace vp {
 

@@ -1,8 +1,6 @@
 // Exploration verbs (Tamassia et al.): explore (one run, or the Fig. 5 sweep of
 // strategies x robot counts), tune-utility (NLopt), render-map (Fig. 6/7).
 #include <fmt/format.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -17,6 +15,7 @@
 #include "explore/offline.hpp"
 #include "explore/tune.hpp"
 #include "mesh/scenes.hpp"
+#include "report/report.hpp"
 
 namespace vp::cli {
 
@@ -98,18 +97,6 @@ std::vector<int> robot_counts(const std::string& text) {
   }
   if (out.empty()) throw InputError("", "--robots", "empty");
   return out;
-}
-
-int gnuplot_in(const fs::path& dir, const std::string& script) {
-  pid_t pid = ::fork();
-  if (pid == 0) {
-    if (::chdir(dir.c_str()) != 0) ::_exit(126);
-    ::execlp("gnuplot", "gnuplot", script.c_str(), nullptr);
-    ::_exit(127);
-  }
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
 }  // namespace
@@ -195,7 +182,7 @@ int explore_cmd(const ExploreArgs& a) {
       << "set xtics 1\nset title 'Tamassia Fig. 5: " << scene.source << "'\nplot " << plot_fig5 << "\n";
   });
   if (!a.no_plot) {
-    int rc = gnuplot_in(d, "plots.gp");
+    const int rc = run_gnuplot("plots.gp", d.string());
     if (rc != 0) fmt::print(stderr, "explore: warning: gnuplot {} (plots.gp kept)\n", rc == 127 ? "not found" : "failed");
   }
   if (!a.quiet) fmt::print(stderr, "explore: fig5.csv, fig5.jsonl, curves.png, fig5.png in {}\n", a.output);

@@ -1,8 +1,6 @@
 // Tour verbs: tour (OMPL paths + visit order for the chosen views) and
 // evaluate (coverage versus distance travelled).
 #include <fmt/format.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 
@@ -10,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "instance/formats.hpp"
+#include "report/report.hpp"
 #include "solution/solution.hpp"
 #include "tours/tour.hpp"
 
@@ -82,17 +81,10 @@ int evaluate(const EvaluateArgs& a) {
                        t["tours"].size())
         << "plot 'curve.csv' using 2:7 skip 1 with steps lw 2 title 'coverage'\n";
     });
-    pid_t pid = ::fork();
-    if (pid == 0) {
-      if (::chdir(d.c_str()) != 0) ::_exit(126);
-      ::execlp("gnuplot", "gnuplot", "curve.gp", nullptr);
-      ::_exit(127);
-    }
-    int st = 0;
-    ::waitpid(pid, &st, 0);
-    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
+    const int rc = run_gnuplot("curve.gp", d.string());
+    if (rc != 0)
       fmt::print(stderr, "evaluate: warning: gnuplot {} (curve.gp kept; Debian package gnuplot-nox)\n",
-                 WIFEXITED(st) && WEXITSTATUS(st) == 127 ? "not found" : "failed");
+                 rc == 127 ? "not found" : "failed");
   }
   fmt::print(stderr, "evaluate: curve.csv, summary.json{} in {}\n", a.no_plot ? "" : ", curve.png", a.output_dir);
   return kExitOk;

@@ -3,9 +3,6 @@
 #include "campaign/reference.hpp"
 
 #include <fmt/format.h>
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +17,7 @@
 #include "campaign/records.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/process.hpp"
 #include "core/text_reader.hpp"
 #include "solution/solution.hpp"
 
@@ -28,7 +26,6 @@ namespace vp {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-bool answered(const std::string& s) { return s == "OPTIMAL" || s == "FEASIBLE" || s == "TIME_LIMIT"; }
 
 namespace {
 
@@ -64,24 +61,6 @@ std::string csv_field(const std::string& s) {
 }
 
 std::string rcc_text(double r) { return fmt::format("{}", r); }
-
-// Runs gnuplot on a script in `dir` (the script's relative file names resolve there).
-int run_gnuplot(const std::string& script, const std::string& dir) {
-  pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    if (::chdir(dir.c_str()) != 0) ::_exit(126);
-    // gnuplot's notes (e.g. "empty y range") go to a log beside the scripts.
-    int fd = ::open("gnuplot.log", O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd >= 0) ::dup2(fd, 2);
-    const char* argv[] = {"gnuplot", script.c_str(), nullptr};
-    ::execvp("gnuplot", const_cast<char* const*>(argv));
-    ::_exit(127);
-  }
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
 
 std::string gp_quote(const std::string& s) {
   std::string q = "'";
@@ -568,6 +547,11 @@ ReportSummary write_report(const ReportOptions& opt) {
   }
   emit("report.md", md);
   return sum;
+}
+
+int run_gnuplot(const std::string& script, const std::string& dir) {
+  const CommandExit e = run_command(Command{{"gnuplot", script}, "gnuplot.log", true, dir}, 120.0);
+  return e.code();
 }
 
 }  // namespace vp

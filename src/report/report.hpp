@@ -27,7 +27,9 @@ struct ReportSummary {
 
 ReportSummary write_report(const ReportOptions& opt);
 
-// Is the status an answer that holds (verified, target met)?
-bool answered(const std::string& status);
+// Runs gnuplot on `script` in `dir` (the script's relative file names resolve
+// there; gnuplot's notes go to dir/gnuplot.log), killed after 120 s. Returns
+// its exit code: 127 when gnuplot is not installed, -1 when a signal ended it.
+int run_gnuplot(const std::string& script, const std::string& dir);
 
 }  // namespace vp

@@ -1,0 +1,74 @@
+#include "campaign/jobs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <ostream>
+
+#include "core/error.hpp"
+#include "core/io.hpp"
+
+namespace vp {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A POSIX shell word.
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+struct JobPaths {
+  std::string self, campaign, out;
+};
+
+void write_job_lines(const CompareOptions& opt, const JobPaths& p, const std::vector<Run>& pending) {
+  write_file_atomic(opt.emit_jobs, [&](std::ostream& o) {
+    for (const auto& r : pending)
+      o << quote(p.self) << " compare " << quote(p.campaign) << " -o " << quote(p.out) << " --run " << r.id
+        << (opt.reproducible ? " --reproducible" : "") << " -q\n";
+  });
+}
+
+void write_slurm_array(const Campaign& c, const CompareOptions& opt, const JobPaths& p,
+                       const std::vector<Run>& pending) {
+  const double minutes = std::ceil((c.time_limit * 1.1 + c.timeout_grace + 120) / 60.0);
+  write_file_atomic(opt.emit_slurm, [&](std::ostream& o) {
+    o << "#!/bin/bash\n# vpbench campaign " << quote(c.name) << ": " << pending.size()
+      << " runs as a Slurm job array. Submit with: sbatch " << quote(opt.emit_slurm) << "\n"
+      << "# then: vpbench merge " << quote(p.out) << " -o " << quote(p.out + "/results.jsonl") << "\n"
+      << "#SBATCH --job-name=vpbench-" << c.name << "\n#SBATCH --array=0-"
+      << (pending.empty() ? 0 : pending.size() - 1) << "\n#SBATCH --cpus-per-task=1\n#SBATCH --time="
+      << static_cast<long>(minutes) << "\n#SBATCH --mem=" << static_cast<long>(c.memory_limit_mb.value_or(4096) + 512)
+      << "M\n#SBATCH --output=" << quote(p.out + "/logs/slurm-%A_%a.out") << "\nset -euo pipefail\nRUNS=(";
+    for (const auto& r : pending) o << "\n  " << r.id;
+    o << "\n)\nexec " << quote(p.self) << " compare " << quote(p.campaign) << " -o " << quote(p.out)
+      << " --run \"${RUNS[$SLURM_ARRAY_TASK_ID]}\"" << (opt.reproducible ? " --reproducible" : "") << " -q\n";
+  });
+  fs::permissions(opt.emit_slurm, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+}
+
+}  // namespace
+
+void emit_jobs(const Campaign& c, const CompareOptions& opt, const std::vector<Run>& pending) {
+  const JobPaths p{fs::absolute(opt.self_exe).string(), fs::absolute(c.path).string(),
+                   fs::absolute(opt.output_dir).string()};
+  // Every substitution is quoted; a line break would still end a comment or
+  // an #SBATCH line, so paths holding control characters are refused.
+  for (const std::string* s : {&p.self, &p.campaign, &p.out, &opt.emit_slurm, &opt.emit_jobs})
+    if (std::any_of(s->begin(), s->end(), [](unsigned char ch) { return ch < 0x20 || ch == 0x7f; }))
+      throw InputError(*s, "", "a path with control characters cannot be written into a job script");
+  if (!opt.emit_jobs.empty()) write_job_lines(opt, p, pending);
+  if (!opt.emit_slurm.empty()) write_slurm_array(c, opt, p, pending);
+  if (!opt.quiet)
+    fmt::print(stderr, "compare: wrote {} job(s){}{}; afterwards: vpbench merge {} -o {}/results.jsonl\n",
+               pending.size(), opt.emit_jobs.empty() ? "" : " to " + opt.emit_jobs,
+               opt.emit_slurm.empty() ? "" : " and the Slurm array " + opt.emit_slurm, p.out, p.out);
+}
+
+}  // namespace vp
