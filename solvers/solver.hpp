@@ -6,6 +6,7 @@
 //   min  sum_j c_j x_j
 //   s.t. sum_i a_i [exists j in x covering i] >= rcc * A_coverable,  x in {0,1}^n
 #pragma once
+#include "solvers/run_spec.hpp"
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -163,22 +164,12 @@ const SolverEntry& find_solver(const std::string& name);  // InputError when unk
 
 // One complete run: parameter parsing, exact reductions, the solver, mapping
 // back to original ids, objective and coverage, and the independent verifier.
-struct RunOptions {
-  std::string solver;
-  std::vector<std::string> params;
-  double rcc = 1.0;
-  double time_limit = 60;
-  std::int64_t iteration_limit = -1;
-  double target = -1;
-  std::uint64_t seed = 1;
+// The spec is what a user or a campaign sets (solvers/run_spec.hpp); the
+// rest belongs to the calling process.
+struct RunOptions : RunSpec {
   bool verbose = false;
-  bool reduce = true;
   const std::atomic<bool>* stop = nullptr;
-  std::string load_model, save_model;
-  // The shared local-improvement pass after any solver: redundant views
-  // removed, then 2-for-1 swaps (solvers/coverage.hpp), within `improve_time` s.
-  bool improve = false;
-  double improve_time = 5.0;
+  double improve_time = 5.0;  // seconds for the --improve pass
 };
 Solution run_solver(const Instance& inst, const std::string& instance_label, const RunOptions& opt);
 

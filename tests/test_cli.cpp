@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/json.hpp"
+#include "solvers/run_spec.hpp"
 #include "test_util.hpp"
 
 namespace vp {
@@ -106,6 +108,50 @@ TEST(Cli, HelpAndSolverListingTellTheTruth) {
   for (const char* s : {"greedy", "lambda-greedy", "alternating-lambda", "ilp-cbc"})
     EXPECT_NE(list.out.find(s), std::string::npos) << s;
   EXPECT_EQ(vpbench("frobnicate", d).status, 2);
+}
+
+// One table defines a run's options (solvers/run_spec.hpp): `solve --help`
+// shows each of its flags, to_argv writes each one that is set, and a
+// command line written by to_argv (as a campaign writes its runs') is the
+// run it describes.
+TEST(Cli, EveryRunOptionIsOneRowOfTheRunTable) {
+  auto d = test::temp_dir();
+  const auto help = vpbench("solve --help", d);
+  RunSpec all;
+  all.solver = "lambda-greedy";
+  all.params = {"lambda=1"};
+  all.rcc = 0.97;
+  all.time_limit = 7.5;
+  all.iteration_limit = 3;
+  all.target = 2;
+  all.seed = 42;
+  all.reduce = false;
+  all.improve = true;
+  all.load_model = "in.bin";
+  all.save_model = "out.bin";
+  const std::vector<std::string> argv = to_argv(all);
+  for (const auto& f : run_fields()) {
+    EXPECT_NE(help.out.find(f.flag), std::string::npos) << f.flag << " missing from solve --help";
+    EXPECT_NE(std::find(argv.begin(), argv.end(), f.flag), argv.end()) << f.flag << " not written by to_argv";
+  }
+  RunSpec plain;
+  plain.solver = "greedy";
+  EXPECT_EQ(to_argv(plain),
+            (std::vector<std::string>{"--solver", "greedy", "--rcc", "1", "--time-limit", "60", "--seed", "1"}));
+
+  ASSERT_EQ(vpbench("extract --scene cube --detail 0.25 --views sphere:20 -o " + (d / "c.vpi").string(), d).status, 0);
+  RunSpec spec = all;
+  spec.load_model.clear();
+  spec.save_model.clear();
+  std::string cmd = "solve " + (d / "c.vpi").string() + " -o " + (d / "s.json").string();
+  for (const auto& w : to_argv(spec)) cmd += " '" + w + "'";
+  const auto r = vpbench(cmd, d);
+  ASSERT_EQ(r.status, 0) << cmd << "\n" << r.out;
+  const auto sol = parse_json(test::read_text(d / "s.json"), "s.json");
+  EXPECT_EQ(sol["solver"], "lambda-greedy");
+  EXPECT_EQ(sol["rcc"], 0.97);
+  EXPECT_EQ(sol["seed"], 42);
+  EXPECT_EQ(sol["params"]["lambda"], 1.0) << sol["params"].dump();
 }
 
 }  // namespace

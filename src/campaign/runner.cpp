@@ -26,6 +26,7 @@
 #include "core/lock.hpp"
 #include "core/process.hpp"
 #include "instance/formats.hpp"
+#include "solvers/run_spec.hpp"
 #include "tours/tour.hpp"
 
 namespace vp {
@@ -201,18 +202,27 @@ std::map<std::size_t, std::string> prepare_instances(const Campaign& c, const st
   return failed;
 }
 
+// The spec of one run, from the campaign's solver entry and the run's point.
+RunSpec run_spec(const Campaign& c, const Run& r) {
+  const auto& cs = c.solvers[r.solver];
+  RunSpec spec;
+  spec.solver = cs.solver;
+  spec.params = cs.params;
+  spec.rcc = r.rcc;
+  spec.time_limit = c.time_limit;
+  spec.seed = r.seed;
+  spec.improve = cs.improve;
+  if (c.iteration_limit > 0) spec.iteration_limit = c.iteration_limit;
+  return spec;
+}
+
 // The command line of one run: `vpbench solve`, exactly as a user types it.
 std::vector<std::string> solve_argv(const Campaign& c, const Run& r, const CompareOptions& opt,
                                     const std::string& solution) {
   const auto& ci = c.instances[r.instance];
-  const auto& cs = c.solvers[r.solver];
-  std::vector<std::string> a{opt.self_exe, "solve", instance_path(ci, opt.output_dir), "--format",
-                             instance_format(ci), "--solver", cs.solver};
-  for (const auto& p : cs.params) a.insert(a.end(), {"--param", p});
-  a.insert(a.end(), {"--rcc", fmt::format("{}", r.rcc), "--time-limit", fmt::format("{}", c.time_limit), "--seed",
-                     std::to_string(r.seed), "-o", solution});
-  if (cs.improve) a.push_back("--improve");
-  if (c.iteration_limit > 0) a.insert(a.end(), {"--iteration-limit", std::to_string(c.iteration_limit)});
+  std::vector<std::string> a{opt.self_exe, "solve", instance_path(ci, opt.output_dir), "--format", instance_format(ci)};
+  for (auto& f : to_argv(run_spec(c, r))) a.push_back(std::move(f));
+  a.insert(a.end(), {"-o", solution});
   if (opt.reproducible) a.push_back("--reproducible");
   return a;
 }

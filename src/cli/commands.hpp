@@ -2,6 +2,7 @@
 // unit) parses options into these structs. Each returns an exit status
 // (docs/cli.md) and throws InputError for bad input.
 #pragma once
+#include "solvers/run_spec.hpp"
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -56,17 +57,10 @@ struct ConvertArgs {
 int convert(const ConvertArgs& a);
 
 struct SolveArgs {
-  std::string instance, format = "auto", solver, output;
-  std::vector<std::string> params;
-  double rcc = 1.0;
-  double time_limit = 60.0;
-  std::int64_t iteration_limit = -1;
-  double target = -1;
-  std::uint64_t seed = 1;
+  std::string instance, format = "auto", output;
+  RunSpec run;  // its options are registered from run_fields()
   bool quiet = false;
-  bool no_reduce = false;
-  std::string load_model, save_model, learning_log;
-  bool improve = false;
+  std::string learning_log;
   bool reproducible = false;
 };
 int solve(const SolveArgs& a);

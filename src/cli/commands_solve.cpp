@@ -89,31 +89,21 @@ int solvers(bool json) {
 }
 
 int solve(const SolveArgs& a) {
-  if (!a.learning_log.empty() && a.solver.rfind("rl-", 0) != 0)
-    throw InputError("", "--learning-log", "solver " + a.solver + " has no learning curve (RL agents only)");
-  for (const std::string* out : {&a.output, &a.save_model, &a.learning_log})
+  if (!a.learning_log.empty() && a.run.solver.rfind("rl-", 0) != 0)
+    throw InputError("", "--learning-log", "solver " + a.run.solver + " has no learning curve (RL agents only)");
+  for (const std::string* out : {&a.output, &a.run.save_model, &a.learning_log})
     if (!out->empty()) check_output_path(*out);
   Instance inst = read_instance(a.instance, parse_instance_format(a.format));
-  inject_fault(a.solver);
+  inject_fault(a.run.solver);
   RunOptions opt;
-  opt.solver = a.solver;
-  opt.params = a.params;
-  opt.rcc = a.rcc;
-  opt.time_limit = a.time_limit;
-  opt.iteration_limit = a.iteration_limit;
-  opt.target = a.target;
-  opt.seed = a.seed;
+  static_cast<RunSpec&>(opt) = a.run;
   opt.verbose = !a.quiet;
-  opt.reduce = !a.no_reduce;
   opt.stop = &g_stop;
-  opt.load_model = a.load_model;
-  opt.improve = a.improve;
-  opt.save_model = a.save_model;
   // Ctrl-C stops the run; the best solution so far is still verified and written.
   auto previous = std::signal(SIGINT, on_sigint);
   Solution sol = run_solver(inst, a.instance, opt);
   std::signal(SIGINT, previous);
-  if (const char* env = std::getenv("VPBENCH_FAULT"); env && std::string(env) == "invalid:" + a.solver && !sol.selected.empty())
+  if (const char* env = std::getenv("VPBENCH_FAULT"); env && std::string(env) == "invalid:" + a.run.solver && !sol.selected.empty())
     sol.selected.pop_back();  // a solver whose answer misses what it claims (fault injection, docs/reliability.md)
   const double seconds = sol.time_s;
   if (a.reproducible) drop_measurements(sol);

@@ -7,8 +7,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <string>
-#include <vector>
 #include <exception>
+#include <variant>
+#include <vector>
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
@@ -73,6 +74,41 @@ static void suggest(CLI::App& app, int argc, char** argv) {
     return;
   }
 }
+
+namespace {
+
+// Registers one row of the run-option table with CLI11, by the member's type.
+struct RegisterRunField {
+  CLI::App* c;
+  vp::RunSpec& spec;
+  const vp::RunField& f;
+  const CLI::Validator& seed_check;
+  CLI::Option* operator()(bool vp::RunSpec::*m) const {
+    if (!f.negated) return c->add_flag(f.flag, spec.*m, f.help);
+    bool* target = &(spec.*m);
+    return c->add_flag_callback(f.flag, [target] { *target = false; }, f.help);
+  }
+  CLI::Option* operator()(std::uint64_t vp::RunSpec::*m) const {
+    return c->add_option(f.flag, spec.*m, f.help)->check(seed_check)->capture_default_str();
+  }
+  CLI::Option* operator()(std::vector<std::string> vp::RunSpec::*m) const {
+    return c->add_option(f.flag, spec.*m, f.help);
+  }
+  template <class T>
+  CLI::Option* operator()(T vp::RunSpec::*m) const {
+    return c->add_option(f.flag, spec.*m, f.help)->capture_default_str();
+  }
+};
+
+// The options of one run, from the one table of them (solvers/run_spec.hpp).
+void add_run_options(CLI::App* c, vp::RunSpec& spec, const CLI::Validator& seed_check) {
+  for (const auto& f : vp::run_fields()) {
+    CLI::Option* o = std::visit(RegisterRunField{c, spec, f, seed_check}, f.member);
+    if (f.required) o->required();
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace vp::cli;
@@ -163,20 +199,10 @@ int main(int argc, char** argv) {
   SolveArgs sv;
   auto* solve_c = app.add_subcommand("solve", "Solve an instance with one solver; the answer is verified before it is written");
   solve_c->add_option("instance", sv.instance, "Instance file")->required();
-  solve_c->add_option("--solver", sv.solver, "Solver name (see `vpbench solvers`)")->required();
-  solve_c->add_option("--param", sv.params, "Solver parameter key=value (repeatable)");
-  solve_c->add_option("--rcc", sv.rcc, "Relative coverage criterion in (0, 1] (Kaba §5.1)")->capture_default_str();
-  solve_c->add_option("--time-limit", sv.time_limit, "Seconds")->capture_default_str();
-  solve_c->add_option("--iteration-limit", sv.iteration_limit, "Solver iterations (-1 = none)")->capture_default_str();
-  solve_c->add_option("--target", sv.target, "Stop once an objective <= this is found (-1 = none)")->capture_default_str();
-  solve_c->add_option("--seed", sv.seed, "Random seed")->check(seed_check)->capture_default_str();
+  add_run_options(solve_c, sv.run, seed_check);
   solve_c->add_option("--format", sv.format, "auto, vpi, orlib, rail")->capture_default_str();
-  solve_c->add_flag("--no-reduce", sv.no_reduce, "Skip the exact instance reductions");
-  solve_c->add_flag("--improve", sv.improve, "Afterwards: remove redundant views, then 2-for-1 swaps (any solver)");
   solve_c->add_flag("--reproducible", sv.reproducible,
                     "Write times as 0 (time_s, trace, timing): same seed and --iteration-limit -> byte-identical file");
-  solve_c->add_option("--load-model", sv.load_model, "RL agents: start from these trained weights (resumes training)");
-  solve_c->add_option("--save-model", sv.save_model, "RL agents: save the trained weights here");
   solve_c->add_option("--learning-log", sv.learning_log, "RL agents: write the learning curve (episode, mean views; "
                                                          "Kaba Fig. 6) as CSV here");
   solve_c->add_option("-o,--output", sv.output, "Solution file (JSON)")->required();
