@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <string>
 #include <exception>
+#include <functional>
+#include <memory>
 #include <variant>
 #include <vector>
 
@@ -77,19 +79,40 @@ static void suggest(CLI::App& app, int argc, char** argv) {
 
 namespace {
 
+// Seeds are unsigned 64-bit: "-3" would wrap around to 2^64 - 3.
+const CLI::Validator& seed_check() {
+  static const CLI::Validator check(
+      [](std::string& v) {
+        const bool digits = !v.empty() && v.size() <= 20 && v.find_first_not_of("0123456789") == std::string::npos;
+        return digits ? std::string() : std::string("a seed is an integer from 0 to 2^64 - 1");
+      },
+      "SEED");
+  return check;
+}
+
+// A verb: its subcommand, and what runs when it is the one given. Each
+// add_<verb> function registers its options into Args it owns.
+struct Verb {
+  CLI::App* command;
+  std::function<int()> run;
+};
+
+}  // namespace
+
+namespace {
+
 // Registers one row of the run-option table with CLI11, by the member's type.
 struct RegisterRunField {
   CLI::App* c;
   vp::RunSpec& spec;
   const vp::RunField& f;
-  const CLI::Validator& seed_check;
   CLI::Option* operator()(bool vp::RunSpec::*m) const {
     if (!f.negated) return c->add_flag(f.flag, spec.*m, f.help);
     bool* target = &(spec.*m);
     return c->add_flag_callback(f.flag, [target] { *target = false; }, f.help);
   }
   CLI::Option* operator()(std::uint64_t vp::RunSpec::*m) const {
-    return c->add_option(f.flag, spec.*m, f.help)->check(seed_check)->capture_default_str();
+    return c->add_option(f.flag, spec.*m, f.help)->check(seed_check())->capture_default_str();
   }
   CLI::Option* operator()(std::vector<std::string> vp::RunSpec::*m) const {
     return c->add_option(f.flag, spec.*m, f.help);
@@ -101,268 +124,356 @@ struct RegisterRunField {
 };
 
 // The options of one run, from the one table of them (solvers/run_spec.hpp).
-void add_run_options(CLI::App* c, vp::RunSpec& spec, const CLI::Validator& seed_check) {
+void add_run_options(CLI::App* c, vp::RunSpec& spec) {
   for (const auto& f : vp::run_fields()) {
-    CLI::Option* o = std::visit(RegisterRunField{c, spec, f, seed_check}, f.member);
+    CLI::Option* o = std::visit(RegisterRunField{c, spec, f}, f.member);
     if (f.required) o->required();
   }
 }
 
 }  // namespace
 
+namespace {
+
+// vpbench demo
+std::vector<Verb> add_demo(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::DemoArgs>();
+  auto* demo_c = app.add_subcommand("demo", "Run the main job end to end on an embedded scene: scene -> views -> "
+                                            "extraction -> instance -> solvers -> verification");
+  demo_c->add_option("--scene", a->scene, "Embedded scene")->capture_default_str();
+  demo_c->add_option("-o,--output-dir", a->output_dir, "Folder for the files it writes")->capture_default_str();
+  demo_c->add_option("--time-limit", a->time_limit, "Seconds per solver run")->capture_default_str();
+
+  return {{demo_c, [a] { return vp::cli::demo(*a); }}};
+}
+
+// vpbench scene, vpbench scenes
+std::vector<Verb> add_scene(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::SceneArgs>();
+  auto* scene_c = app.add_subcommand("scene", "Write an embedded procedural scene as a mesh file (.ply .obj .off .stl)");
+  scene_c->add_option("name", a->name, "Scene name (see `vpbench scenes`)")->required();
+  scene_c->add_option("-o,--output", a->output, "Output mesh file")->required();
+  scene_c->add_option("--detail", a->detail, "Resolution multiplier in (0, 16]")->capture_default_str();
+  scene_c->add_option("--seed", a->seed, "Seed for scenes with random parts")->check(seed_check())->capture_default_str();
+  scene_c->add_flag("--ascii", a->ascii, "ASCII instead of binary PLY");
+  auto* scenes_c = app.add_subcommand("scenes", "List the embedded procedural scenes");
+
+  return {{scene_c, [a] { return vp::cli::scene(*a); }}, {scenes_c, [] { return vp::cli::scenes(); }}};
+}
+
+// vpbench extract
+std::vector<Verb> add_extract(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::ExtractArgs>();
+  auto* ex_c = app.add_subcommand("extract", "Build a set-cover instance: candidate views x camera x Embree visibility");
+  ex_c->add_option("mesh", a->mesh, "Mesh file (any format assimp reads)");
+  ex_c->add_option("--scene", a->scene, "Use an embedded scene instead of a mesh file");
+  ex_c->add_option("--detail", a->detail, "Scene resolution multiplier")->capture_default_str();
+  ex_c->add_option("--scene-seed", a->scene_seed, "Scene seed")->check(seed_check())->capture_default_str();
+  ex_c->add_option("--views", a->views,
+                   "Candidate views: sphere:N[,radius=F] | hemisphere:N[,radius=F,min_elevation=DEG] | "
+                   "normals:N[,standoff=D,seed=S] | grid:spacing=D,height=H,yaw=K,pitch=A;B | file:PATH "
+                   "(default: the scene's own, else sphere:300)");
+  ex_c->add_option("--camera", a->camera,
+                   "Camera: hfov=60,vfov=45,near=AUTO,far=AUTO,incidence=70,width=128,height=96 "
+                   "(degrees; near/far default to 0.01 and 4 x bounding radius)");
+  ex_c->add_option("--sampling", a->sampling, "faces (sample points per face) or pixels (one ray per pixel)")
+      ->check(CLI::IsMember({"faces", "pixels"}))
+      ->capture_default_str();
+  ex_c->add_option("--samples", a->samples, "Sample points per face, 1 (centroid) to 7")->capture_default_str();
+  ex_c->add_option("--min-fraction", a->min_fraction, "Fraction of a face's samples that must be seen")->capture_default_str();
+  ex_c->add_option("--min-hits", a->min_hits, "Pixel rays a face needs (pixels mode)")->capture_default_str();
+  ex_c->add_option("--min-clearance", a->min_clearance, "Drop views closer than this to the surface (default: near)");
+  ex_c->add_flag("--keep-inside", a->keep_inside, "Keep views inside a closed mesh's solid");
+  ex_c->add_option("-j,--threads", a->threads, "Threads (0 = all cores); output is identical for any count")->capture_default_str();
+  ex_c->add_option("-o,--output", a->output, "Output instance file (.vpi)")->required();
+  ex_c->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
+
+  return {{ex_c, [a] { return vp::cli::extract(*a); }}};
+}
+
+// vpbench info
+std::vector<Verb> add_info(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::InfoArgs>();
+  auto* info_c = app.add_subcommand("info", "Describe an instance: views, faces, nonzeros, areas, per-view statistics");
+  info_c->add_option("instance", a->instance, "Instance file (.vpi, OR-Library scp/rail, .gz)")->required();
+  info_c->add_option("--format", a->format, "auto, vpi, orlib, rail")->capture_default_str();
+  info_c->add_flag("--json", a->json, "Print JSON instead of text");
+  info_c->add_flag("--reductions", a->reductions,
+                   "Also apply the exact reductions (merged, dominated rows and columns; reduced-cost fixing against "
+                   "greedy's cover with the LP's duals) and report the sizes after each");
+  info_c->add_option("--rcc", a->rcc, "Coverage target for --reductions, in (0, 1]")->capture_default_str();
+
+  return {{info_c, [a, info_c] {
+             if (info_c->count("--rcc") > 0 && !a->reductions)
+               throw vp::InputError("", "", "--rcc applies to --reductions only");
+             return vp::cli::info(*a);
+           }}};
+}
+
+// vpbench convert
+std::vector<Verb> add_convert(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::ConvertArgs>();
+  auto* conv_c = app.add_subcommand("convert", "Convert an instance: native format, OR-Library scp, or its exact "
+                                              "integer program as MPS or CPLEX-LP (any MIP solver reads them)");
+  conv_c->add_option("input", a->input, "Input instance")->required();
+  conv_c->add_option("output", a->output, "Output file")->required();
+  conv_c->add_option("--to", a->to, "vpi, orlib, mps or lp (default: from the output's extension .vpi .scp .mps .lp)")
+      ->check(CLI::IsMember({"vpi", "orlib", "mps", "lp"}));
+  conv_c->add_option("--rcc", a->rcc, "mps/lp: coverage target in (0, 1]; below 1 the partial-cover model")
+      ->capture_default_str();
+  conv_c->add_option("--from", a->from, "auto, vpi, orlib, rail")->capture_default_str();
+
+  return {{conv_c, [a, conv_c] {
+             a->rcc_given = conv_c->count("--rcc") > 0;
+             return vp::cli::convert(*a);
+           }}};
+}
+
+// vpbench solvers
+std::vector<Verb> add_solvers(CLI::App& app) {
+  auto json = std::make_shared<bool>(false);
+  auto* solvers_c = app.add_subcommand("solvers", "List every registered solver with its parameters and capabilities");
+  solvers_c->add_flag("--json", *json, "Print JSON");
+
+  return {{solvers_c, [json] { return vp::cli::solvers(*json); }}};
+}
+
+// vpbench solve
+std::vector<Verb> add_solve(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::SolveArgs>();
+  auto* solve_c = app.add_subcommand("solve", "Solve an instance with one solver; the answer is verified before it is written");
+  solve_c->add_option("instance", a->instance, "Instance file")->required();
+  add_run_options(solve_c, a->run);
+  solve_c->add_option("--format", a->format, "auto, vpi, orlib, rail")->capture_default_str();
+  solve_c->add_flag("--reproducible", a->reproducible,
+                    "Write times as 0 (time_s, trace, timing): same seed and --iteration-limit -> byte-identical file");
+  solve_c->add_option("--learning-log", a->learning_log, "RL agents: write the learning curve (episode, mean views; "
+                                                         "Kaba Fig. 6) as CSV here");
+  solve_c->add_option("-o,--output", a->output, "Solution file (JSON)")->required();
+  solve_c->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
+
+  return {{solve_c, [a] { return vp::cli::solve(*a); }}};
+}
+
+// vpbench verify
+std::vector<Verb> add_verify(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::VerifyArgs>();
+  auto* verify_c = app.add_subcommand("verify", "Recompute coverage and cost of a solution; exit 0 only if it holds");
+  verify_c->add_option("instance", a->instance, "Instance file")->required();
+  verify_c->add_option("solution", a->solution, "Solution file")->required();
+  verify_c->add_option("--format", a->format, "auto, vpi, orlib, rail")->capture_default_str();
+  verify_c->add_flag("-q,--quiet", a->quiet, "Only the exit status");
+
+  return {{verify_c, [a] { return vp::cli::verify(*a); }}};
+}
+
+// vpbench render
+std::vector<Verb> add_render(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::RenderArgs>();
+  auto* render_c = app.add_subcommand("render", "Picture of a solution's coverage (faces coloured by their first covering "
+                                                "view, uncovered grey, cameras drawn) as PNG, and optionally a coloured PLY");
+  render_c->add_option("instance", a->instance, "Instance file with a mesh (from vpbench extract)")->required();
+  render_c->add_option("solution", a->solution, "Solution file")->required();
+  render_c->add_option("-o,--output", a->output, "PNG file")->required();
+  render_c->add_option("--width", a->width, "Image width")->capture_default_str();
+  render_c->add_option("--height", a->height, "Image height")->capture_default_str();
+  render_c->add_option("--eye", a->eye, "Viewpoint px,py,pz,dx,dy,dz (default: automatic)");
+  render_c->add_flag("--overlap", a->overlap, "Green = seen by one chosen view, red = by several (Kaba Fig. 2)");
+  render_c->add_flag("--no-cameras", a->no_cameras, "Do not draw the chosen cameras");
+  render_c->add_option("--tour", a->tour, "Draw the paths of this tour file (vpbench tour)");
+  render_c->add_option("--ply", a->ply, "Also write the mesh with per-face colours and camera frusta as PLY");
+
+  return {{render_c, [a] { return vp::cli::render(*a); }}};
+}
+
+// vpbench tour
+std::vector<Verb> add_tour(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::TourArgs>();
+  auto* tour_c = app.add_subcommand("tour", "Chain a solution's views into collision-free tours (OMPL) for one or K robots: "
+                                            "path lengths, visit order, coverage versus distance");
+  tour_c->add_option("instance", a->instance, "Instance file with mesh and poses (from vpbench extract)")->required();
+  tour_c->add_option("solution", a->solution, "Solution file")->required();
+  tour_c->add_option("-o,--output", a->output, "Tour file (JSON, vpbench-tour/1)")->required();
+  tour_c->add_option("--space", a->space, "aerial (R^3, clearance from the mesh) or ground (SE(2) on the projected map)")
+      ->check(CLI::IsMember({"aerial", "ground"}))->capture_default_str();
+  tour_c->add_option("--robots", a->robots, "Number of robots")->check(CLI::Range(1, 1000))->capture_default_str();
+  tour_c->add_option("--start", a->start, "auto (a take-off point outside the scene), x,y,z, or view:ID")->capture_default_str();
+  tour_c->add_flag("--closed", a->closed, "Return to the start (closed tours)");
+  tour_c->add_flag("--reproducible", a->reproducible, "Write planning_s as 0: the same command and seed give a byte-identical file");
+  tour_c->add_option("--objective", a->objective, "K robots: minmax (the longest tour) or sum")
+      ->check(CLI::IsMember({"minmax", "sum"}))->capture_default_str();
+  tour_c->add_option("--planner", a->planner, "OMPL planner: prmstar, prm (roadmap reused), rrtconnect, rrtstar")
+      ->check(CLI::IsMember({"prmstar", "prm", "rrtconnect", "rrtstar"}))->capture_default_str();
+  tour_c->add_option("--safety-radius", a->safety_radius, "Clearance / robot radius in scene units (default 1 % of the "
+                                                          "mesh's bounding diagonal)");
+  tour_c->add_option("--padding", a->padding, "Grow the planning box by this fraction of its diagonal")->capture_default_str();
+  tour_c->add_option("--samples", a->samples, "Roadmap samples per growth round")->capture_default_str();
+  tour_c->add_option("--query-time", a->query_time, "Seconds per query (tree planners)")->capture_default_str();
+  tour_c->add_option("--total-time", a->total_time, "Seconds for all planning; beyond it the command fails")->capture_default_str();
+  tour_c->add_option("--cell", a->cell, "Ground: map cell size (default diagonal / 256)");
+  tour_c->add_option("--height-limit", a->height_limit, "Ground: obstacles up to this height above the floor (default all)");
+  tour_c->add_option("--step", a->step, "Ground: obstacles start this far above the floor (default 1 % of the height)");
+  tour_c->add_option("--seed", a->seed, "Seed of OMPL's random numbers")->check(seed_check())->capture_default_str();
+  tour_c->add_option("--format", a->format, "auto, vpi")->capture_default_str();
+  tour_c->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
+
+  return {{tour_c, [a] { return vp::cli::tour(*a); }}};
+}
+
+// vpbench evaluate
+std::vector<Verb> add_evaluate(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::EvaluateArgs>();
+  auto* eval_c = app.add_subcommand("evaluate", "Coverage versus distance of a tour file: summary on stdout; with -o the "
+                                                "curve (CSV), summary (JSON) and plot (PNG)");
+  eval_c->add_option("tour", a->tour, "Tour file (vpbench tour)")->required();
+  eval_c->add_option("-o,--output-dir", a->output_dir, "Folder for curve.csv, summary.json, curve.png");
+  eval_c->add_option("--instance", a->instance, "Instance file (default: the one the tour names)");
+  eval_c->add_option("--speed", a->speed, "Scene units per second")->capture_default_str();
+  eval_c->add_option("--dwell", a->dwell, "Seconds spent at each view")->capture_default_str();
+  eval_c->add_option("--budget", a->budget, "Travel budget per robot in metres: report the coverage within it");
+  eval_c->add_option("--metres-per-unit", a->metres_per_unit, "Metres per scene unit")->capture_default_str();
+  eval_c->add_flag("--no-plot", a->no_plot, "No PNG");
+
+  return {{eval_c, [a] { return vp::cli::evaluate(*a); }}};
+}
+
+// vpbench explore, tune-utility, render-map
+std::vector<Verb> add_explore(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::ExploreArgs>();
+  auto add_explore_options = [&a](CLI::App* c) {
+    c->add_option("source", a->source, "Point cloud: BAL file (.txt/.bal) or PLY; default the embedded city's facades");
+    c->add_option("--scene", a->scene, "Embedded scene whose facades are sampled (default city)");
+    c->add_option("--density", a->density, "Scene points per square unit of facade")->capture_default_str();
+    c->add_option("--detail", a->detail, "Scene detail")->capture_default_str();
+    c->add_option("--scene-seed", a->scene_seed, "Scene seed")->check(seed_check())->capture_default_str();
+    c->add_option("--robots", a->robots, "Robot count, or a list (1,2,3,5) for a sweep")->capture_default_str();
+    c->add_option("--budget", a->budget, "Travel budget per robot, metres")->capture_default_str();
+    c->add_option("--metres-per-unit", a->metres_per_unit, "Metres per scene unit (BAL gauges are arbitrary)")->capture_default_str();
+    c->add_option("--voxel", a->voxel, "Voxel side, metres (§V-B: 4)")->capture_default_str();
+    c->add_option("--utility", a->utility, "A, B, C from a tune-utility file");
+    c->add_option("--A", a->A, "Utility weight of the gain (eq. 9)");
+    c->add_option("--B", a->B, "Utility weight per metre travelled (eq. 9)");
+    c->add_option("--C", a->C, "Utility weight per radian turned (eq. 9)");
+    c->add_option("--start", a->start, "Start x,y (scene units); default the free cell nearest the cloud's centre");
+    c->add_option("--seed", a->seed, "Seed (random strategies, OMPL)")->check(seed_check())->capture_default_str();
+    c->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
+  };
+  auto* explore_c = app.add_subcommand("explore", "Online multi-robot exploration with the directional visual descriptor "
+                                                  "(Tamassia et al.) under a travel budget");
+  add_explore_options(explore_c);
+  explore_c->add_option("--strategy", a->strategy, "coordinated, uncoordinated, random, semi-random, offline (set cover "
+                                                  "+ tour on candidate ground poses), or all")
+      ->check(CLI::IsMember({"coordinated", "uncoordinated", "random", "semi-random", "offline", "all"}))->capture_default_str();
+  explore_c->add_option("-o,--output", a->output, "Result file (one run) or folder (a sweep: several robot counts or strategies)")->required();
+  explore_c->add_flag("--no-plot", a->no_plot, "Sweeps: no PNG");
+  auto* tune_c = app.add_subcommand("tune-utility", "Tune A, B, C of the utility (eq. 9) with NLopt BOBYQA on one robot "
+                                                    "(the paper's tuning phase)");
+  add_explore_options(tune_c);
+  tune_c->add_option("--max-evals", a->max_evals, "Exploration runs NLopt may spend")->capture_default_str();
+  tune_c->add_option("-o,--output", a->output, "Utility file (JSON)")->required();
+  auto rm = std::make_shared<vp::cli::RenderMapArgs>();
+  auto* rmap_c = app.add_subcommand("render-map", "Top-down map of exploration runs: obstacles, observed points, paths (Fig. 6/7)");
+  rmap_c->add_option("runs", rm->runs, "Result files of vpbench explore (same scene)")->required();
+  rmap_c->add_option("-o,--output", rm->output, "PNG file")->required();
+  rmap_c->add_option("--width", rm->width, "Image width")->capture_default_str();
+
+  return {{explore_c, [a] { return vp::cli::explore_cmd(*a); }},
+          {tune_c, [a] { return vp::cli::tune_utility_cmd(*a); }},
+          {rmap_c, [rm] { return vp::cli::render_map_cmd(*rm); }}};
+}
+
+// vpbench compare
+std::vector<Verb> add_compare(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::CompareArgs>();
+  auto* compare_c = app.add_subcommand(
+      "compare", "Run a campaign (instances x solvers x rcc x seeds), each run isolated and verified, records appended "
+                 "to DIR/results.jsonl; re-running resumes. Or emit the runs as jobs for GNU parallel / Slurm");
+  compare_c->add_option("campaign", a->campaign, "Campaign file (JSON, docs/formats.md)")->required();
+  compare_c->add_option("-o,--output-dir", a->output_dir, "Result folder (records, solutions, logs, instance cache); "
+                                                           "default runs/<campaign name>");
+  compare_c->add_option("--max-runs", a->max_runs, "Refuse a campaign that expands to more runs than this")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40));
+  compare_c->add_option("-j,--jobs", a->jobs, "Runs at once (1 gives the fairest timings)")->capture_default_str()->check(CLI::Range(1, 1024));
+  compare_c->add_option("--run", a->runs, "Execute only this run id (repeatable); records go to DIR/shards/ID.jsonl");
+  compare_c->add_option("--emit-jobs", a->emit_jobs, "Write one self-contained command per pending run to this file "
+                                                      "(for GNU parallel), extract the instances, and stop");
+  compare_c->add_option("--emit-slurm", a->emit_slurm, "Write a Slurm array script for the pending runs, and stop");
+  compare_c->add_flag("--list", a->list, "Print the run ids and what they are, and stop");
+  compare_c->add_flag("--reproducible", a->reproducible,
+                      "Records and files without times, memory, host or dates (for runs bounded by iteration_limit: "
+                      "byte-identical results for any -j)");
+  compare_c->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
+
+  return {{compare_c, [a] { return vp::cli::compare(*a); }}};
+}
+
+// vpbench merge
+std::vector<Verb> add_merge(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::MergeArgs>();
+  auto* merge_c = app.add_subcommand("merge", "Combine result shards (files, or folders with results.jsonl / shards/) into one "
+                                              "result set; duplicated runs and mixed vpbench versions are rejected");
+  merge_c->add_option("inputs", a->inputs, "Result files or folders")->required();
+  merge_c->add_option("-o,--output", a->output, "Merged .jsonl file")->required();
+
+  return {{merge_c, [a] { return vp::cli::merge(*a); }}};
+}
+
+// vpbench suite build, suite reference
+std::vector<Verb> add_suite(CLI::App& app) {
+  auto* suite_c = app.add_subcommand("suite", "The view-planning instance suite: build its instances, derive its "
+                                             "reference values");
+  suite_c->require_subcommand(1);
+  auto sb = std::make_shared<vp::cli::SuiteBuildArgs>();
+  auto* suite_build_c = suite_c->add_subcommand(
+      "build", "Extract every instance of a suite file (bench/suite/suite.json); refuse one whose fingerprint differs "
+               "from the reference beside it");
+  suite_build_c->add_option("suite", sb->suite, "Suite file (a campaign file: its instances are the suite)")->required();
+  suite_build_c->add_option("-o,--output-dir", sb->output_dir, "Folder for the instance files and suite.tsv")->required();
+  suite_build_c->add_option("--reference", sb->reference, "Reference values to check against (default: REFERENCE.tsv "
+                                                         "beside the suite file, when present)");
+  auto sr = std::make_shared<vp::cli::SuiteReferenceArgs>();
+  auto* suite_ref_c = suite_c->add_subcommand(
+      "reference", "Reference values (best cover, best certified bound, per instance and rcc) from campaign results");
+  suite_ref_c->add_option("results", sr->results, "Result folders or .jsonl files of `vpbench compare`")->required();
+  suite_ref_c->add_option("-o,--output", sr->output, "REFERENCE.tsv to write")->required();
+
+  return {{suite_build_c, [sb] { return vp::cli::suite_build(*sb); }},
+          {suite_ref_c, [sr] { return vp::cli::suite_reference(*sr); }}};
+}
+
+// vpbench report
+std::vector<Verb> add_report(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::ReportArgs>();
+  auto* report_c = app.add_subcommand("report", "Tables (Markdown, CSV) in the papers' layout and plots (PNG, gnuplot) "
+                                                "from a result folder");
+  report_c->add_option("results", a->results, "Result folder of `vpbench compare` (or a .jsonl file)")->required();
+  report_c->add_option("-o,--output-dir", a->output_dir, "Report folder")->required();
+  report_c->add_option("--optima", a->optima, "TSV of best-known values (columns instance, best_known), e.g. OR-Library OPTIMA.tsv");
+  report_c->add_option("--reference", a->reference,
+                       "Reference values of an instance suite (bench/suite/REFERENCE.tsv): gaps to certified bounds");
+  report_c->add_flag("--no-plots", a->no_plots, "Tables only");
+  report_c->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
+
+  return {{report_c, [a] { return vp::cli::report(*a); }}};
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using namespace vp::cli;
   CLI::App app{"vpbench: model-based view planning as a verified set-cover benchmark.\n"
                "Data flow: mesh -> candidate views -> Embree visibility -> instance -> solver -> verified solution."};
-  app.set_version_flag("--version", std::string(vpbench_version()) + " (" + vpbench_commit() + ")");
+  app.set_version_flag("--version", std::string(vp::cli::vpbench_version()) + " (" + vp::cli::vpbench_commit() + ")");
   app.require_subcommand(1);
   double memory_limit_mb = 0;
   app.add_option("--memory-limit", memory_limit_mb,
                  "MB: refuse instances and extractions estimated above this (default: available memory)");
   app.footer("Exit status: 0 ok, 1 check failed (e.g. verify), 2 bad input, 3 internal error.\n"
              "Formats and semantics: docs/formats.md, docs/cli.md.");
-
-  // Seeds are unsigned 64-bit: "-3" would wrap around to 2^64 - 3.
-  const CLI::Validator seed_check(
-      [](std::string& v) {
-        const bool digits = !v.empty() && v.size() <= 20 && v.find_first_not_of("0123456789") == std::string::npos;
-        return digits ? std::string() : std::string("a seed is an integer from 0 to 2^64 - 1");
-      },
-      "SEED");
-
-  DemoArgs demo_a;
-  auto* demo_c = app.add_subcommand("demo", "Run the main job end to end on an embedded scene: scene -> views -> "
-                                            "extraction -> instance -> solvers -> verification");
-  demo_c->add_option("--scene", demo_a.scene, "Embedded scene")->capture_default_str();
-  demo_c->add_option("-o,--output-dir", demo_a.output_dir, "Folder for the files it writes")->capture_default_str();
-  demo_c->add_option("--time-limit", demo_a.time_limit, "Seconds per solver run")->capture_default_str();
-
-  SceneArgs scene_a;
-  auto* scene_c = app.add_subcommand("scene", "Write an embedded procedural scene as a mesh file (.ply .obj .off .stl)");
-  scene_c->add_option("name", scene_a.name, "Scene name (see `vpbench scenes`)")->required();
-  scene_c->add_option("-o,--output", scene_a.output, "Output mesh file")->required();
-  scene_c->add_option("--detail", scene_a.detail, "Resolution multiplier in (0, 16]")->capture_default_str();
-  scene_c->add_option("--seed", scene_a.seed, "Seed for scenes with random parts")->check(seed_check)->capture_default_str();
-  scene_c->add_flag("--ascii", scene_a.ascii, "ASCII instead of binary PLY");
-  auto* scenes_c = app.add_subcommand("scenes", "List the embedded procedural scenes");
-
-  ExtractArgs ex;
-  auto* ex_c = app.add_subcommand("extract", "Build a set-cover instance: candidate views x camera x Embree visibility");
-  ex_c->add_option("mesh", ex.mesh, "Mesh file (any format assimp reads)");
-  ex_c->add_option("--scene", ex.scene, "Use an embedded scene instead of a mesh file");
-  ex_c->add_option("--detail", ex.detail, "Scene resolution multiplier")->capture_default_str();
-  ex_c->add_option("--scene-seed", ex.scene_seed, "Scene seed")->check(seed_check)->capture_default_str();
-  ex_c->add_option("--views", ex.views,
-                   "Candidate views: sphere:N[,radius=F] | hemisphere:N[,radius=F,min_elevation=DEG] | "
-                   "normals:N[,standoff=D,seed=S] | grid:spacing=D,height=H,yaw=K,pitch=A;B | file:PATH "
-                   "(default: the scene's own, else sphere:300)");
-  ex_c->add_option("--camera", ex.camera,
-                   "Camera: hfov=60,vfov=45,near=AUTO,far=AUTO,incidence=70,width=128,height=96 "
-                   "(degrees; near/far default to 0.01 and 4 x bounding radius)");
-  ex_c->add_option("--sampling", ex.sampling, "faces (sample points per face) or pixels (one ray per pixel)")
-      ->check(CLI::IsMember({"faces", "pixels"}))
-      ->capture_default_str();
-  ex_c->add_option("--samples", ex.samples, "Sample points per face, 1 (centroid) to 7")->capture_default_str();
-  ex_c->add_option("--min-fraction", ex.min_fraction, "Fraction of a face's samples that must be seen")->capture_default_str();
-  ex_c->add_option("--min-hits", ex.min_hits, "Pixel rays a face needs (pixels mode)")->capture_default_str();
-  ex_c->add_option("--min-clearance", ex.min_clearance, "Drop views closer than this to the surface (default: near)");
-  ex_c->add_flag("--keep-inside", ex.keep_inside, "Keep views inside a closed mesh's solid");
-  ex_c->add_option("-j,--threads", ex.threads, "Threads (0 = all cores); output is identical for any count")->capture_default_str();
-  ex_c->add_option("-o,--output", ex.output, "Output instance file (.vpi)")->required();
-  ex_c->add_flag("-q,--quiet", ex.quiet, "No summary on stderr");
-
-  InfoArgs info_a;
-  auto* info_c = app.add_subcommand("info", "Describe an instance: views, faces, nonzeros, areas, per-view statistics");
-  info_c->add_option("instance", info_a.instance, "Instance file (.vpi, OR-Library scp/rail, .gz)")->required();
-  info_c->add_option("--format", info_a.format, "auto, vpi, orlib, rail")->capture_default_str();
-  info_c->add_flag("--json", info_a.json, "Print JSON instead of text");
-  info_c->add_flag("--reductions", info_a.reductions,
-                   "Also apply the exact reductions (merged, dominated rows and columns; reduced-cost fixing against "
-                   "greedy's cover with the LP's duals) and report the sizes after each");
-  info_c->add_option("--rcc", info_a.rcc, "Coverage target for --reductions, in (0, 1]")->capture_default_str();
-
-  ConvertArgs conv;
-  auto* conv_c = app.add_subcommand("convert", "Convert an instance: native format, OR-Library scp, or its exact "
-                                              "integer program as MPS or CPLEX-LP (any MIP solver reads them)");
-  conv_c->add_option("input", conv.input, "Input instance")->required();
-  conv_c->add_option("output", conv.output, "Output file")->required();
-  conv_c->add_option("--to", conv.to, "vpi, orlib, mps or lp (default: from the output's extension .vpi .scp .mps .lp)")
-      ->check(CLI::IsMember({"vpi", "orlib", "mps", "lp"}));
-  conv_c->add_option("--rcc", conv.rcc, "mps/lp: coverage target in (0, 1]; below 1 the partial-cover model")
-      ->capture_default_str();
-  conv_c->add_option("--from", conv.from, "auto, vpi, orlib, rail")->capture_default_str();
-
-  bool solvers_json = false;
-  auto* solvers_c = app.add_subcommand("solvers", "List every registered solver with its parameters and capabilities");
-  solvers_c->add_flag("--json", solvers_json, "Print JSON");
-
-  SolveArgs sv;
-  auto* solve_c = app.add_subcommand("solve", "Solve an instance with one solver; the answer is verified before it is written");
-  solve_c->add_option("instance", sv.instance, "Instance file")->required();
-  add_run_options(solve_c, sv.run, seed_check);
-  solve_c->add_option("--format", sv.format, "auto, vpi, orlib, rail")->capture_default_str();
-  solve_c->add_flag("--reproducible", sv.reproducible,
-                    "Write times as 0 (time_s, trace, timing): same seed and --iteration-limit -> byte-identical file");
-  solve_c->add_option("--learning-log", sv.learning_log, "RL agents: write the learning curve (episode, mean views; "
-                                                         "Kaba Fig. 6) as CSV here");
-  solve_c->add_option("-o,--output", sv.output, "Solution file (JSON)")->required();
-  solve_c->add_flag("-q,--quiet", sv.quiet, "No progress on stderr");
-
-  VerifyArgs vf;
-  auto* verify_c = app.add_subcommand("verify", "Recompute coverage and cost of a solution; exit 0 only if it holds");
-  verify_c->add_option("instance", vf.instance, "Instance file")->required();
-  verify_c->add_option("solution", vf.solution, "Solution file")->required();
-  verify_c->add_option("--format", vf.format, "auto, vpi, orlib, rail")->capture_default_str();
-  verify_c->add_flag("-q,--quiet", vf.quiet, "Only the exit status");
-
-  RenderArgs rn;
-  auto* render_c = app.add_subcommand("render", "Picture of a solution's coverage (faces coloured by their first covering "
-                                                "view, uncovered grey, cameras drawn) as PNG, and optionally a coloured PLY");
-  render_c->add_option("instance", rn.instance, "Instance file with a mesh (from vpbench extract)")->required();
-  render_c->add_option("solution", rn.solution, "Solution file")->required();
-  render_c->add_option("-o,--output", rn.output, "PNG file")->required();
-  render_c->add_option("--width", rn.width, "Image width")->capture_default_str();
-  render_c->add_option("--height", rn.height, "Image height")->capture_default_str();
-  render_c->add_option("--eye", rn.eye, "Viewpoint px,py,pz,dx,dy,dz (default: automatic)");
-  render_c->add_flag("--overlap", rn.overlap, "Green = seen by one chosen view, red = by several (Kaba Fig. 2)");
-  render_c->add_flag("--no-cameras", rn.no_cameras, "Do not draw the chosen cameras");
-  render_c->add_option("--tour", rn.tour, "Draw the paths of this tour file (vpbench tour)");
-  render_c->add_option("--ply", rn.ply, "Also write the mesh with per-face colours and camera frusta as PLY");
-
-  TourArgs tr;
-  auto* tour_c = app.add_subcommand("tour", "Chain a solution's views into collision-free tours (OMPL) for one or K robots: "
-                                            "path lengths, visit order, coverage versus distance");
-  tour_c->add_option("instance", tr.instance, "Instance file with mesh and poses (from vpbench extract)")->required();
-  tour_c->add_option("solution", tr.solution, "Solution file")->required();
-  tour_c->add_option("-o,--output", tr.output, "Tour file (JSON, vpbench-tour/1)")->required();
-  tour_c->add_option("--space", tr.space, "aerial (R^3, clearance from the mesh) or ground (SE(2) on the projected map)")
-      ->check(CLI::IsMember({"aerial", "ground"}))->capture_default_str();
-  tour_c->add_option("--robots", tr.robots, "Number of robots")->check(CLI::Range(1, 1000))->capture_default_str();
-  tour_c->add_option("--start", tr.start, "auto (a take-off point outside the scene), x,y,z, or view:ID")->capture_default_str();
-  tour_c->add_flag("--closed", tr.closed, "Return to the start (closed tours)");
-  tour_c->add_flag("--reproducible", tr.reproducible, "Write planning_s as 0: the same command and seed give a byte-identical file");
-  tour_c->add_option("--objective", tr.objective, "K robots: minmax (the longest tour) or sum")
-      ->check(CLI::IsMember({"minmax", "sum"}))->capture_default_str();
-  tour_c->add_option("--planner", tr.planner, "OMPL planner: prmstar, prm (roadmap reused), rrtconnect, rrtstar")
-      ->check(CLI::IsMember({"prmstar", "prm", "rrtconnect", "rrtstar"}))->capture_default_str();
-  tour_c->add_option("--safety-radius", tr.safety_radius, "Clearance / robot radius in scene units (default 1 % of the "
-                                                          "mesh's bounding diagonal)");
-  tour_c->add_option("--padding", tr.padding, "Grow the planning box by this fraction of its diagonal")->capture_default_str();
-  tour_c->add_option("--samples", tr.samples, "Roadmap samples per growth round")->capture_default_str();
-  tour_c->add_option("--query-time", tr.query_time, "Seconds per query (tree planners)")->capture_default_str();
-  tour_c->add_option("--total-time", tr.total_time, "Seconds for all planning; beyond it the command fails")->capture_default_str();
-  tour_c->add_option("--cell", tr.cell, "Ground: map cell size (default diagonal / 256)");
-  tour_c->add_option("--height-limit", tr.height_limit, "Ground: obstacles up to this height above the floor (default all)");
-  tour_c->add_option("--step", tr.step, "Ground: obstacles start this far above the floor (default 1 % of the height)");
-  tour_c->add_option("--seed", tr.seed, "Seed of OMPL's random numbers")->check(seed_check)->capture_default_str();
-  tour_c->add_option("--format", tr.format, "auto, vpi")->capture_default_str();
-  tour_c->add_flag("-q,--quiet", tr.quiet, "No progress on stderr");
-
-  EvaluateArgs ev;
-  auto* eval_c = app.add_subcommand("evaluate", "Coverage versus distance of a tour file: summary on stdout; with -o the "
-                                                "curve (CSV), summary (JSON) and plot (PNG)");
-  eval_c->add_option("tour", ev.tour, "Tour file (vpbench tour)")->required();
-  eval_c->add_option("-o,--output-dir", ev.output_dir, "Folder for curve.csv, summary.json, curve.png");
-  eval_c->add_option("--instance", ev.instance, "Instance file (default: the one the tour names)");
-  eval_c->add_option("--speed", ev.speed, "Scene units per second")->capture_default_str();
-  eval_c->add_option("--dwell", ev.dwell, "Seconds spent at each view")->capture_default_str();
-  eval_c->add_option("--budget", ev.budget, "Travel budget per robot in metres: report the coverage within it");
-  eval_c->add_option("--metres-per-unit", ev.metres_per_unit, "Metres per scene unit")->capture_default_str();
-  eval_c->add_flag("--no-plot", ev.no_plot, "No PNG");
-
-  ExploreArgs xa;
-  auto add_explore_options = [&](CLI::App* c) {
-    c->add_option("source", xa.source, "Point cloud: BAL file (.txt/.bal) or PLY; default the embedded city's facades");
-    c->add_option("--scene", xa.scene, "Embedded scene whose facades are sampled (default city)");
-    c->add_option("--density", xa.density, "Scene points per square unit of facade")->capture_default_str();
-    c->add_option("--detail", xa.detail, "Scene detail")->capture_default_str();
-    c->add_option("--scene-seed", xa.scene_seed, "Scene seed")->check(seed_check)->capture_default_str();
-    c->add_option("--robots", xa.robots, "Robot count, or a list (1,2,3,5) for a sweep")->capture_default_str();
-    c->add_option("--budget", xa.budget, "Travel budget per robot, metres")->capture_default_str();
-    c->add_option("--metres-per-unit", xa.metres_per_unit, "Metres per scene unit (BAL gauges are arbitrary)")->capture_default_str();
-    c->add_option("--voxel", xa.voxel, "Voxel side, metres (§V-B: 4)")->capture_default_str();
-    c->add_option("--utility", xa.utility, "A, B, C from a tune-utility file");
-    c->add_option("--A", xa.A, "Utility weight of the gain (eq. 9)");
-    c->add_option("--B", xa.B, "Utility weight per metre travelled (eq. 9)");
-    c->add_option("--C", xa.C, "Utility weight per radian turned (eq. 9)");
-    c->add_option("--start", xa.start, "Start x,y (scene units); default the free cell nearest the cloud's centre");
-    c->add_option("--seed", xa.seed, "Seed (random strategies, OMPL)")->check(seed_check)->capture_default_str();
-    c->add_flag("-q,--quiet", xa.quiet, "No progress on stderr");
-  };
-  auto* explore_c = app.add_subcommand("explore", "Online multi-robot exploration with the directional visual descriptor "
-                                                  "(Tamassia et al.) under a travel budget");
-  add_explore_options(explore_c);
-  explore_c->add_option("--strategy", xa.strategy, "coordinated, uncoordinated, random, semi-random, offline (set cover "
-                                                  "+ tour on candidate ground poses), or all")
-      ->check(CLI::IsMember({"coordinated", "uncoordinated", "random", "semi-random", "offline", "all"}))->capture_default_str();
-  explore_c->add_option("-o,--output", xa.output, "Result file (one run) or folder (a sweep: several robot counts or strategies)")->required();
-  explore_c->add_flag("--no-plot", xa.no_plot, "Sweeps: no PNG");
-  auto* tune_c = app.add_subcommand("tune-utility", "Tune A, B, C of the utility (eq. 9) with NLopt BOBYQA on one robot "
-                                                    "(the paper's tuning phase)");
-  add_explore_options(tune_c);
-  tune_c->add_option("--max-evals", xa.max_evals, "Exploration runs NLopt may spend")->capture_default_str();
-  tune_c->add_option("-o,--output", xa.output, "Utility file (JSON)")->required();
-  RenderMapArgs rm;
-  auto* rmap_c = app.add_subcommand("render-map", "Top-down map of exploration runs: obstacles, observed points, paths (Fig. 6/7)");
-  rmap_c->add_option("runs", rm.runs, "Result files of vpbench explore (same scene)")->required();
-  rmap_c->add_option("-o,--output", rm.output, "PNG file")->required();
-  rmap_c->add_option("--width", rm.width, "Image width")->capture_default_str();
-
-  CompareArgs cmp;
-  auto* compare_c = app.add_subcommand(
-      "compare", "Run a campaign (instances x solvers x rcc x seeds), each run isolated and verified, records appended "
-                 "to DIR/results.jsonl; re-running resumes. Or emit the runs as jobs for GNU parallel / Slurm");
-  compare_c->add_option("campaign", cmp.campaign, "Campaign file (JSON, docs/formats.md)")->required();
-  compare_c->add_option("-o,--output-dir", cmp.output_dir, "Result folder (records, solutions, logs, instance cache); "
-                                                           "default runs/<campaign name>");
-  compare_c->add_option("--max-runs", cmp.max_runs, "Refuse a campaign that expands to more runs than this")
-      ->capture_default_str()
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40));
-  compare_c->add_option("-j,--jobs", cmp.jobs, "Runs at once (1 gives the fairest timings)")->capture_default_str()->check(CLI::Range(1, 1024));
-  compare_c->add_option("--run", cmp.runs, "Execute only this run id (repeatable); records go to DIR/shards/ID.jsonl");
-  compare_c->add_option("--emit-jobs", cmp.emit_jobs, "Write one self-contained command per pending run to this file "
-                                                      "(for GNU parallel), extract the instances, and stop");
-  compare_c->add_option("--emit-slurm", cmp.emit_slurm, "Write a Slurm array script for the pending runs, and stop");
-  compare_c->add_flag("--list", cmp.list, "Print the run ids and what they are, and stop");
-  compare_c->add_flag("--reproducible", cmp.reproducible,
-                      "Records and files without times, memory, host or dates (for runs bounded by iteration_limit: "
-                      "byte-identical results for any -j)");
-  compare_c->add_flag("-q,--quiet", cmp.quiet, "No progress on stderr");
-
-  MergeArgs mg;
-  auto* merge_c = app.add_subcommand("merge", "Combine result shards (files, or folders with results.jsonl / shards/) into one "
-                                              "result set; duplicated runs and mixed vpbench versions are rejected");
-  merge_c->add_option("inputs", mg.inputs, "Result files or folders")->required();
-  merge_c->add_option("-o,--output", mg.output, "Merged .jsonl file")->required();
-
-  ReportArgs rp;
-  auto* suite_c = app.add_subcommand("suite", "The view-planning instance suite: build its instances, derive its "
-                                             "reference values");
-  suite_c->require_subcommand(1);
-  SuiteBuildArgs sb;
-  auto* suite_build_c = suite_c->add_subcommand(
-      "build", "Extract every instance of a suite file (bench/suite/suite.json); refuse one whose fingerprint differs "
-               "from the reference beside it");
-  suite_build_c->add_option("suite", sb.suite, "Suite file (a campaign file: its instances are the suite)")->required();
-  suite_build_c->add_option("-o,--output-dir", sb.output_dir, "Folder for the instance files and suite.tsv")->required();
-  suite_build_c->add_option("--reference", sb.reference, "Reference values to check against (default: REFERENCE.tsv "
-                                                         "beside the suite file, when present)");
-  SuiteReferenceArgs sr;
-  auto* suite_ref_c = suite_c->add_subcommand(
-      "reference", "Reference values (best cover, best certified bound, per instance and rcc) from campaign results");
-  suite_ref_c->add_option("results", sr.results, "Result folders or .jsonl files of `vpbench compare`")->required();
-  suite_ref_c->add_option("-o,--output", sr.output, "REFERENCE.tsv to write")->required();
-
-  auto* report_c = app.add_subcommand("report", "Tables (Markdown, CSV) in the papers' layout and plots (PNG, gnuplot) "
-                                                "from a result folder");
-  report_c->add_option("results", rp.results, "Result folder of `vpbench compare` (or a .jsonl file)")->required();
-  report_c->add_option("-o,--output-dir", rp.output_dir, "Report folder")->required();
-  report_c->add_option("--optima", rp.optima, "TSV of best-known values (columns instance, best_known), e.g. OR-Library OPTIMA.tsv");
-  report_c->add_option("--reference", rp.reference,
-                       "Reference values of an instance suite (bench/suite/REFERENCE.tsv): gaps to certified bounds");
-  report_c->add_flag("--no-plots", rp.no_plots, "Tables only");
-  report_c->add_flag("-q,--quiet", rp.quiet, "No summary on stderr");
-
+  std::vector<Verb> verbs;
+  for (auto add : {add_demo, add_scene, add_extract, add_info, add_convert, add_solvers, add_solve, add_verify,
+                   add_render, add_tour, add_evaluate, add_explore, add_compare, add_merge, add_suite, add_report})
+    for (auto& v : add(app)) verbs.push_back(std::move(v));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -372,33 +483,8 @@ int main(int argc, char** argv) {
   }
   vp::set_memory_limit_mb(memory_limit_mb);
   try {
-    if (*demo_c) return demo(demo_a);
-    if (*scene_c) return scene(scene_a);
-    if (*scenes_c) return scenes();
-    if (*ex_c) return extract(ex);
-    if (*info_c) {
-      if (info_c->count("--rcc") > 0 && !info_a.reductions)
-        throw vp::InputError("", "", "--rcc applies to --reductions only");
-      return info(info_a);
-    }
-    if (*suite_build_c) return suite_build(sb);
-    if (*suite_ref_c) return suite_reference(sr);
-    if (*conv_c) {
-      conv.rcc_given = conv_c->count("--rcc") > 0;
-      return convert(conv);
-    }
-    if (*solvers_c) return solvers(solvers_json);
-    if (*solve_c) return solve(sv);
-    if (*verify_c) return verify(vf);
-    if (*render_c) return render(rn);
-    if (*compare_c) return compare(cmp);
-    if (*explore_c) return explore_cmd(xa);
-    if (*tune_c) return tune_utility_cmd(xa);
-    if (*rmap_c) return render_map_cmd(rm);
-    if (*tour_c) return tour(tr);
-    if (*eval_c) return evaluate(ev);
-    if (*merge_c) return merge(mg);
-    if (*report_c) return report(rp);
+    for (const auto& v : verbs)
+      if (*v.command) return v.run();
   } catch (const vp::InputError& e) {
     say_error("vpbench: error: ", e.what());
     return vp::kExitBadInput;
