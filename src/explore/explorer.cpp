@@ -196,238 +196,313 @@ struct RangeVoxel {
 
 }  // namespace
 
-ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy strategy, int nrobots) {
-  if (nrobots < 1) throw InputError("", "--robots", "must be >= 1");
-  if (strategy == Strategy::Offline) throw std::invalid_argument("the offline plan is explore/offline.hpp's offline_plan");
-  const double u = s.metres_per_unit;
-  const SensedScene& sensed = *sc.sensed;
-  const VoxelGrid& g = sensed.grid;
-  const CameraModel& cam = sc.camera;
-  const NavMap& map = *sc.map;
-  const double cam_z = sc.floor + s.camera_height_m / u;
-  std::mt19937_64 rng(s.seed);
+namespace {
 
-  PathPlanner planner(sc.map, ground_planner_settings(sc, s));
+// One exploration run (Tamassia et al. §IV): robots observe, then each in
+// turn of arrival commits to its next pose — by the descriptor's utility
+// (eq. 9, 15) for the coordinated and uncoordinated strategies, at random
+// for the random baselines — until the budget leaves no reachable pose.
+class Exploration {
+ public:
+  Exploration(const ExploreScene& sc, const ExploreSettings& s, Strategy strategy, int nrobots);
+  ExploreResult run();
 
-  const std::vector<Vec3> starts = start_positions(sc, s, planner, nrobots);
-  std::vector<Robot> robots(static_cast<std::size_t>(nrobots));
-  {
-    for (int r = 0; r < nrobots; ++r) {
-      robots[static_cast<std::size_t>(r)].pose.t = starts[static_cast<std::size_t>(r)];
-      robots[static_cast<std::size_t>(r)].pose.yaw = rad(360.0 * r / nrobots) - kPi;
-    }
+ private:
+  struct Cand {
+    double utility, gain, move;
+    Pose h;
+  };
+
+  void observe_at(std::size_t r, const Pose& h, double distance);
+  double expected(const Descriptor& d, std::int64_t k, int b) const;
+  double ramp(double e, double mu) const;
+  std::vector<RangeVoxel> range_voxels(const Descriptor& d, const Vec3& t) const;
+  double remaining(std::size_t r) const { return s_.budget_m - robots_[r].cost; }
+  Descriptor& descriptor_of(std::size_t r) { return *desc_[strategy_ == Strategy::Coordinated ? 0 : r]; }
+  bool choose(std::size_t r);
+  bool choose_random(std::size_t r);
+  bool choose_by_descriptor(std::size_t r);
+  std::vector<std::uint8_t> claimed_bins(std::size_t r, const Descriptor& d) const;
+  std::vector<Vec3> positions_within(const Robot& R, double reach) const;
+  std::vector<Cand> candidates(const Robot& R, Descriptor& d, const std::vector<Vec3>& positions,
+                               const std::vector<std::uint8_t>& claimed);
+  bool commit_best(std::size_t r, const std::vector<Cand>& cands);
+  void arrive(std::size_t r);
+
+  const ExploreScene& sc_;
+  const ExploreSettings& s_;
+  const Strategy strategy_;
+  const double u_;
+  const SensedScene& sensed_;
+  const VoxelGrid& g_;
+  const CameraModel& cam_;
+  const double cam_z_;
+  const bool descriptor_driven_;
+  std::mt19937_64 rng_;
+  PathPlanner planner_;
+  std::vector<Robot> robots_;
+  std::vector<std::unique_ptr<Descriptor>> desc_;
+  std::vector<double> yaws_;
+  ExploreResult res_;
+  std::vector<std::uint8_t> seen_;
+  std::size_t seen_count_ = 0;
+};
+
+Exploration::Exploration(const ExploreScene& sc, const ExploreSettings& s, Strategy strategy, int nrobots)
+    : sc_(sc), s_(s), strategy_(strategy), u_(s.metres_per_unit), sensed_(*sc.sensed), g_(sc.sensed->grid),
+      cam_(sc.camera), cam_z_(sc.floor + s.camera_height_m / s.metres_per_unit),
+      descriptor_driven_(strategy == Strategy::Coordinated || strategy == Strategy::Uncoordinated), rng_(s.seed),
+      planner_(sc.map, ground_planner_settings(sc, s)), robots_(static_cast<std::size_t>(nrobots)),
+      seen_(sc.cloud.points.size(), 0) {
+  const std::vector<Vec3> starts = start_positions(sc, s, planner_, nrobots);
+  for (int r = 0; r < nrobots; ++r) {
+    robots_[static_cast<std::size_t>(r)].pose.t = starts[static_cast<std::size_t>(r)];
+    robots_[static_cast<std::size_t>(r)].pose.yaw = rad(360.0 * r / nrobots) - kPi;
   }
-
-  const bool descriptor_driven = strategy == Strategy::Coordinated || strategy == Strategy::Uncoordinated;
-  std::vector<std::unique_ptr<Descriptor>> desc;
-  if (descriptor_driven) {
-    std::size_t count = strategy == Strategy::Coordinated ? 1 : robots.size();
-    for (std::size_t k = 0; k < count; ++k) desc.push_back(std::make_unique<Descriptor>(g, s.sigma_deg));
+  if (descriptor_driven_) {
+    const std::size_t count = strategy == Strategy::Coordinated ? 1 : robots_.size();
+    for (std::size_t k = 0; k < count; ++k) desc_.push_back(std::make_unique<Descriptor>(g_, s.sigma_deg));
   }
-  auto descriptor_of = [&](std::size_t r) -> Descriptor& { return *desc[strategy == Strategy::Coordinated ? 0 : r]; };
+  for (double a = -180; a < 180 - 1e-9; a += s.sigma_deg) yaws_.push_back(rad(a));
+  res_.strategy = strategy;
+  res_.robots.resize(robots_.size());
+}
 
-  ExploreResult res;
-  res.strategy = strategy;
-  res.robots.resize(robots.size());
-  std::vector<std::uint8_t> seen(sc.cloud.points.size(), 0);
-  std::size_t seen_count = 0;
-  const double total = static_cast<double>(sc.cloud.points.size());
-
-  auto do_observe = [&](std::size_t r, const Pose& h, double distance) {
-    ++res.observations;
-    auto pts = sensed.visible_points(cam, h);
-    for (auto i : pts)
-      if (!seen[i]) {
-        seen[i] = 1;
-        ++seen_count;
-      }
-    if (descriptor_driven) observe(descriptor_of(r), sensed, h, pts, sensed.visible_voxels(cam, h));
-    res.robots[r].stops.push_back({h, distance, static_cast<double>(seen_count) / total});
-    res.curve.push_back({distance, static_cast<double>(seen_count) / total});
-  };
-
-  const std::vector<double> yaws = [&] {
-    std::vector<double> y;
-    for (double a = -180; a < 180 - 1e-9; a += s.sigma_deg) y.push_back(rad(a));
-    return y;
-  }();
-
-  // eq. (11): expected points of voxel k in bin b from its neighbours' F.
-  auto expected = [&](const Descriptor& d, std::int64_t k, int b) {
-    int x, y, z;
-    g.coords(k, x, y, z);
-    double sum = 0;
-    int K = 0;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (!dx && !dy && !dz) continue;
-          int X = x + dx, Y = y + dy, Z = z + dz;
-          if (X < 0 || Y < 0 || Z < 0 || X >= g.nx || Y >= g.ny || Z >= g.nz) continue;
-          ++K;
-          std::uint32_t f = d.F(g.index(X, Y, Z), b);
-          if (f) sum += std::exp(-0.5 * static_cast<double>(dx * dx + dy * dy + dz * dz)) * f;  // N(d), sd = one voxel
-        }
-    return K ? sum / K : 0.0;
-  };
-  // The ramp rho_{mu_occ, p} of eq. (15): 0 up to p mu (noise), 1 from mu on
-  // (plenty of points says nothing more), linear between (our reading of the
-  // paper's "soft thresholding").
-  auto ramp = [&](double e, double mu) {
-    if (mu <= 0) return 0.0;
-    return std::clamp((e - s.p * mu) / ((1 - s.p) * mu), 0.0, 1.0);
-  };
-  auto range_voxels = [&](const Descriptor& d, const Vec3& t) {
-    std::vector<RangeVoxel> out;
-    const double mu = d.mu_occ();
-    int rr = static_cast<int>(std::ceil(cam.far / g.size)) + 1;
-    Vec3 q = (t - g.origin) / g.size;
-    int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y())), cz = static_cast<int>(std::floor(q.z()));
-    for (int z = std::max(0, cz - rr); z <= std::min(g.nz - 1, cz + rr); ++z)
-      for (int y = std::max(0, cy - rr); y <= std::min(g.ny - 1, cy + rr); ++y)
-        for (int x = std::max(0, cx - rr); x <= std::min(g.nx - 1, cx + rr); ++x) {
-          auto k = g.index(x, y, z);
-          Vec3 r = g.centre(k) - t;
-          double dist = r.norm();
-          if (!(dist < cam.far) || !(dist > cam.near)) continue;
-          int b = d.bin(t - g.centre(k));
-          if (d.cov(k, b, s.tau) != 0) continue;  // U = 0 (eq. 14): nothing to gain
-          double value = s.c + s.beta * ramp(expected(d, k, b), mu);
-          out.push_back({k, std::atan2(r.y(), r.x()), std::atan2(r.z(), std::hypot(r.x(), r.y())), value, b});
-        }
-    return out;
-  };
-
-  auto remaining = [&](std::size_t r) { return s.budget_m - robots[r].cost; };
-
-  // Commits robot r to its best next pose; false when it has none left.
-  auto choose = [&](std::size_t r) -> bool {
-    Robot& R = robots[r];
-    const double half = 0.5 * rad(cam.fov_deg);
-    if (!descriptor_driven) {
-      std::uniform_real_distribution<double> ang(-kPi, kPi);
-      const double step = s.random_step_m / u;
-      for (int attempt = 0; attempt < 60; ++attempt) {
-        double a = ang(rng);
-        Vec3 t = R.pose.t + step * Vec3(std::cos(a), std::sin(a), 0);
-        if (!sc.can_drive(t.x(), t.y())) continue;
-        Pose h{t, 0, yaws[static_cast<std::size_t>(rng() % yaws.size())]};
-        double rot = strategy == Strategy::SemiRandom ? rad(s.sigma_deg) * static_cast<double>(yaws.size() - 1)
-                                                      : ang_delta(R.pose.yaw, h.yaw);
-        PlannedPath p = planner.plan(R.pose.t, t);
-        if (!p.found) continue;
-        double cost = p.length * u + s.rotation_cost_m * rot;
-        if (cost > remaining(r)) continue;
-        R.target = h;
-        R.pending_path = p.states;
-        R.cost += cost;
-        return true;
-      }
-      return false;
+void Exploration::observe_at(std::size_t r, const Pose& h, double distance) {
+  ++res_.observations;
+  const auto pts = sensed_.visible_points(cam_, h);
+  for (auto i : pts)
+    if (!seen_[i]) {
+      seen_[i] = 1;
+      ++seen_count_;
     }
-    Descriptor& d = descriptor_of(r);
-    ++res.decisions;
-    // What the other robots' next poses will observe (coordinated, §IV-B):
-    // the utility a voxel yields in eq. (15) is that of one direction bin, so
-    // the discount is per (voxel, direction) — discounting whole voxels lost
-    // to uncoordinated robots on the city at 2-3 robots (0.213 vs 0.239 at
-    // 400 m); per direction it gains at 3 and 5 (docs/results.md).
-    std::vector<std::uint8_t> claimed;
-    if (strategy == Strategy::Coordinated && robots.size() > 1) {
-      claimed.assign(g.count() * static_cast<std::size_t>(d.bins()), 0);
-      for (std::size_t o = 0; o < robots.size(); ++o)
-        if (o != r && robots[o].active && robots[o].travelling)
-          for (auto k : robots[o].target_voxels)
-            claimed[static_cast<std::size_t>(k) * static_cast<std::size_t>(d.bins()) +
-                    static_cast<std::size_t>(d.bin(robots[o].target.t - g.centre(k)))] = 1;
-    }
-    struct Cand {
-      double utility, gain, move;
-      Pose h;
-    };
-    for (double reach = s.reach_m / u; ; reach *= 2) {
-      std::vector<Vec3> positions{R.pose.t};
-      const double lat = s.lattice_m / u;
-      int n = static_cast<int>(std::ceil(reach / lat));
-      for (int iy = -n; iy <= n; ++iy)
-        for (int ix = -n; ix <= n; ++ix) {
-          if (!ix && !iy) continue;
-          Vec3 t = R.pose.t + lat * Vec3(ix, iy, 0);
-          if (std::hypot(t.x() - R.pose.t.x(), t.y() - R.pose.t.y()) <= reach && sc.can_drive(t.x(), t.y()))
-            positions.push_back(t);
-        }
-      std::vector<Cand> cands;
-      for (const auto& t : positions) {
-        auto rv = range_voxels(d, t);
-        double move = std::hypot(t.x() - R.pose.t.x(), t.y() - R.pose.t.y()) * u;
-        for (double tilt_deg : s.tilts_deg)
-          for (double yaw : yaws) {
-            double tilt = rad(tilt_deg), gain = 0;
-            ++res.poses_evaluated;
-            for (const auto& v : rv)
-              if ((claimed.empty() || !claimed[static_cast<std::size_t>(v.k) * static_cast<std::size_t>(d.bins()) + static_cast<std::size_t>(v.bin)]) && ang_delta(yaw, v.az) <= half &&
-                  ang_delta(tilt, v.el) <= half)
-                gain += v.value;  // eq. (15)
-            if (gain <= 0) continue;
-            double turn = ang_delta(R.pose.tilt, tilt) + ang_delta(R.pose.yaw, yaw);
-            cands.push_back({s.A * gain - s.B * move - s.C * turn, gain, move, Pose{t, tilt, yaw}});  // eq. (9)
-          }
-      }
-      std::stable_sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.utility > b.utility; });
-      for (const auto& c : cands) {
-        double rot = ang_delta(R.pose.tilt, c.h.tilt) + ang_delta(R.pose.yaw, c.h.yaw);
-        if (c.move + s.rotation_cost_m * rot > remaining(r)) continue;
-        PlannedPath p = c.move > 0 ? planner.plan(R.pose.t, c.h.t) : PlannedPath{true, true, 0, {R.pose.t, R.pose.t}};
-        if (!p.found) continue;
-        double cost = p.length * u + s.rotation_cost_m * rot;
-        if (cost > remaining(r)) continue;
-        R.target = c.h;
-        R.pending_path = p.states;
-        R.cost += cost;
-        R.target_voxels = sensed.visible_voxels(cam, c.h);
-        return true;
-      }
-      const double diag = std::hypot(map.nx() * map.cell(), map.ny() * map.cell());
-      if (reach >= diag || reach * u >= s.budget_m) return false;
-    }
-  };
+  if (descriptor_driven_) observe(descriptor_of(r), sensed_, h, pts, sensed_.visible_voxels(cam_, h));
+  const double fraction = static_cast<double>(seen_count_) / static_cast<double>(seen_.size());
+  res_.robots[r].stops.push_back({h, distance, fraction});
+  res_.curve.push_back({distance, fraction});
+}
 
-  for (std::size_t r = 0; r < robots.size(); ++r) do_observe(r, robots[r].pose, 0);
-  for (std::size_t r = 0; r < robots.size(); ++r) {
-    res.robots[r].path.push_back(robots[r].pose.t);
-    robots[r].active = choose(r);
-    robots[r].travelling = robots[r].active;
+// eq. (11): expected points of voxel k in bin b from its neighbours' F.
+double Exploration::expected(const Descriptor& d, std::int64_t k, int b) const {
+  int x, y, z;
+  g_.coords(k, x, y, z);
+  double sum = 0;
+  int K = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (!dx && !dy && !dz) continue;
+        int X = x + dx, Y = y + dy, Z = z + dz;
+        if (X < 0 || Y < 0 || Z < 0 || X >= g_.nx || Y >= g_.ny || Z >= g_.nz) continue;
+        ++K;
+        std::uint32_t f = d.F(g_.index(X, Y, Z), b);
+        if (f) sum += std::exp(-0.5 * static_cast<double>(dx * dx + dy * dy + dz * dz)) * f;  // N(d), sd = one voxel
+      }
+  return K ? sum / K : 0.0;
+}
+
+// The ramp rho_{mu_occ, p} of eq. (15): 0 up to p mu (noise), 1 from mu on
+// (plenty of points says nothing more), linear between (our reading of the
+// paper's "soft thresholding").
+double Exploration::ramp(double e, double mu) const {
+  if (mu <= 0) return 0.0;
+  return std::clamp((e - s_.p * mu) / ((1 - s_.p) * mu), 0.0, 1.0);
+}
+
+// The voxels in range of position t that still have something to give (U > 0, eq. 14), with their value.
+std::vector<RangeVoxel> Exploration::range_voxels(const Descriptor& d, const Vec3& t) const {
+  std::vector<RangeVoxel> out;
+  const double mu = d.mu_occ();
+  const int rr = static_cast<int>(std::ceil(cam_.far / g_.size)) + 1;
+  const Vec3 q = (t - g_.origin) / g_.size;
+  const int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y())),
+            cz = static_cast<int>(std::floor(q.z()));
+  for (int z = std::max(0, cz - rr); z <= std::min(g_.nz - 1, cz + rr); ++z)
+    for (int y = std::max(0, cy - rr); y <= std::min(g_.ny - 1, cy + rr); ++y)
+      for (int x = std::max(0, cx - rr); x <= std::min(g_.nx - 1, cx + rr); ++x) {
+        auto k = g_.index(x, y, z);
+        Vec3 r = g_.centre(k) - t;
+        double dist = r.norm();
+        if (!(dist < cam_.far) || !(dist > cam_.near)) continue;
+        int b = d.bin(t - g_.centre(k));
+        if (d.cov(k, b, s_.tau) != 0) continue;  // U = 0 (eq. 14): nothing to gain
+        double value = s_.c + s_.beta * ramp(expected(d, k, b), mu);
+        out.push_back({k, std::atan2(r.y(), r.x()), std::atan2(r.z(), std::hypot(r.x(), r.y())), value, b});
+      }
+  return out;
+}
+
+// Commits robot r to its best next pose; false when it has none left.
+bool Exploration::choose(std::size_t r) { return descriptor_driven_ ? choose_by_descriptor(r) : choose_random(r); }
+
+// The random baselines: a random reachable position one step away, a random yaw.
+bool Exploration::choose_random(std::size_t r) {
+  Robot& R = robots_[r];
+  std::uniform_real_distribution<double> ang(-kPi, kPi);
+  const double step = s_.random_step_m / u_;
+  for (int attempt = 0; attempt < 60; ++attempt) {
+    double a = ang(rng_);
+    Vec3 t = R.pose.t + step * Vec3(std::cos(a), std::sin(a), 0);
+    if (!sc_.can_drive(t.x(), t.y())) continue;
+    Pose h{t, 0, yaws_[static_cast<std::size_t>(rng_() % yaws_.size())]};
+    double rot = strategy_ == Strategy::SemiRandom ? rad(s_.sigma_deg) * static_cast<double>(yaws_.size() - 1)
+                                                   : ang_delta(R.pose.yaw, h.yaw);
+    PlannedPath p = planner_.plan(R.pose.t, t);
+    if (!p.found) continue;
+    double cost = p.length * u_ + s_.rotation_cost_m * rot;
+    if (cost > remaining(r)) continue;
+    R.target = h;
+    R.pending_path = p.states;
+    R.cost += cost;
+    return true;
+  }
+  return false;
+}
+
+// What the other robots' next poses will observe (coordinated, §IV-B): the
+// utility a voxel yields in eq. (15) is that of one direction bin, so the
+// discount is per (voxel, direction) — discounting whole voxels lost to
+// uncoordinated robots on the city at 2-3 robots; per direction it gains at
+// 3 and 5 (docs/results.md).
+std::vector<std::uint8_t> Exploration::claimed_bins(std::size_t r, const Descriptor& d) const {
+  std::vector<std::uint8_t> claimed;
+  if (strategy_ != Strategy::Coordinated || robots_.size() < 2) return claimed;
+  claimed.assign(g_.count() * static_cast<std::size_t>(d.bins()), 0);
+  for (std::size_t o = 0; o < robots_.size(); ++o)
+    if (o != r && robots_[o].active && robots_[o].travelling)
+      for (auto k : robots_[o].target_voxels)
+        claimed[static_cast<std::size_t>(k) * static_cast<std::size_t>(d.bins()) +
+                static_cast<std::size_t>(d.bin(robots_[o].target.t - g_.centre(k)))] = 1;
+  return claimed;
+}
+
+// The robot's own position and the drivable lattice points within `reach`.
+std::vector<Vec3> Exploration::positions_within(const Robot& R, double reach) const {
+  std::vector<Vec3> positions{R.pose.t};
+  const double lat = s_.lattice_m / u_;
+  const int n = static_cast<int>(std::ceil(reach / lat));
+  for (int iy = -n; iy <= n; ++iy)
+    for (int ix = -n; ix <= n; ++ix) {
+      if (!ix && !iy) continue;
+      Vec3 t = R.pose.t + lat * Vec3(ix, iy, 0);
+      if (std::hypot(t.x() - R.pose.t.x(), t.y() - R.pose.t.y()) <= reach && sc_.can_drive(t.x(), t.y()))
+        positions.push_back(t);
+    }
+  return positions;
+}
+
+// Every pose (position x tilt x yaw) with a positive gain, its utility by eq. (9).
+std::vector<Exploration::Cand> Exploration::candidates(const Robot& R, Descriptor& d,
+                                                       const std::vector<Vec3>& positions,
+                                                       const std::vector<std::uint8_t>& claimed) {
+  const double half = 0.5 * rad(cam_.fov_deg);
+  const auto bins = static_cast<std::size_t>(d.bins());
+  std::vector<Cand> cands;
+  for (const auto& t : positions) {
+    const auto rv = range_voxels(d, t);
+    const double move = std::hypot(t.x() - R.pose.t.x(), t.y() - R.pose.t.y()) * u_;
+    for (double tilt_deg : s_.tilts_deg)
+      for (double yaw : yaws_) {
+        const double tilt = rad(tilt_deg);
+        double gain = 0;
+        ++res_.poses_evaluated;
+        for (const auto& v : rv)
+          if ((claimed.empty() || !claimed[static_cast<std::size_t>(v.k) * bins + static_cast<std::size_t>(v.bin)]) &&
+              ang_delta(yaw, v.az) <= half && ang_delta(tilt, v.el) <= half)
+            gain += v.value;  // eq. (15)
+        if (gain <= 0) continue;
+        const double turn = ang_delta(R.pose.tilt, tilt) + ang_delta(R.pose.yaw, yaw);
+        cands.push_back({s_.A * gain - s_.B * move - s_.C * turn, gain, move, Pose{t, tilt, yaw}});  // eq. (9)
+      }
+  }
+  std::stable_sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.utility > b.utility; });
+  return cands;
+}
+
+// The best candidate whose path fits the remaining budget becomes robot r's target.
+bool Exploration::commit_best(std::size_t r, const std::vector<Cand>& cands) {
+  Robot& R = robots_[r];
+  for (const auto& c : cands) {
+    const double rot = ang_delta(R.pose.tilt, c.h.tilt) + ang_delta(R.pose.yaw, c.h.yaw);
+    if (c.move + s_.rotation_cost_m * rot > remaining(r)) continue;
+    PlannedPath p = c.move > 0 ? planner_.plan(R.pose.t, c.h.t) : PlannedPath{true, true, 0, {R.pose.t, R.pose.t}};
+    if (!p.found) continue;
+    const double cost = p.length * u_ + s_.rotation_cost_m * rot;
+    if (cost > remaining(r)) continue;
+    R.target = c.h;
+    R.pending_path = p.states;
+    R.cost += cost;
+    R.target_voxels = sensed_.visible_voxels(cam_, c.h);
+    return true;
+  }
+  return false;
+}
+
+// The descriptor strategies: the best pose within a reach that doubles
+// until a pose fits or the whole map (or budget) is in reach.
+bool Exploration::choose_by_descriptor(std::size_t r) {
+  Descriptor& d = descriptor_of(r);
+  ++res_.decisions;
+  const std::vector<std::uint8_t> claimed = claimed_bins(r, d);
+  const NavMap& map = *sc_.map;
+  const double diag = std::hypot(map.nx() * map.cell(), map.ny() * map.cell());
+  for (double reach = s_.reach_m / u_;; reach *= 2) {
+    if (commit_best(r, candidates(robots_[r], d, positions_within(robots_[r], reach), claimed))) return true;
+    if (reach >= diag || reach * u_ >= s_.budget_m) return false;
+  }
+}
+
+// Robot r reaches its target: its path is recorded, it observes, and chooses again.
+void Exploration::arrive(std::size_t r) {
+  Robot& R = robots_[r];
+  R.travelling = false;
+  auto& path = res_.robots[r].path;
+  for (std::size_t k = 1; k < R.pending_path.size(); ++k)
+    path.push_back(Vec3(R.pending_path[k].x(), R.pending_path[k].y(), cam_z_));
+  R.pose = R.target;
+  R.pose.t.z() = cam_z_;
+  if (strategy_ == Strategy::SemiRandom) {
+    // All rotations at each stop (their cost was charged with the move).
+    for (double yaw : yaws_) observe_at(r, Pose{R.pose.t, 0, yaw}, R.cost);
+  } else {
+    observe_at(r, R.pose, R.cost);
+  }
+  res_.robots[r].distance = R.cost;
+  R.active = choose(r);
+  R.travelling = R.active;
+}
+
+ExploreResult Exploration::run() {
+  for (std::size_t r = 0; r < robots_.size(); ++r) observe_at(r, robots_[r].pose, 0);
+  for (std::size_t r = 0; r < robots_.size(); ++r) {
+    res_.robots[r].path.push_back(robots_[r].pose.t);
+    robots_[r].active = choose(r);
+    robots_[r].travelling = robots_[r].active;
   }
   for (;;) {
     // The robot that arrives first (they move in parallel at one speed).
-    std::size_t next = robots.size();
-    for (std::size_t r = 0; r < robots.size(); ++r)
-      if (robots[r].active && (next == robots.size() || robots[r].cost < robots[next].cost)) next = r;
-    if (next == robots.size()) break;
-    Robot& R = robots[next];
-    R.travelling = false;
-    auto& path = res.robots[next].path;
-    for (std::size_t k = 1; k < R.pending_path.size(); ++k) path.push_back(Vec3(R.pending_path[k].x(), R.pending_path[k].y(), cam_z));
-    R.pose = R.target;
-    R.pose.t.z() = cam_z;
-    if (strategy == Strategy::SemiRandom) {
-      // All rotations at each stop (their cost was charged with the move).
-      for (double yaw : yaws) do_observe(next, Pose{R.pose.t, 0, yaw}, R.cost);
-    } else {
-      do_observe(next, R.pose, R.cost);
-    }
-    res.robots[next].distance = R.cost;
-    R.active = choose(next);
-    R.travelling = R.active;
+    std::size_t next = robots_.size();
+    for (std::size_t r = 0; r < robots_.size(); ++r)
+      if (robots_[r].active && (next == robots_.size() || robots_[r].cost < robots_[next].cost)) next = r;
+    if (next == robots_.size()) break;
+    arrive(next);
   }
-  std::stable_sort(res.curve.begin(), res.curve.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(res_.curve.begin(), res_.curve.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   // The team's fraction is cumulative: make the curve a running maximum in distance order.
   double best = 0;
-  for (auto& p : res.curve) best = p.second = std::max(best, p.second);
-  for (std::size_t i = 0; i < seen.size(); ++i)
-    if (seen[i]) res.observed.push_back(static_cast<std::uint32_t>(i));
-  res.observed_fraction = static_cast<double>(seen_count) / total;
-  return res;
+  for (auto& p : res_.curve) best = p.second = std::max(best, p.second);
+  for (std::size_t i = 0; i < seen_.size(); ++i)
+    if (seen_[i]) res_.observed.push_back(static_cast<std::uint32_t>(i));
+  res_.observed_fraction = static_cast<double>(seen_count_) / static_cast<double>(seen_.size());
+  return std::move(res_);
+}
+
+}  // namespace
+
+ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy strategy, int nrobots) {
+  if (nrobots < 1) throw InputError("", "--robots", "must be >= 1");
+  if (strategy == Strategy::Offline) throw std::invalid_argument("the offline plan is explore/offline.hpp's offline_plan");
+  return Exploration(sc, s, strategy, nrobots).run();
 }
 
 json settings_json(const ExploreSettings& s) {
