@@ -131,6 +131,23 @@ TEST(Campaign, BadFilesGiveClearErrors) {
        "instances[0].costs"},
       {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"file": "a.vpi", "costs": "free"}], "solvers": [{"solver": "greedy"}]})",
        "instances[0].costs"},
+      // What an extraction or a tour would refuse is refused before the first run.
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "nowhere"}], "solvers": [{"solver": "greedy"}]})",
+       "instances[0].scene"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube", "views": "sphere:-3"}], "solvers": [{"solver": "greedy"}]})",
+       "instances[0].views"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube", "views": "spiral:9"}], "solvers": [{"solver": "greedy"}]})",
+       "unknown generator"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube", "views": "file:no-such.csv"}], "solvers": [{"solver": "greedy"}]})",
+       "no-such.csv"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube", "camera": "hfov=0"}], "solvers": [{"solver": "greedy"}]})",
+       "instances[0].camera"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}], "solvers": [{"solver": "greedy"}], "tour": {"planner": "rrt"}})",
+       "tour.planner"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}], "solvers": [{"solver": "greedy"}], "tour": {"objective": "max"}})",
+       "tour.objective"},
+      {R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}], "solvers": [{"solver": "greedy"}], "tour": {"start": "1,2"}})",
+       "tour.start"},
   };
   for (const auto& c : cases) {
     write_text(d / "bad.json", c.text);

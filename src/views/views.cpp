@@ -318,4 +318,20 @@ std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh) {
   return views;
 }
 
+void check_views_spec(const std::string& spec) {
+  // A tetrahedron stands in for the mesh: every generator's parameters are
+  // checked the same whatever the mesh is.
+  TriMesh tetra;
+  tetra.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  tetra.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  generate_views(spec, tetra);
+}
+
+void check_camera_spec(const std::string& spec) {
+  Camera cam = parse_camera(spec);
+  if (cam.near < 0) cam.near = 0;
+  if (cam.far <= 0) cam.far = 2 * cam.near + 1;
+  cam.validate("--camera " + spec);
+}
+
 }  // namespace vp

@@ -54,6 +54,13 @@ CameraFrame camera_frame(const View& v);
 //   file:PATH                      CSV (px,py,pz,dx,dy,dz[,ux,uy,uz][,cost]) or JSON
 std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh);
 
+// Checks a generator's text (and reads its view file) without a mesh: the
+// InputError generate_views would throw, thrown before any extraction.
+void check_views_spec(const std::string& spec);
+// The same for a camera's text: parsed and validated, automatic near and far
+// standing for any values that satisfy near < far.
+void check_camera_spec(const std::string& spec);
+
 // Reads a view file (CSV or JSON by extension), throwing InputError with line.
 std::vector<View> read_view_file(const std::string& path);
 // The same from text already read (`json` selects the format); `source` names it in errors.
