@@ -21,6 +21,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -183,6 +185,223 @@ class CoverLp final : public Ipopt::TNLP {
   Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
 };
 
+// What the Ipopt child hands over after each round of row generation, so
+// that a child ended at the deadline still gives its last round. On the
+// pipe: the frame's length in doubles, then complete, status, objective,
+// bound, the round count, 4 doubles per round, x (one per view) and the
+// multipliers of the best bound (one per face, or none).
+struct LpRound {
+  double rows = 0, seconds = 0, ipopt_status = 0, objective = 0;
+};
+struct LpFrame {
+  bool complete = false;  // no row of the whole LP is violated: objective is the LP's
+  int ipopt_status = -100;
+  double objective = 0;
+  double bound = 0;  // the best dual bound of all rounds
+  std::vector<LpRound> rounds;
+  std::vector<double> x, u;
+
+  std::string encode() const {
+    std::vector<double> out = {0, static_cast<double>(complete), static_cast<double>(ipopt_status), objective, bound,
+                               static_cast<double>(rounds.size())};
+    for (const auto& r : rounds) out.insert(out.end(), {r.rows, r.seconds, r.ipopt_status, r.objective});
+    out.insert(out.end(), x.begin(), x.end());
+    out.insert(out.end(), u.begin(), u.end());
+    out[0] = static_cast<double>(out.size());
+    return std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double));
+  }
+
+  // The last complete frame of the child's output; nothing when no round
+  // finished (or the child failed, or was ended while it sent its first).
+  static std::optional<LpFrame> last_of(const std::string& bytes, std::size_t num_views) {
+    constexpr std::size_t kHead = 6;
+    std::vector<double> in(bytes.size() / sizeof(double));
+    std::memcpy(in.data(), bytes.data(), in.size() * sizeof(double));
+    std::optional<LpFrame> last;
+    for (std::size_t at = 0; at + kHead <= in.size() && in[at] >= kHead;) {
+      const auto len = static_cast<std::size_t>(in[at]);
+      if (at + len > in.size()) break;  // the child was ended while it sent this frame
+      const double* f = in.data() + at;
+      LpFrame fr;
+      fr.complete = f[1] != 0;
+      fr.ipopt_status = static_cast<int>(f[2]);
+      fr.objective = f[3];
+      fr.bound = f[4];
+      const auto nr = static_cast<std::size_t>(f[5]);
+      for (std::size_t k = 0; k < nr; ++k) {
+        const double* q = f + kHead + 4 * k;
+        fr.rounds.push_back({q[0], q[1], q[2], q[3]});
+      }
+      const double* x_at = f + kHead + 4 * nr;
+      fr.x.assign(x_at, x_at + num_views);
+      fr.u.assign(x_at + num_views, f + len);
+      last = std::move(fr);
+      at += len;
+    }
+    return last;
+  }
+};
+
+void configure_ipopt(Ipopt::IpoptApplication& app, const ParamSet& params) {
+  app.Options()->SetStringValue("sb", "yes");
+  app.Options()->SetNumericValue("tol", params.get_real("tol"));
+  app.Options()->SetIntegerValue("print_level", static_cast<int>(params.get_int("log")));
+  app.Options()->SetStringValue("mehrotra_algorithm", "yes");  // Ipopt's advice for LPs
+  app.Options()->SetStringValue("jac_c_constant", "yes");
+  app.Options()->SetStringValue("jac_d_constant", "yes");
+  app.Options()->SetStringValue("hessian_constant", "yes");
+  // MUMPS: approximate minimum degree ordering, and a fifth more working
+  // memory than it estimates instead of ten times (Ipopt's default), which
+  // it zeroed at every factorisation; on the first rows below MUMPS's
+  // automatic choice of ordering was several times slower
+  // (docs/performance.md, lp-ipopt). Ipopt grows the memory itself when
+  // MUMPS asks for more.
+  app.Options()->SetIntegerValue("mumps_pivot_order", 0);
+  app.Options()->SetIntegerValue("mumps_mem_percent", 20);
+  // No ipopt.opt from the working directory: a run depends only on its
+  // parameters, which the solution file records.
+  std::istringstream no_options_file;
+  if (app.Initialize(no_options_file) != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt initialisation failed");
+}
+
+// Row generation (lazy constraints): solve the LP over a subset of the
+// coverage rows, then add the rows its solution violates, until it violates
+// none; that solution is then optimal for the whole LP. Each round is a
+// relaxation of the whole LP, so its dual bound holds whenever time runs
+// out. Ipopt's cost grows with the rows and their views (each row hands
+// MUMPS a dense block over its views), while few rows bind: those of the
+// faces that few views see. So the first rows are the faces with the fewest
+// views; a round at most doubles the rows; and once few rows are violated,
+// the rows only just covered come too, which ends the knot's long tail of
+// rounds that each added a handful of rows.
+class RowGeneration {
+ public:
+  RowGeneration(const Problem& p, const ParamSet& params) : p_(p), in_(p.inst.num_faces(), 0) {
+    const Instance& inst = p.inst;
+    for (std::size_t i = 0; i < inst.num_faces(); ++i)
+      if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) candidates_.push_back(static_cast<Index>(i));
+    auto degree = [&](Index f) { return inst.views_of(FaceId(f)).size(); };
+    std::stable_sort(candidates_.begin(), candidates_.end(), [&](Index a, Index b) { return degree(a) < degree(b); });
+    const auto first_rows = static_cast<std::size_t>(params.get_int("rows"));
+    const std::size_t first = first_rows > 0 ? std::min(first_rows, candidates_.size()) : candidates_.size();
+    rows_.assign(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(first));
+    for (Index f : rows_) in_[f] = 1;
+    for (Index f : candidates_)
+      if (!in_[f]) left_out_ += inst.face_weight[f];
+    // "Few" violated rows and "only just covered": below an eighth of the
+    // rows and coverage below 1.05 at full cover; at partial cover, where
+    // the LP leaves many faces fractionally covered and so needs more rows
+    // (12 000 of the knot's 20 917), below half and 1.1; those settings at
+    // full cover were slower there (docs/performance.md, lp-ipopt).
+    near_coverage_ = p.rcc < 1.0 ? 1.1 : 1.05;
+    few_ = p.rcc < 1.0 ? 2 : 8;
+  }
+
+  const std::vector<Index>& rows() const { return rows_; }
+  double left_out() const { return left_out_; }
+
+  // Adds the rows x violates (and, when they are few, the nearly violated
+  // ones), at most doubling the rows; false when x violates none.
+  bool extend(const std::vector<double>& x) {
+    const Instance& inst = p_.inst;
+    std::vector<std::pair<double, Index>> violated, near;  // (coverage of the row, face)
+    for (Index f : candidates_) {
+      if (in_[f]) continue;
+      double c = 0;
+      for (ViewId v : inst.views_of(FaceId(f))) c += x[v.index()];
+      if (c < 1 - 1e-6) violated.emplace_back(c, f);
+      else if (c < near_coverage_) near.emplace_back(c, f);
+    }
+    if (violated.empty()) return false;
+    if (violated.size() < rows_.size() / few_) violated.insert(violated.end(), near.begin(), near.end());
+    std::sort(violated.begin(), violated.end());
+    violated.resize(std::min(violated.size(), rows_.size()));
+    for (const auto& [c, f] : violated) {
+      rows_.push_back(f);
+      in_[f] = 1;
+      left_out_ -= inst.face_weight[f];
+    }
+    return true;
+  }
+
+ private:
+  const Problem& p_;
+  std::vector<Index> candidates_, rows_;
+  std::vector<char> in_;
+  double left_out_ = 0;  // weight of the coverable faces without a row
+  double near_coverage_ = 1.05;
+  std::size_t few_ = 8;
+};
+
+// The child's work: rounds of row generation until the LP is complete or
+// Ipopt fails, one frame sent per round.
+void solve_lp_by_rows(const Problem& p, const ParamSet& params, const Termination& term, double deadline,
+                      double reserve, const std::function<void(const std::string&)>& send) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  configure_ipopt(*app, params);
+  RowGeneration gen(p, params);
+  LpFrame frame;
+  for (;;) {
+    const double t0 = term.elapsed();
+    Ipopt::SmartPtr<CoverLp> lp = new CoverLp(p, term, gen.rows(), gen.left_out());
+    lp->set_reserve(reserve);
+    app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, deadline - term.elapsed()));
+    const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(lp);
+    const bool solved = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
+    if (const double b = lp->dual_bound(); b > frame.bound || frame.u.empty()) {
+      frame.bound = std::max(frame.bound, b);
+      frame.u = lp->multipliers();
+    }
+    if (!lp->x().empty()) frame.x = lp->x();
+    frame.x.resize(p.inst.num_views(), 0.0);
+    frame.rounds.push_back({static_cast<double>(gen.rows().size()), term.elapsed() - t0, static_cast<double>(st),
+                            lp->objective()});
+    frame.ipopt_status = static_cast<int>(st);
+    frame.objective = lp->objective();
+    frame.complete = solved && !gen.extend(frame.x);
+    send(frame.encode());
+    if (!solved || frame.complete) return;
+  }
+}
+
+struct Rounded {
+  std::vector<ViewId> selected;
+  double cost = std::numeric_limits<double>::infinity();
+};
+
+// Randomized rounding of the LP point (round 0: the views with x_j >= 1/2),
+// each completed greedily and pruned; the best cover, or none when the
+// target cannot be met.
+std::optional<Rounded> round_lp_point(const Problem& p, const ParamSet& params, const Termination& term,
+                                                  const std::vector<double>& x, double bound, Progress& progress) {
+  const Instance& inst = p.inst;
+  const double alpha = params.get_real("alpha");
+  const std::int64_t rounds = params.get_int("rounds");
+  std::mt19937_64 rng(p.seed);
+  auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  Rounded best;
+  CoverState s(inst);
+  // Round 0 always runs, so a stopped solve still returns an answer.
+  for (std::int64_t round = 0; round < rounds && (round == 0 || !term.stop()); ++round) {
+    s.clear();
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      // Round 0 is deterministic: the views the LP takes (x_j >= 1/2).
+      const bool take = round == 0 ? x[j] >= 0.5 : uniform() < std::min(1.0, alpha * x[j]);
+      if (take) s.select(ViewId(static_cast<std::int32_t>(j)));
+    }
+    greedy_order(inst, p.required, s);
+    if (s.covered() < p.required) return std::nullopt;
+    remove_redundant(s, p.required);
+    if (s.cost() < best.cost) {
+      best.cost = s.cost();
+      best.selected = s.order();
+      progress.improved(best.cost, fmt::format("rounding {}", round));
+    }
+    if (best.cost <= bound + 1e-9 || term.target_reached(best.cost)) break;
+  }
+  return best;
+}
+
 class LpIpopt final : public Solver {
  public:
   SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
@@ -190,7 +409,7 @@ class LpIpopt final : public Solver {
     SolverResult r;
     // One greedy run first: the fallback answer, and the measure of what a
     // rounding round costs (reserved from Ipopt's time).
-    double t_start = term.elapsed();
+    const double t_start = term.elapsed();
     {
       CoverState g(inst);
       greedy_order(inst, p.required, g);
@@ -204,193 +423,50 @@ class LpIpopt final : public Solver {
     // factorisation on a large LP cannot be interrupted from a callback.
     const double deadline = term.time_limit() - 2 * round_cost - 0.02;
     const double lp_start = term.elapsed();
-    ChildResult child = run_in_child(term, deadline, [&](const std::function<void(const std::string&)>& send) {
-      Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-      app->Options()->SetStringValue("sb", "yes");
-      app->Options()->SetNumericValue("tol", params.get_real("tol"));
-      app->Options()->SetIntegerValue("print_level", static_cast<int>(params.get_int("log")));
-      app->Options()->SetStringValue("mehrotra_algorithm", "yes");  // Ipopt's advice for LPs
-      app->Options()->SetStringValue("jac_c_constant", "yes");
-      app->Options()->SetStringValue("jac_d_constant", "yes");
-      app->Options()->SetStringValue("hessian_constant", "yes");
-      // MUMPS: approximate minimum degree ordering, and a fifth more working
-      // memory than it estimates instead of ten times (Ipopt's default), which
-      // it zeroed at every factorisation; on the first rows below MUMPS's
-      // automatic choice of ordering was several times slower
-      // (docs/performance.md, lp-ipopt). Ipopt grows the memory itself when
-      // MUMPS asks for more.
-      app->Options()->SetIntegerValue("mumps_pivot_order", 0);
-      app->Options()->SetIntegerValue("mumps_mem_percent", 20);
-      // No ipopt.opt from the working directory: a run depends only on its
-      // parameters, which the solution file records.
-      std::istringstream no_options_file;
-      if (app->Initialize(no_options_file) != Ipopt::Solve_Succeeded)
-        throw std::runtime_error("Ipopt initialisation failed");
-      // Row generation (lazy constraints): solve the LP over a subset of the
-      // coverage rows, then add the rows its solution violates, until it
-      // violates none; that solution is then optimal for the whole LP. Each
-      // round is a relaxation of the whole LP, so its dual bound holds
-      // whenever time runs out. Ipopt's cost grows with the rows and their
-      // views (each row hands MUMPS a dense block over its views), while few
-      // rows bind: those of the faces that few views see. So the first rows
-      // are the faces with the fewest views; a round at most doubles the
-      // rows; and once few rows are violated, the rows only just covered come
-      // too, which ends the knot's long tail of rounds that each added a
-      // handful of rows.
-      const std::size_t m = inst.num_faces();
-      std::vector<Index> candidates;
-      for (std::size_t i = 0; i < m; ++i)
-        if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) candidates.push_back(static_cast<Index>(i));
-      auto degree = [&](Index f) { return inst.views_of(FaceId(f)).size(); };
-      std::stable_sort(candidates.begin(), candidates.end(), [&](Index a, Index b) { return degree(a) < degree(b); });
-      const auto first_rows = static_cast<std::size_t>(params.get_int("rows"));
-      const std::size_t first = first_rows > 0 ? std::min(first_rows, candidates.size()) : candidates.size();
-      std::vector<Index> rows(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(first));
-      std::vector<char> in(m, 0);
-      double left_out = 0;  // weight of the coverable faces without a row
-      for (Index f : rows) in[f] = 1;
-      for (Index f : candidates)
-        if (!in[f]) left_out += inst.face_weight[f];
-      // "Few" violated rows and "only just covered": below an eighth of the
-      // rows and coverage below 1.05 at full cover; at partial cover, where
-      // the LP leaves many faces fractionally covered and so needs more rows
-      // (12 000 of the knot's 20 917), below half and 1.1; those settings at
-      // full cover were slower there (docs/performance.md, lp-ipopt).
-      const double near_coverage = p.rcc < 1.0 ? 1.1 : 1.05;
-      const std::size_t few = p.rcc < 1.0 ? 2 : 8;
-      std::vector<double> round_log, x, best_u;  // per round: rows, seconds, Ipopt status, objective
-      double bound = 0;
-      for (bool complete = false; !complete;) {
-        const double t0 = term.elapsed();
-        Ipopt::SmartPtr<CoverLp> lp = new CoverLp(p, term, rows, left_out);
-        lp->set_reserve(2 * round_cost + 0.02);
-        app->Options()->SetNumericValue("max_cpu_time", std::max(0.01, deadline - term.elapsed()));
-        const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(lp);
-        const bool solved = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
-        if (const double b = lp->dual_bound(); b > bound || best_u.empty()) {
-          bound = std::max(bound, b);
-          best_u = lp->multipliers();
-        }
-        if (!lp->x().empty()) x = lp->x();
-        round_log.insert(round_log.end(), {static_cast<double>(rows.size()), term.elapsed() - t0,
-                                           static_cast<double>(st), lp->objective()});
-        std::vector<std::pair<double, Index>> violated, near;  // (coverage of the row, face)
-        if (solved)
-          for (Index f : candidates) {
-            if (in[f]) continue;
-            double c = 0;
-            for (ViewId v : inst.views_of(FaceId(f))) c += x[v.index()];
-            if (c < 1 - 1e-6) violated.emplace_back(c, f);
-            else if (c < near_coverage) near.emplace_back(c, f);
-          }
-        complete = solved && violated.empty();
-        // One frame per round, so that a child ended at the deadline still
-        // hands over its last round: the frame's length, then whether the
-        // LP is complete, the last status and objective, the best dual bound,
-        // the round count, the rounds, x, and the multipliers of the best bound.
-        std::vector<double> out = {0, static_cast<double>(complete), static_cast<double>(st), lp->objective(), bound,
-                                   static_cast<double>(round_log.size() / 4)};
-        out.insert(out.end(), round_log.begin(), round_log.end());
-        x.resize(inst.num_views(), 0.0);
-        out.insert(out.end(), x.begin(), x.end());
-        out.insert(out.end(), best_u.begin(), best_u.end());
-        out[0] = static_cast<double>(out.size());
-        send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
-        if (!solved || complete) break;
-        if (violated.size() < rows.size() / few) violated.insert(violated.end(), near.begin(), near.end());
-        std::sort(violated.begin(), violated.end());
-        violated.resize(std::min(violated.size(), rows.size()));
-        for (const auto& [c, f] : violated) {
-          rows.push_back(f);
-          in[f] = 1;
-          left_out -= inst.face_weight[f];
-        }
-      }
+    const ChildResult child = run_in_child(term, deadline, [&](const std::function<void(const std::string&)>& send) {
+      solve_lp_by_rows(p, params, term, deadline, 2 * round_cost + 0.02, send);
     });
-    // The last complete frame the child sent.
-    std::vector<double> frame;
-    if (child.output.size() >= 6 * sizeof(double)) {  // else no round finished (or the child failed)
-      std::vector<double> in(child.output.size() / sizeof(double));
-      std::memcpy(in.data(), child.output.data(), in.size() * sizeof(double));
-      for (std::size_t at = 0; at < in.size() && in[at] >= 6;) {
-        const auto len = static_cast<std::size_t>(in[at]);
-        if (at + len > in.size()) break;  // the child was ended while it sent this frame
-        frame.assign(in.begin() + static_cast<std::ptrdiff_t>(at), in.begin() + static_cast<std::ptrdiff_t>(at + len));
-        at += len;
-      }
-    }
-    std::vector<double> x;
-    double bound = 0, lp_objective = std::nan("");
-    int ipopt_status = -100;  // no round finished in time
+    const LpFrame frame = LpFrame::last_of(child.output, inst.num_views()).value_or(LpFrame{});
+    const double lp_objective = frame.complete ? frame.objective : std::nan("");
     nlohmann::json lp_rounds = nlohmann::json::array(), round_s = nlohmann::json::array();
-    if (!frame.empty()) {
-      const bool complete = frame[1] != 0;
-      ipopt_status = static_cast<int>(frame[2]);
-      if (complete) lp_objective = frame[3];
-      bound = frame[4];
-      const auto nr = static_cast<std::size_t>(frame[5]);
-      for (std::size_t k = 0; k < nr; ++k) {
-        lp_rounds.push_back({{"rows", static_cast<std::int64_t>(frame[6 + 4 * k])},
-                             {"ipopt_status", static_cast<int>(frame[8 + 4 * k])},
-                             {"objective", frame[9 + 4 * k]}});
-        round_s.push_back(frame[7 + 4 * k]);
-      }
-      const auto x_at = frame.begin() + 6 + 4 * static_cast<std::ptrdiff_t>(nr);
-      const auto u_at = x_at + static_cast<std::ptrdiff_t>(inst.num_views());
-      x.assign(x_at, u_at);
-      r.multipliers.assign(u_at, frame.end());
+    for (const auto& k : frame.rounds) {
+      lp_rounds.push_back({{"rows", static_cast<std::int64_t>(k.rows)},
+                           {"ipopt_status", static_cast<int>(k.ipopt_status)},
+                           {"objective", k.objective}});
+      round_s.push_back(k.seconds);
     }
+    r.multipliers = frame.u;
     r.extra["timing"] = {{"lp_s", term.elapsed() - lp_start}, {"lp_rounds_s", round_s}};
     // The optimum is positive (positive costs, rcc > 0): a bound <= 0 means
     // Ipopt gave none in time, reported as no bound rather than a vacuous 0.
+    double bound = frame.bound;
     const bool have_bound = bound > 0;
     if (have_bound && integral_costs(inst)) bound = std::ceil(bound - 1e-6);
     if (have_bound)
       progress.bound(bound, std::isfinite(lp_objective)
-                                ? fmt::format("LP (Ipopt status {}, objective {:.6g})", ipopt_status, lp_objective)
+                                ? fmt::format("LP (Ipopt status {}, objective {:.6g})", frame.ipopt_status, lp_objective)
                                 : fmt::format("LP over {} rounds of rows, not complete", lp_rounds.size()));
     r.extra["lp_objective"] = std::isfinite(lp_objective) ? nlohmann::json(lp_objective) : nlohmann::json(nullptr);
-    r.extra["ipopt_status"] = ipopt_status;
+    r.extra["ipopt_status"] = frame.ipopt_status;
     r.extra["lp_rounds"] = lp_rounds;
+    std::vector<double> x = frame.x;
     x.resize(inst.num_views(), 0.0);  // no LP point (stopped early): rounding is plain greedy
-    const double alpha = params.get_real("alpha");
-    const std::int64_t rounds = params.get_int("rounds");
-    std::mt19937_64 rng(p.seed);
-    auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
-    std::vector<ViewId> best;
-    double best_cost = std::numeric_limits<double>::infinity();
-    CoverState s(inst);
-    // Round 0 always runs, so a stopped solve still returns an answer.
-    for (std::int64_t round = 0; round < rounds && (round == 0 || !term.stop()); ++round) {
-      s.clear();
-      for (std::size_t j = 0; j < x.size(); ++j) {
-        // Round 0 is deterministic: the views the LP takes (x_j >= 1/2).
-        bool take = round == 0 ? x[j] >= 0.5 : uniform() < std::min(1.0, alpha * x[j]);
-        if (take) s.select(ViewId(static_cast<std::int32_t>(j)));
-      }
-      greedy_order(inst, p.required, s);
-      if (s.covered() < p.required) {
-        r.status = SolveStatus::Infeasible;
-        return r;
-      }
-      remove_redundant(s, p.required);
-      if (s.cost() < best_cost) {
-        best_cost = s.cost();
-        best = s.order();
-        progress.improved(best_cost, fmt::format("rounding {}", round));
-      }
-      if (best_cost <= bound + 1e-9 || term.target_reached(best_cost)) break;
+    const auto best = round_lp_point(p, params, term, x, bound, progress);
+    if (!best) {
+      r.status = SolveStatus::Infeasible;
+      return r;
     }
-    if (best.empty()) {
+    if (best->selected.empty()) {
       r.status = SolveStatus::Error;
       return r;
     }
-    r.selected = best;
+    r.selected = best->selected;
+    const double best_cost = best->cost;
     if (have_bound) r.lower_bound = std::min(bound, best_cost);
     if (r.multipliers.size() != inst.num_faces()) r.multipliers.clear();
     r.status = have_bound && best_cost <= bound + 1e-9 ? SolveStatus::Optimal
-               : term.timed_out()        ? SolveStatus::TimeLimit
-                                         : SolveStatus::Feasible;
+               : term.timed_out()                       ? SolveStatus::TimeLimit
+                                                        : SolveStatus::Feasible;
     return r;
   }
 };
