@@ -38,6 +38,182 @@ Vec3 parse_point(const std::string& s, const std::string& option) {
 
 json point_json(const Vec3& p) { return json::array({p.x(), p.y(), p.z()}); }
 
+// The solution's views, each once, in its order.
+std::vector<ViewId> distinct_views(const Instance& inst, const Solution& sol, const std::string& solution_path) {
+  std::vector<ViewId> chosen;
+  std::set<std::int32_t> seen;
+  for (ViewId v : sol.selected) {
+    if (v.index() >= inst.num_views()) throw InputError(solution_path, "", fmt::format("view {} out of range", v.value()));
+    if (seen.insert(v.value()).second) chosen.push_back(v);
+  }
+  return chosen;
+}
+
+// The planner's box: the mesh, the chosen views and an explicit start, padded.
+Aabb planning_box(const Instance& inst, const std::vector<ViewId>& chosen, const TourSettings& s, double* pad) {
+  Aabb box = inst.mesh.bounds();
+  for (ViewId v : chosen) box.extend(inst.views[v.index()].position);
+  if (s.start != "auto" && s.start.rfind("view:", 0) != 0) box.extend(parse_point(s.start, "--start"));
+  *pad = s.padding * box.diagonal();
+  box.lo -= Vec3::Constant(*pad);
+  box.hi += Vec3::Constant(*pad);
+  return box;
+}
+
+// The start: given, a chosen view, or a take-off point outside the scene.
+Vec3 start_point(const Instance& inst, const std::vector<ViewId>& chosen, const TourSettings& s,
+                 const PathPlanner& planner, const PlannerSettings& ps, double pad) {
+  Vec3 start = Vec3::Zero();
+  if (s.start == "auto") {
+    const Aabb& box = ps.bounds;
+    start = Vec3(box.centre().x(), box.lo.y() + 0.5 * pad, inst.mesh.bounds().lo.z() + 2 * ps.safety_radius);
+    if (!planner.valid(start)) {
+      if (chosen.empty()) throw InputError("", "--start", "the automatic start is not free and the solution has no view");
+      start = inst.views[chosen.front().index()].position;
+    }
+  } else if (s.start.rfind("view:", 0) == 0) {
+    char* end = nullptr;
+    const long id = std::strtol(s.start.c_str() + 5, &end, 10);
+    if (end == s.start.c_str() + 5 || *end || id < 0 || static_cast<std::size_t>(id) >= inst.num_views())
+      throw InputError("", "--start", "\"" + s.start + "\" is not view:ID with a valid view id");
+    start = inst.views[static_cast<std::size_t>(id)].position;
+  } else {
+    start = parse_point(s.start, "--start");
+  }
+  if (!planner.valid(start))
+    throw InputError("", "--start", fmt::format("({:.3f}, {:.3f}, {:.3f}) is not a free position (clearance {} needed)",
+                                                start.x(), start.y(), start.z(), ps.safety_radius));
+  return start;
+}
+
+// The path queries between the start and the reachable views (node 0 is the
+// start, node k the k-th reachable view), under the planning time budget,
+// with progress every 2 s.
+class LegTable {
+ public:
+  using Clock = std::chrono::steady_clock;
+  LegTable(const Instance& inst, PathPlanner& planner, const TourSettings& s, TourPlan& plan, std::size_t chosen,
+           Clock::time_point t0)
+      : inst_(inst), planner_(planner), s_(s), plan_(plan),
+        total_(chosen + chosen * (chosen - (chosen == 0 ? 0 : 1)) / 2), t0_(t0), last_print_(t0) {}
+
+  // Legs from the start decide reachability.
+  void from_start(const std::vector<ViewId>& chosen, const Vec3& start);
+  // Every pair of reachable views; one without a path goes through the start.
+  void between_views();
+
+  std::vector<ViewId> reach;  // node k + 1
+  DistanceMatrix d;
+  std::vector<std::vector<TourLeg>> legs;
+
+  void report() const {
+    if (s_.verbose)
+      fmt::print(stderr, "tour: {}/{} path queries ({} straight, {} planned, roadmap {} vertices), {:.1f} s\n", done_,
+                 total_, plan_.straight, plan_.planned, planner_.roadmap_vertices(), elapsed());
+  }
+
+ private:
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  void tick() {
+    ++done_;
+    ++plan_.queries;
+    if (elapsed() > s_.total_time)
+      throw InputError("", "--total-time", fmt::format("planning needs more than {} s ({} of {} queries done); raise it",
+                                                       s_.total_time, done_, total_));
+    if (Clock::now() - last_print_ > std::chrono::seconds(2)) {
+      report();
+      last_print_ = Clock::now();
+    }
+  }
+  void count(const PlannedPath& p) { (p.straight ? plan_.straight : plan_.planned)++; }
+
+  const Instance& inst_;
+  PathPlanner& planner_;
+  const TourSettings& s_;
+  TourPlan& plan_;
+  const std::size_t total_;
+  std::size_t done_ = 0;
+  const Clock::time_point t0_;  // the start of planning: --total-time counts from it
+  Clock::time_point last_print_;
+};
+
+void LegTable::from_start(const std::vector<ViewId>& chosen, const Vec3& start) {
+  std::vector<PlannedPath> paths;
+  for (ViewId v : chosen) {
+    const Vec3& p = inst_.views[v.index()].position;
+    PlannedPath path = planner_.valid(p) ? planner_.plan(start, p) : PlannedPath{};
+    tick();
+    if (!path.found) {
+      plan_.unreachable.push_back(v);
+      continue;
+    }
+    count(path);
+    reach.push_back(v);
+    paths.push_back(std::move(path));
+  }
+  const std::size_t n = reach.size();
+  d.assign(n + 1, std::vector<double>(n + 1, 0.0));
+  legs.assign(n + 1, std::vector<TourLeg>(n + 1));
+  for (std::size_t i = 0; i < n; ++i) {
+    d[0][i + 1] = d[i + 1][0] = paths[i].length;
+    legs[0][i + 1] = {paths[i].states, paths[i].length, paths[i].straight};
+    legs[i + 1][0] = legs[0][i + 1];
+    std::reverse(legs[i + 1][0].states.begin(), legs[i + 1][0].states.end());
+  }
+}
+
+void LegTable::between_views() {
+  const std::size_t n = reach.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const PlannedPath path =
+          planner_.plan(inst_.views[reach[i].index()].position, inst_.views[reach[j].index()].position);
+      tick();
+      TourLeg leg;
+      if (path.found) {
+        count(path);
+        leg = {path.states, path.length, path.straight};
+      } else {
+        // Both ends reach the start, so a path through it always exists.
+        ++plan_.via_start;
+        leg.states = legs[i + 1][0].states;
+        leg.states.insert(leg.states.end(), legs[0][j + 1].states.begin() + 1, legs[0][j + 1].states.end());
+        leg.length = d[i + 1][0] + d[0][j + 1];
+        leg.straight = false;
+      }
+      d[i + 1][j + 1] = d[j + 1][i + 1] = leg.length;
+      legs[i + 1][j + 1] = leg;
+      std::reverse(leg.states.begin(), leg.states.end());
+      legs[j + 1][i + 1] = std::move(leg);
+    }
+}
+
+// The robots' tours along the order's node sequences.
+void assemble_tours(TourPlan& plan, const LegTable& t, const Ordering& ord, bool closed) {
+  for (const auto& nodes : ord.tours) {
+    RobotTour tour;
+    tour.path.push_back(plan.start);
+    std::size_t at = 0;
+    double dist = 0;
+    auto go = [&](std::size_t to) {
+      const TourLeg& leg = t.legs[at][to];
+      tour.path.insert(tour.path.end(), leg.states.begin() + 1, leg.states.end());
+      dist += leg.length;
+      at = to;
+    };
+    for (std::size_t node : nodes) {
+      go(node);
+      tour.views.push_back(t.reach[node - 1]);
+      tour.arrival.push_back(dist);
+    }
+    if (closed && at != 0) go(0);
+    tour.length = dist;
+    plan.total_length += dist;
+    plan.max_length = std::max(plan.max_length, dist);
+    plan.tours.push_back(std::move(tour));
+  }
+}
+
 }  // namespace
 
 TourPlan plan_tours(const Instance& inst, const Solution& sol, const std::string& instance_path,
@@ -49,163 +225,39 @@ TourPlan plan_tours(const Instance& inst, const Solution& sol, const std::string
                                                     sol.instance_fingerprint, instance_path, inst.fingerprint()));
   if (s.robots < 1) throw InputError("", "--robots", "must be >= 1");
   const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-
   TourPlan plan;
   plan.instance = instance_path;
   plan.instance_fingerprint = inst.fingerprint();
   plan.solution = solution_path;
   plan.solver = sol.solver;
   plan.settings = s;
-  std::vector<ViewId> chosen;
-  std::set<std::int32_t> seen;
-  for (ViewId v : sol.selected) {
-    if (v.index() >= inst.num_views()) throw InputError(solution_path, "", fmt::format("view {} out of range", v.value()));
-    if (seen.insert(v.value()).second) chosen.push_back(v);
-  }
+  const std::vector<ViewId> chosen = distinct_views(inst, sol, solution_path);
 
   RayScene scene(inst.mesh);
-  const Aabb mb = inst.mesh.bounds();
   PlannerSettings ps = s.planner;
-  if (ps.safety_radius <= 0) ps.safety_radius = 0.01 * mb.diagonal();
-  Aabb box = mb;
-  for (ViewId v : chosen) box.extend(inst.views[v.index()].position);
-  bool explicit_start = s.start != "auto" && s.start.rfind("view:", 0) != 0;
-  Vec3 start_point = Vec3::Zero();
-  if (explicit_start) {
-    start_point = parse_point(s.start, "--start");
-    box.extend(start_point);
-  }
-  const double pad = s.padding * box.diagonal();
-  box.lo -= Vec3::Constant(pad);
-  box.hi += Vec3::Constant(pad);
-  ps.bounds = box;
+  if (ps.safety_radius <= 0) ps.safety_radius = 0.01 * inst.mesh.bounds().diagonal();
+  double pad = 0;
+  ps.bounds = planning_box(inst, chosen, s, &pad);
   PathPlanner planner(scene, ps);
   plan.settings.planner = ps;
+  plan.start = start_point(inst, chosen, s, planner, ps, pad);
 
-  // The start: given, a chosen view, or a take-off point outside the scene.
-  if (s.start == "auto") {
-    start_point = Vec3(box.centre().x(), box.lo.y() + 0.5 * pad, mb.lo.z() + 2 * ps.safety_radius);
-    if (!planner.valid(start_point)) {
-      if (chosen.empty()) throw InputError("", "--start", "the automatic start is not free and the solution has no view");
-      start_point = inst.views[chosen.front().index()].position;
-    }
-  } else if (s.start.rfind("view:", 0) == 0) {
-    char* end = nullptr;
-    long id = std::strtol(s.start.c_str() + 5, &end, 10);
-    if (end == s.start.c_str() + 5 || *end || id < 0 || static_cast<std::size_t>(id) >= inst.num_views())
-      throw InputError("", "--start", "\"" + s.start + "\" is not view:ID with a valid view id");
-    start_point = inst.views[static_cast<std::size_t>(id)].position;
-  }
-  if (!planner.valid(start_point))
-    throw InputError("", "--start", fmt::format("({:.3f}, {:.3f}, {:.3f}) is not a free position (clearance {} needed)",
-                                                start_point.x(), start_point.y(), start_point.z(), ps.safety_radius));
-  plan.start = start_point;
-
-  auto progress = [&](std::size_t done, std::size_t total) {
-    if (s.verbose)
-      fmt::print(stderr, "tour: {}/{} path queries ({} straight, {} planned, roadmap {} vertices), {:.1f} s\n", done, total,
-                 plan.straight, plan.planned, planner.roadmap_vertices(), elapsed());
-  };
-  auto check_time = [&](std::size_t done, std::size_t total) {
-    if (elapsed() > s.total_time)
-      throw InputError("", "--total-time", fmt::format("planning needs more than {} s ({} of {} queries done); raise it",
-                                                       s.total_time, done, total));
-  };
-  // Legs from the start decide reachability.
-  std::vector<ViewId> reach;
-  std::vector<PlannedPath> from_start;
-  const std::size_t total_queries = chosen.size() + chosen.size() * (chosen.size() - (chosen.empty() ? 0 : 1)) / 2;
-  auto last_print = t0;
-  auto tick = [&](std::size_t done) {
-    ++plan.queries;
-    check_time(done, total_queries);
-    if (std::chrono::steady_clock::now() - last_print > std::chrono::seconds(2)) {
-      progress(done, total_queries);
-      last_print = std::chrono::steady_clock::now();
-    }
-  };
-  std::size_t done = 0;
-  for (ViewId v : chosen) {
-    const Vec3& p = inst.views[v.index()].position;
-    PlannedPath path = planner.valid(p) ? planner.plan(start_point, p) : PlannedPath{};
-    ++done;
-    tick(done);
-    if (!path.found) {
-      plan.unreachable.push_back(v);
-      continue;
-    }
-    (path.straight ? plan.straight : plan.planned)++;
-    reach.push_back(v);
-    from_start.push_back(std::move(path));
-  }
-  const std::size_t n = reach.size();
-  DistanceMatrix d(n + 1, std::vector<double>(n + 1, 0.0));
-  std::vector<std::vector<TourLeg>> legs(n + 1, std::vector<TourLeg>(n + 1));
-  for (std::size_t i = 0; i < n; ++i) {
-    d[0][i + 1] = d[i + 1][0] = from_start[i].length;
-    legs[0][i + 1] = {from_start[i].states, from_start[i].length, from_start[i].straight};
-    legs[i + 1][0] = legs[0][i + 1];
-    std::reverse(legs[i + 1][0].states.begin(), legs[i + 1][0].states.end());
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const Vec3& a = inst.views[reach[i].index()].position;
-      const Vec3& b = inst.views[reach[j].index()].position;
-      PlannedPath path = planner.plan(a, b);
-      ++done;
-      tick(done);
-      TourLeg leg;
-      if (path.found) {
-        (path.straight ? plan.straight : plan.planned)++;
-        leg = {path.states, path.length, path.straight};
-      } else {
-        // Both ends reach the start, so a path through it always exists.
-        ++plan.via_start;
-        leg.states = legs[i + 1][0].states;
-        leg.states.insert(leg.states.end(), legs[0][j + 1].states.begin() + 1, legs[0][j + 1].states.end());
-        leg.length = d[i + 1][0] + d[0][j + 1];
-        leg.straight = false;
-      }
-      d[i + 1][j + 1] = d[j + 1][i + 1] = leg.length;
-      legs[i + 1][j + 1] = leg;
-      std::reverse(leg.states.begin(), leg.states.end());
-      legs[j + 1][i + 1] = std::move(leg);
-    }
-  progress(done, total_queries);
+  LegTable t(inst, planner, s, plan, chosen.size(), t0);
+  t.from_start(chosen, plan.start);
+  t.between_views();
+  t.report();
   plan.roadmap_vertices = planner.roadmap_vertices();
 
   OrderOptions oo;
   oo.closed = s.closed;
   oo.robots = s.robots;
   oo.objective = s.objective;
-  Ordering ord = order_views(d, oo);
-  std::vector<std::size_t> all(n);
-  for (std::size_t k = 0; k < n; ++k) all[k] = k + 1;
-  plan.nn_length = route_length(d, nearest_neighbour(d, all), s.closed);
-  for (std::size_t r = 0; r < ord.tours.size(); ++r) {
-    RobotTour t;
-    t.path.push_back(start_point);
-    std::size_t at = 0;
-    double dist = 0;
-    auto go = [&](std::size_t to) {
-      const TourLeg& leg = legs[at][to];
-      t.path.insert(t.path.end(), leg.states.begin() + 1, leg.states.end());
-      dist += leg.length;
-      at = to;
-    };
-    for (std::size_t node : ord.tours[r]) {
-      go(node);
-      t.views.push_back(reach[node - 1]);
-      t.arrival.push_back(dist);
-    }
-    if (s.closed && at != 0) go(0);
-    t.length = dist;
-    plan.total_length += dist;
-    plan.max_length = std::max(plan.max_length, dist);
-    plan.tours.push_back(std::move(t));
-  }
-  plan.planning_s = elapsed();
+  const Ordering ord = order_views(t.d, oo);
+  std::vector<std::size_t> all(t.reach.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k + 1;
+  plan.nn_length = route_length(t.d, nearest_neighbour(t.d, all), s.closed);
+  assemble_tours(plan, t, ord, s.closed);
+  plan.planning_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return plan;
 }
 
