@@ -235,149 +235,164 @@ nlohmann::json answer_json(const Instance& inst, const std::vector<ViewId>& sel)
           {"coverage", inst.coverable_weight() > 0 ? s.covered() / inst.coverable_weight() : 1.0}};
 }
 
+// Greedy's first view (most area per cost), where the demonstration episode starts.
+std::int32_t greedy_first_view(const Instance& inst) {
+  std::int32_t first = 0;
+  double best_ratio = -1;
+  for (std::size_t j = 0; j < inst.num_views(); ++j) {
+    double a = 0;
+    for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) a += inst.face_weight[f.index()];
+    if (a / inst.view_cost[j] > best_ratio) {
+      best_ratio = a / inst.view_cost[j];
+      first = static_cast<std::int32_t>(j);
+    }
+  }
+  return first;
+}
+
+// The action of the smallest lambda (0 = greedy): the demonstration's every step.
+int smallest_lambda(const std::vector<double>& lambdas) {
+  int smallest = 0;
+  for (int a = 1; a < static_cast<int>(lambdas.size()); ++a)
+    if (lambdas[a] < lambdas[smallest]) smallest = a;
+  return smallest;
+}
+
+// The views an episode may start from: those that see something.
+std::vector<std::int32_t> start_views(const Instance& inst) {
+  std::vector<std::int32_t> starts;
+  for (std::size_t j = 0; j < inst.num_views(); ++j)
+    if (!inst.faces_of(ViewId(static_cast<std::int32_t>(j))).empty()) starts.push_back(static_cast<std::int32_t>(j));
+  return starts;
+}
+
+// The best answer met during training: every new episode's views, pruned.
+// Episodes repeat (the MDP is deterministic and policies settle), and a
+// repeated sequence prunes to the same answer, so each distinct sequence
+// (its 64-bit FNV-1a hash, core/io.hpp) is pruned once.
+class TrainingBest {
+ public:
+  TrainingBest(const Problem& p, bool prune) : p_(p), prune_(prune), state_(p.inst) {}
+
+  // The sequence's views without the redundant ones, and whether they meet the target.
+  std::pair<std::vector<ViewId>, bool> pruned(const std::vector<std::int32_t>& seq) {
+    state_.clear();
+    for (auto v : seq) state_.select(ViewId(v));
+    if (prune_) remove_redundant(state_, p_.required);
+    return {state_.order(), state_.covered() >= p_.required};
+  }
+
+  // Offers an episode's views; true when they are the best answer so far.
+  bool offer(const std::vector<std::int32_t>& seq) {
+    Fnv1a h;
+    h.bytes(seq.data(), seq.size() * sizeof(seq[0]));
+    if (!seen_.insert(h.digest()).second) return false;
+    const auto [sel, ok] = pruned(seq);
+    double cost = 0;
+    for (ViewId v : sel) cost += p_.inst.view_cost[v.index()];
+    if (!ok || cost >= cost_) return false;
+    cost_ = cost;
+    best_ = sel;
+    return true;
+  }
+
+  const std::vector<ViewId>& best() const { return best_; }
+  double cost() const { return cost_; }
+
+ private:
+  const Problem& p_;
+  const bool prune_;
+  CoverState state_;
+  std::unordered_set<std::uint64_t> seen_;
+  std::vector<ViewId> best_;
+  double cost_ = std::numeric_limits<double>::infinity();
+};
+
+// Kaba Fig. 6 as data: the mean views per episode over blocks of
+// episodes (200 blocks over the run), and a moving average for progress.
+class LearningCurve {
+ public:
+  explicit LearningCurve(std::int64_t episodes) : block_(std::max<std::int64_t>(1, episodes / 200)) {}
+  void add(std::int64_t episode, std::size_t views, std::int64_t done) {
+    sum_ += static_cast<double>(views);
+    moving_ = done == 1 ? static_cast<double>(views) : 0.99 * moving_ + 0.01 * static_cast<double>(views);
+    if (++n_ == block_) close(episode + 1);
+  }
+  void close(std::int64_t episode) {
+    if (n_ == 0) return;
+    points_.push_back({episode, sum_ / static_cast<double>(n_)});
+    sum_ = 0;
+    n_ = 0;
+  }
+  double moving() const { return moving_; }
+  const nlohmann::json& points() const { return points_; }
+
+ private:
+  const std::int64_t block_;
+  double sum_ = 0, moving_ = 0;
+  std::int64_t n_ = 0;
+  nlohmann::json points_ = nlohmann::json::array();
+};
+
+// Training stops early enough for planning to fit in the time limit:
+// planning costs about one episode plus one state value per initial view,
+// timed here on up to 64 of them.
+double planning_reserve(rl::Agent& agent, const std::vector<std::int32_t>& starts, const Termination& term) {
+  const double probe_start = term.elapsed();
+  const int probes = static_cast<int>(std::min<std::size_t>(64, starts.size()));
+  for (int k = 0; k < probes; ++k) (void)agent.state_value({starts[k]});
+  return 1.5 * (term.elapsed() - probe_start) / probes * static_cast<double>(starts.size()) + 0.02;
+}
+
+// Kaba Fig. 8: each initial view's estimated against its actual return.
+nlohmann::json value_analysis(rl::Agent& agent, const std::vector<std::int32_t>& starts) {
+  nlohmann::json pts = nlohmann::json::array();
+  for (auto c : starts) {
+    std::vector<std::pair<double, double>> a;
+    agent.rollout(c, &a);
+    for (std::size_t k = 0; k < a.size(); ++k) pts.push_back({a[k].first, a[k].second, k == 0 ? c : -1});
+  }
+  return {{"columns", {"estimated_return", "actual_return", "initial_view_or_-1"}}, {"points", pts}};
+}
+
 class RlSolver final : public Solver {
  public:
   explicit RlSolver(AgentKind k) : kind_(k) {}
   SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
     const Instance& inst = p.inst;
     SolverResult r;
-    std::vector<double> lambdas = params.get_list("lambdas");
+    const std::vector<double> lambdas = params.get_list("lambdas");
     rl::AgentConfig cfg;
     cfg.hidden = static_cast<int>(params.get_int("hidden"));
     cfg.alpha = params.get_real("alpha");
     cfg.trace = params.get_real("trace");
     cfg.seed = p.seed;
-    const double epsilon = params.get_real("epsilon");
-    const std::int64_t episodes = params.get_int("episodes");
-    std::int64_t explore = params.get_int("explore_episodes");
-    if (explore < 0) explore = episodes / 2;
-    const bool prune = params.get_bool("prune");
-
     rl::ViewPlanningEnv env(inst, lambdas, p.required, p.seed);
     rl::Agent agent(kind_, env, cfg);
-    if (!p.load_model.empty()) {
+    if (!p.load_model.empty())
       agent.load(parse_json(read_file(p.load_model), p.load_model), p.load_model, inst.fingerprint(), lambdas);
-    }
-    // Greedy's first view (most area per cost) for the demonstration episode.
-    std::int32_t greedy_first = 0;
-    double best_ratio = -1;
-    for (std::size_t j = 0; j < inst.num_views(); ++j) {
-      double a = 0;
-      for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) a += inst.face_weight[f.index()];
-      if (a / inst.view_cost[j] > best_ratio) {
-        best_ratio = a / inst.view_cost[j];
-        greedy_first = static_cast<std::int32_t>(j);
-      }
-    }
-    int smallest = 0;
-    for (int a = 1; a < static_cast<int>(lambdas.size()); ++a)
-      if (lambdas[a] < lambdas[smallest]) smallest = a;
-    std::vector<std::int32_t> starts;
-    for (std::size_t j = 0; j < inst.num_views(); ++j)
-      if (!inst.faces_of(ViewId(static_cast<std::int32_t>(j))).empty()) starts.push_back(static_cast<std::int32_t>(j));
+    const std::vector<std::int32_t> starts = start_views(inst);
     if (starts.empty()) {
       r.status = SolveStatus::Infeasible;
       return r;
     }
+    TrainingBest best(p, params.get_bool("prune"));
+    LearningCurve curve(params.get_int("episodes"));
+    const std::int64_t done = train(p, params, term, progress, env, agent, starts, best, curve);
 
-    // The best answer met during training: every new episode's views, pruned.
-    // Episodes repeat (the MDP is deterministic and policies settle), and a
-    // repeated sequence prunes to the same answer, so each distinct sequence
-    // (its 64-bit FNV-1a hash, core/io.hpp) is pruned once.
-    CoverState prune_state(inst);
-    auto pruned = [&](const std::vector<std::int32_t>& seq) {
-      prune_state.clear();
-      for (auto v : seq) prune_state.select(ViewId(v));
-      if (prune) remove_redundant(prune_state, p.required);
-      return std::make_pair(prune_state.order(), prune_state.covered() >= p.required);
-    };
-    std::unordered_set<std::uint64_t> pruned_sequences;
-    auto pruned_if_new = [&](const std::vector<std::int32_t>& seq) -> std::optional<std::pair<std::vector<ViewId>, bool>> {
-      Fnv1a h;
-      h.bytes(seq.data(), seq.size() * sizeof(seq[0]));
-      if (!pruned_sequences.insert(h.digest()).second) return std::nullopt;
-      return pruned(seq);
-    };
-    std::vector<ViewId> best_train;
-    double best_train_cost = std::numeric_limits<double>::infinity();
-    const std::int64_t first = agent.episodes_trained();
-    const std::int64_t block = std::max<std::int64_t>(1, episodes / 200);
-    nlohmann::json curve = nlohmann::json::array();
-    double block_sum = 0;
-    std::int64_t block_n = 0, done = 0;
-    const bool tty = p.verbose && ::isatty(2);
-    auto last_print = std::chrono::steady_clock::now();
-    double moving = 0;
-    // Training stops early enough for planning to fit in the time limit:
-    // planning costs about one episode plus one value per initial view.
-    double slowest_episode = 0;
-    // Time one state value to estimate planning (one per initial view).
-    const double probe_start = term.elapsed();
-    const int probes = static_cast<int>(std::min<std::size_t>(64, starts.size()));
-    for (int k = 0; k < probes; ++k) (void)agent.state_value({starts[k]});
-    const double plan_reserve =
-        1.5 * (term.elapsed() - probe_start) / probes * static_cast<double>(starts.size()) + 0.02;
-    for (std::int64_t e = first; e < first + episodes; ++e) {
-      if (term.stop() || term.iteration_exhausted(done)) break;  // an iteration is an episode
-      if (term.remaining() < 2 * slowest_episode + plan_reserve) break;
-      const double episode_start = term.elapsed();
-      std::mt19937_64 rng(episode_seed(p.seed, e));
-      bool demo = e == 0;
-      std::int32_t start = demo ? greedy_first : starts[rng() % starts.size()];
-      double eps = kind_ == AgentKind::WatkinsQ ? (e < explore ? epsilon : 0.0) : epsilon;
-      std::size_t views = agent.episode(start, eps, rng, demo ? smallest : -1);
-      agent.count_episode();
-      ++done;
-      slowest_episode = std::max(slowest_episode, term.elapsed() - episode_start);
-      if (auto answer = pruned_if_new(env.active())) {
-        const auto& [sel, ok] = *answer;
-        double cost = 0;
-        for (ViewId v : sel) cost += inst.view_cost[v.index()];
-        if (ok && cost < best_train_cost) {
-          best_train_cost = cost;
-          best_train = sel;
-          progress.improved(cost, fmt::format("training episode {}", e));
-        }
-      }
-      block_sum += static_cast<double>(views);
-      moving = done == 1 ? static_cast<double>(views) : 0.99 * moving + 0.01 * static_cast<double>(views);
-      if (++block_n == block) {
-        curve.push_back({e + 1, block_sum / static_cast<double>(block_n)});
-        block_sum = 0;
-        block_n = 0;
-      }
-      if (tty && std::chrono::steady_clock::now() - last_print > std::chrono::seconds(2)) {
-        last_print = std::chrono::steady_clock::now();
-        fmt::print(stderr, "\r{}: episode {}/{}  {:.0f} episodes/s  moving average {:.2f} views  best {}   ",
-                   to_string(kind_), e + 1, first + episodes, done / std::max(term.elapsed(), 1e-9), moving,
-                   best_train_cost);
-      }
-    }
-    if (tty) fmt::print(stderr, "\n");
-    if (block_n > 0) curve.push_back({first + done, block_sum / static_cast<double>(block_n)});
-
-    // Planning (§5.1): act greedily on the learned values from the initial view
-    // the network values highest.
-    // Planning gets what is left, and at least the start evaluation done so far.
-    std::int32_t start = agent.best_start([&] { return term.timed_out(); });
-    std::vector<std::int32_t> plan_seq = agent.rollout(start, nullptr);
-    auto [plan, plan_ok] = pruned(plan_seq);
-    if (params.get_bool("value_analysis")) {
-      nlohmann::json pts = nlohmann::json::array();
-      for (auto c : starts) {
-        std::vector<std::pair<double, double>> a;
-        agent.rollout(c, &a);
-        for (std::size_t k = 0; k < a.size(); ++k) pts.push_back({a[k].first, a[k].second, k == 0 ? c : -1});
-      }
-      r.extra["value_analysis"] = {{"columns", {"estimated_return", "actual_return", "initial_view_or_-1"}},
-                                   {"points", pts}};
-    }
+    // Planning (§5.1): act greedily on the learned values from the initial
+    // view the network values highest; it gets what is left, and at least
+    // the start evaluation done so far.
+    const std::int32_t start = agent.best_start([&] { return term.timed_out(); });
+    const std::vector<std::int32_t> plan_seq = agent.rollout(start, nullptr);
+    const auto [plan, plan_ok] = best.pruned(plan_seq);
+    if (params.get_bool("value_analysis")) r.extra["value_analysis"] = value_analysis(agent, starts);
     if (!p.save_model.empty()) {
-      std::string text = agent.save(inst.fingerprint(), lambdas).dump() + "\n";
+      const std::string text = agent.save(inst.fingerprint(), lambdas).dump() + "\n";
       write_file_atomic(p.save_model, [&](std::ostream& out) { out << text; });
     }
-    r.extra["learning_curve"] = {{"columns", {"episode", "mean_views"}}, {"points", curve}};
-    r.extra["best_during_training"] = best_train.empty() ? nlohmann::json(nullptr) : answer_json(inst, best_train);
+    r.extra["learning_curve"] = {{"columns", {"episode", "mean_views"}}, {"points", curve.points()}};
+    r.extra["best_during_training"] = best.best().empty() ? nlohmann::json(nullptr) : answer_json(inst, best.best());
     r.extra["training"] = {{"episodes", done},
                            {"episodes_total", agent.episodes_trained()},
                            {"nbv_cache_states", env.cache_size()},
@@ -395,11 +410,54 @@ class RlSolver final : public Solver {
     double plan_cost = 0;
     for (ViewId v : plan) plan_cost += inst.view_cost[v.index()];
     progress.improved(plan_cost, "policy plan");
-    r.status = done < episodes ? SolveStatus::TimeLimit : SolveStatus::Feasible;
+    r.status = done < params.get_int("episodes") ? SolveStatus::TimeLimit : SolveStatus::Feasible;
     return r;
   }
 
  private:
+  // The training episodes (Alg. 2-3), episode 0 the greedy demonstration;
+  // returns how many ran.
+  std::int64_t train(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress,
+                     rl::ViewPlanningEnv& env, rl::Agent& agent, const std::vector<std::int32_t>& starts,
+                     TrainingBest& best, LearningCurve& curve) const {
+    const double epsilon = params.get_real("epsilon");
+    const std::int64_t episodes = params.get_int("episodes");
+    std::int64_t explore = params.get_int("explore_episodes");
+    if (explore < 0) explore = episodes / 2;
+    const std::int32_t greedy_first = greedy_first_view(p.inst);
+    const int smallest = smallest_lambda(params.get_list("lambdas"));
+    const std::int64_t first = agent.episodes_trained();
+    const bool tty = p.verbose && ::isatty(2);
+    auto last_print = std::chrono::steady_clock::now();
+    double slowest_episode = 0;
+    const double plan_reserve = planning_reserve(agent, starts, term);
+    std::int64_t done = 0;
+    for (std::int64_t e = first; e < first + episodes; ++e) {
+      if (term.stop() || term.iteration_exhausted(done)) break;  // an iteration is an episode
+      if (term.remaining() < 2 * slowest_episode + plan_reserve) break;
+      const double episode_start = term.elapsed();
+      std::mt19937_64 rng(episode_seed(p.seed, e));
+      const bool demo = e == 0;
+      const std::int32_t start = demo ? greedy_first : starts[rng() % starts.size()];
+      const double eps = kind_ == AgentKind::WatkinsQ ? (e < explore ? epsilon : 0.0) : epsilon;
+      const std::size_t views = agent.episode(start, eps, rng, demo ? smallest : -1);
+      agent.count_episode();
+      ++done;
+      slowest_episode = std::max(slowest_episode, term.elapsed() - episode_start);
+      if (best.offer(env.active())) progress.improved(best.cost(), fmt::format("training episode {}", e));
+      curve.add(e, views, done);
+      if (tty && std::chrono::steady_clock::now() - last_print > std::chrono::seconds(2)) {
+        last_print = std::chrono::steady_clock::now();
+        fmt::print(stderr, "\r{}: episode {}/{}  {:.0f} episodes/s  moving average {:.2f} views  best {}   ",
+                   to_string(kind_), e + 1, first + episodes, done / std::max(term.elapsed(), 1e-9), curve.moving(),
+                   best.cost());
+      }
+    }
+    if (tty) fmt::print(stderr, "\n");
+    curve.close(first + done);
+    return done;
+  }
+
   AgentKind kind_;
 };
 
