@@ -37,81 +37,64 @@ bool scan_for_next(const Instance& inst) {
 }
 }  // namespace
 
-std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverState& s) {
-  // Exact gains maintained by decrement: when a face becomes covered, every
-  // view containing it loses its weight. Each face-view pair is touched once
-  // per run, so the whole construction costs about two passes over the
-  // nonzeros, read through the instance's 16-bit lists where the ids fit
-  // (half the memory traffic: the knot's two 6.4 MB lists outgrow the share
-  // of cache a run gets). (Minoux's lazy re-evaluation from the faces was
-  // measured 3-4 x slower on the dense view-planning instances: too many
-  // views' bounds stay above the best; so was a lazy re-evaluation from view
-  // bitsets, 1 641 of them on the knot.)
-  const std::size_t n = inst.num_views(), m = inst.num_faces();
-  // Quantized weights (solvers/quantize.hpp) held as integers: exact sums, so
-  // ties and the stopping test do not depend on the order of the decrements
-  // (and integer decrements measured ~30 % faster than floating ones in a
-  // standalone loop over the knot).
-  const QuantizedWeights q(inst);
-  // Cover counts by face, as CoverState keeps them: the coverings below read
-  // every face of a pick but the last anyway, so they count them too, and s
-  // takes the counts over at the end (CoverState::adopt).
-  const bool empty = s.order().empty();
-  std::vector<int> count = empty ? std::vector<int>(m, 0) : s.counts();
-  std::int64_t covered = 0;
-  if (!empty)
-    for (std::size_t i = 0; i < m; ++i)
-      if (count[i] > 0) covered += static_cast<std::int64_t>(q.weight[i]);
-  const auto target = static_cast<std::int64_t>(q.required(required, m));
-  // Gains are integers in quanta, so "nothing left to gain" is exactly 0.
-  // On large instances the passes run on all cores (integer sums: the same
-  // result for any thread count). The 2^18-nonzero threshold is a guess, not
-  // a measurement; above it two cores nearly halve the knot's passes, and
-  // rail507 (0.4 M nonzeros over 63 009 columns) neither gains nor loses.
-  const std::size_t parts = inst.nnz() >= (std::size_t{1} << 18)
-                                ? static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()))
-                                : 1;
-  std::vector<std::int64_t> gain(n, 0);
-  auto gains = [&](std::size_t j) {
-    gain[j] = inst.visit_faces_of(ViewId(static_cast<std::int32_t>(j)), [&](auto faces) {
-      if (empty)  // nothing covered yet (the usual case): no coverage test per nonzero
-        return static_cast<std::int64_t>(weight_sum(faces, q.weight));
-      std::int64_t g = 0;
-      for (auto f : faces)
-        if (count[index_of(f)] == 0) g += static_cast<std::int64_t>(q.weight[index_of(f)]);
-      return g;
-    });
-  };
-  if (parts > 1)
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t j = r.begin(); j != r.end(); ++j) gains(j);
-    });
-  else
-    for (std::size_t j = 0; j < n; ++j) gains(j);
-  // Covering a view's new faces adds sign x weight to acc[view] for every
-  // view that sees one (the inner loop unrolled). A large selection is split into four slices of its
-  // faces per core (distinct, so the slices' cover counts never collide),
-  // summed by thread (solvers/thread_sums.hpp: 3-4 % faster on the knot than
-  // one slice per core). That costs one pass over the gains per core, so a
-  // selection is split only when its face-view pairs (estimated from the
-  // mean degree) outnumber those passes 8 to 1, and are 4 096 or more (the
-  // hand-over to the threads): splitting every selection made greedy 30-70 %
-  // slower on rail507, whose 63 009 columns each cover a few rows.
-  auto cover = [&](auto faces, std::int64_t* acc, std::int64_t sign) {
-    for (auto id : faces) {
-      const std::size_t f = index_of(id);
-      if (count[f]++ > 0) continue;
-      const auto wf = sign * static_cast<std::int64_t>(q.weight[f]);
-      inst.visit_views_of(FaceId(static_cast<std::int32_t>(f)), [&](auto views) {
-#pragma GCC unroll 8
-        for (auto w : views) acc[index_of(w)] += wf;
-      });
+namespace {
+
+// One greedy construction. Exact gains are maintained by decrement: when a
+// face becomes covered, every view containing it loses its weight. Each
+// face-view pair is touched once per run, so the whole construction costs
+// about two passes over the nonzeros, read through the instance's 16-bit
+// lists where the ids fit (half the memory traffic). (Minoux's lazy
+// re-evaluation from the faces, and one from view bitsets, were measured
+// slower on the dense view-planning instances: too many views' bounds stay
+// above the best; docs/performance.md.)
+class GreedyRun {
+ public:
+  GreedyRun(const Instance& inst, double required, const CoverState& s)
+      : inst_(inst), q_(inst), n_(inst.num_views()), m_(inst.num_faces()), empty_(s.order().empty()),
+        count_(empty_ ? std::vector<int>(m_, 0) : s.counts()),
+        target_(static_cast<std::int64_t>(q_.required(required, m_))),
+        // On large instances the passes run on all cores (integer sums: the
+        // same result for any thread count). The 2^18-nonzero threshold is a
+        // guess, not a measurement (docs/performance.md, greedy).
+        parts_(inst.nnz() >= (std::size_t{1} << 18)
+                   ? static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()))
+                   : 1),
+        degree_(m_ > 0 ? static_cast<double>(inst.nnz()) / static_cast<double>(m_) : 0.0), gain_(n_, 0),
+        scan_(scan_for_next(inst)) {
+    if (!empty_)
+      for (std::size_t i = 0; i < m_; ++i)
+        if (count_[i] > 0) covered_ += static_cast<std::int64_t>(q_.weight[i]);
+    initial_gains();
+    if (!scan_) {
+      std::vector<Entry> heap;
+      for (std::size_t j = 0; j < n_; ++j)
+        if (!s.selected(ViewId(static_cast<std::int32_t>(j))) && gain_[j] > 0)
+          heap.push_back({score(j), static_cast<std::int32_t>(j)});
+      pq_ = std::priority_queue<Entry>(std::less<Entry>(), std::move(heap));
     }
-  };
-  const double degree = m > 0 ? static_cast<double>(inst.nnz()) / static_cast<double>(m) : 0.0;
-  ThreadSums split;  // a large covering's per-thread sums
-  auto score = [&](std::size_t j) { return static_cast<double>(gain[j]) / inst.view_cost[j]; };
-  // The next view: the best score, ties to the lowest id, by either search.
+  }
+
+  // Picks views until the target is met or nothing gains; hands the picks
+  // and the cover counts to s (CoverState::adopt).
+  void run(CoverState& s) {
+    std::vector<ViewId> chosen;
+    while (covered_ < target_) {
+      const std::size_t j = next();
+      if (j == n_) break;
+      const ViewId v(static_cast<std::int32_t>(j));
+      covered_ += gain_[j];
+      chosen.push_back(v);
+      if (covered_ >= target_) break;  // the last view's gains would never be read
+      take(v);
+    }
+    if (!chosen.empty() && covered_ >= target_)  // the last pick was not covered: count its faces
+      inst_.visit_faces_of(chosen.back(), [&](auto faces) {
+        for (auto f : faces) ++count_[index_of(f)];
+      });
+    s.adopt(chosen, std::move(count_));
+  }
+
+ private:
   struct Entry {
     double score;
     std::int32_t view;
@@ -120,60 +103,111 @@ std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverSta
       return view > o.view;
     }
   };
-  std::priority_queue<Entry> pq;
-  const bool scan = scan_for_next(inst);
-  if (!scan) {
-    std::vector<Entry> heap;
-    for (std::size_t j = 0; j < n; ++j)
-      if (!s.selected(ViewId(static_cast<std::int32_t>(j))) && gain[j] > 0)
-        heap.push_back({score(j), static_cast<std::int32_t>(j)});
-    pq = std::priority_queue<Entry>(std::less<Entry>(), std::move(heap));
+
+  double score(std::size_t j) const { return static_cast<double>(gain_[j]) / inst_.view_cost[j]; }
+
+  // Gains are integers in quanta (solvers/quantize.hpp), so "nothing left
+  // to gain" is exactly 0, and ties and the stopping test do not depend on
+  // the order of the decrements.
+  void initial_gains() {
+    auto gains = [&](std::size_t j) {
+      gain_[j] = inst_.visit_faces_of(ViewId(static_cast<std::int32_t>(j)), [&](auto faces) {
+        if (empty_)  // nothing covered yet (the usual case): no coverage test per nonzero
+          return static_cast<std::int64_t>(weight_sum(faces, q_.weight));
+        std::int64_t g = 0;
+        for (auto f : faces)
+          if (count_[index_of(f)] == 0) g += static_cast<std::int64_t>(q_.weight[index_of(f)]);
+        return g;
+      });
+    };
+    if (parts_ > 1)
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 8), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t j = r.begin(); j != r.end(); ++j) gains(j);
+      });
+    else
+      for (std::size_t j = 0; j < n_; ++j) gains(j);
   }
-  auto next = [&]() -> std::size_t {  // n when no view gains anything
-    std::size_t best = n;
-    if (scan) {
+
+  // The next view: the best score, ties to the lowest id, by a scan of
+  // every gain or by the lazy heap; n when no view gains anything.
+  std::size_t next() {
+    std::size_t best = n_;
+    if (scan_) {
       double top = 0;
-      for (std::size_t j = 0; j < n; ++j)
-        if (gain[j] > 0 && (best == n || score(j) > top)) {
+      for (std::size_t j = 0; j < n_; ++j)
+        if (gain_[j] > 0 && (best == n_ || score(j) > top)) {
           top = score(j);
           best = j;
         }
       return best;  // a selected view has no gain left, so it is never found again
     }
-    while (!pq.empty()) {
-      Entry e = pq.top();
-      pq.pop();
+    while (!pq_.empty()) {
+      const Entry e = pq_.top();
+      pq_.pop();
       const auto j = static_cast<std::size_t>(e.view);
-      if (gain[j] <= 0) continue;  // a chosen view has nothing left to gain
+      if (gain_[j] <= 0) continue;  // a chosen view has nothing left to gain
       if (score(j) == e.score) return j;
-      pq.push({score(j), e.view});  // stale: re-queue with its current score
+      pq_.push({score(j), e.view});  // stale: re-queue with its current score
     }
     return best;
-  };
-  std::vector<ViewId> chosen;
-  while (covered < target) {
-    const std::size_t j = next();
-    if (j == n) break;
-    const ViewId v(static_cast<std::int32_t>(j));
-    covered += gain[j];
-    chosen.push_back(v);
-    if (covered >= target) break;  // the last view's gains would never be read
-    const double pairs = static_cast<double>(inst.faces_of(v).size()) * degree;
-    inst.visit_faces_of(v, [&](auto faces) {
-      if (parts > 1 && pairs >= 4096.0 && pairs >= 8.0 * static_cast<double>(n * parts)) {
-        split.run(faces.size(), 4 * parts, n, gain.data(), [&](std::size_t a, std::size_t e, std::int64_t* acc) {
+  }
+
+  // Covering faces adds sign x weight to acc[view] for every view that sees
+  // a newly covered one (the inner loop unrolled).
+  template <class Faces>
+  void cover(Faces faces, std::int64_t* acc, std::int64_t sign) {
+    for (auto id : faces) {
+      const std::size_t f = index_of(id);
+      if (count_[f]++ > 0) continue;
+      const auto wf = sign * static_cast<std::int64_t>(q_.weight[f]);
+      inst_.visit_views_of(FaceId(static_cast<std::int32_t>(f)), [&](auto views) {
+#pragma GCC unroll 8
+        for (auto w : views) acc[index_of(w)] += wf;
+      });
+    }
+  }
+
+  // The picked view's faces become covered. A large selection is split into
+  // four slices of its faces per core (distinct, so the slices' cover counts
+  // never collide), summed by thread (solvers/thread_sums.hpp). That costs
+  // one pass over the gains per core, so a selection is split only when its
+  // face-view pairs (estimated from the mean degree) outnumber those passes
+  // 8 to 1 and are 4 096 or more: splitting every selection made greedy
+  // slower on rail507, whose 63 009 columns each cover a few rows.
+  void take(ViewId v) {
+    const double pairs = static_cast<double>(inst_.faces_of(v).size()) * degree_;
+    inst_.visit_faces_of(v, [&](auto faces) {
+      if (parts_ > 1 && pairs >= 4096.0 && pairs >= 8.0 * static_cast<double>(n_ * parts_)) {
+        split_.run(faces.size(), 4 * parts_, n_, gain_.data(), [&](std::size_t a, std::size_t e, std::int64_t* acc) {
           cover(faces.subspan(a, e - a), acc, -1);
         });
       } else {
-        cover(faces, gain.data(), -1);
+        cover(faces, gain_.data(), -1);
       }
     });
   }
-  if (!chosen.empty() && covered >= target)  // the last pick was not covered: count its faces
-    inst.visit_faces_of(chosen.back(), [&](auto faces) {
-      for (auto f : faces) ++count[index_of(f)];
-    });
-  s.adopt(chosen, std::move(count));
+
+  const Instance& inst_;
+  const QuantizedWeights q_;
+  const std::size_t n_, m_;
+  const bool empty_;
+  // Cover counts by face, as CoverState keeps them: the coverings read every
+  // face of a pick but the last anyway, so they count them too.
+  std::vector<int> count_;
+  std::int64_t covered_ = 0;
+  const std::int64_t target_;
+  const std::size_t parts_;
+  const double degree_;
+  std::vector<std::int64_t> gain_;
+  const bool scan_;
+  std::priority_queue<Entry> pq_;
+  ThreadSums split_;  // a large covering's per-thread sums
+};
+
+}  // namespace
+
+std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverState& s) {
+  GreedyRun(inst, required, s).run(s);
   return s.order();
 }
 
