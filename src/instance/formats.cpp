@@ -126,9 +126,14 @@ void write_vpi(const Instance& inst, const std::string& path) {
   write_file_atomic(path, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
 }
 
-Instance parse_vpi(const std::string& text, const std::string& source) {
-  TextReader r(text, source);
-  Instance inst;
+namespace {
+
+struct VpiCounts {
+  std::int64_t views = 0, faces = 0, nnz = 0, edges = 0, vertices = 0;
+};
+
+// magic, version, name, meta lines and counts, with the memory they will take admitted.
+VpiCounts read_vpi_header(TextReader& r, std::size_t text_size, Instance& inst) {
   auto magic = r.token("magic");
   if (magic != kMagic) r.fail(fmt::format("not a vpbench instance (expected '{}')", kMagic));
   auto version = r.integer("version");
@@ -142,42 +147,49 @@ Instance parse_vpi(const std::string& text, const std::string& source) {
     key = r.token("'meta' or 'counts'");
   }
   if (key != "counts") r.fail(fmt::format("expected 'counts', got '{}'", key));
-  const auto n = r.integer("view count", 0, kMaxCount), m = r.integer("face count", 0, kMaxCount);
-  const auto nnz = r.integer("nonzero count", 0, std::numeric_limits<std::int64_t>::max());
-  const auto ne = r.integer("edge count", 0, kMaxCount), nv = r.integer("vertex count", 0, kMaxCount);
-  check_plausible(r, text.size(), n + m + ne + nv, "item");
-  check_plausible(r, text.size(), nnz, "nonzero");
+  VpiCounts c;
+  c.views = r.integer("view count", 0, kMaxCount);
+  c.faces = r.integer("face count", 0, kMaxCount);
+  c.nnz = r.integer("nonzero count", 0, std::numeric_limits<std::int64_t>::max());
+  c.edges = r.integer("edge count", 0, kMaxCount);
+  c.vertices = r.integer("vertex count", 0, kMaxCount);
+  check_plausible(r, text_size, c.views + c.faces + c.edges + c.vertices, "item");
+  check_plausible(r, text_size, c.nnz, "nonzero");
   // Both CSR directions and their 16-bit copies (4 + 4 + 2 + 2 bytes a
   // nonzero), per face weight, triangle, geometry and adjacency (~64 bytes),
   // per edge ~24, per vertex 24, per view ~96.
-  admit_memory(12.0 * static_cast<double>(nnz) + 64.0 * static_cast<double>(m) + 24.0 * static_cast<double>(ne + nv) +
-                   96.0 * static_cast<double>(n),
-               fmt::format("an instance of {} views, {} faces and {} nonzeros", n, m, nnz), r.file(),
+  admit_memory(12.0 * static_cast<double>(c.nnz) + 64.0 * static_cast<double>(c.faces) +
+                   24.0 * static_cast<double>(c.edges + c.vertices) + 96.0 * static_cast<double>(c.views),
+               fmt::format("an instance of {} views, {} faces and {} nonzeros", c.views, c.faces, c.nnz), r.file(),
                fmt::format("line {}", r.line()));
+  return c;
+}
+
+void read_vpi_camera(TextReader& r, const std::string& source, Instance& inst) {
   r.expect("camera");
-  {
-    auto first = r.token("camera hfov or 'none'");
-    if (first != "none") {
-      Camera c;
-      double h = 0;
-      auto [p, ec] = std::from_chars(first.data(), first.data() + first.size(), h);
-      if (ec != std::errc() || p != first.data() + first.size() || !std::isfinite(h))
-        r.fail(fmt::format("expected camera hfov or 'none', got '{}'", first));
-      c.hfov_deg = h;
-      c.vfov_deg = r.real("camera vfov");
-      c.near = r.real("camera near");
-      c.far = r.real("camera far");
-      c.incidence_deg = r.real("camera incidence");
-      c.width = static_cast<int>(r.integer("camera width", 1, 16384));
-      c.height = static_cast<int>(r.integer("camera height", 1, 16384));
-      try {
-        c.validate(source);
-      } catch (const InputError& e) {
-        r.fail(e.reason());
-      }
-      inst.camera = c;
-    }
+  auto first = r.token("camera hfov or 'none'");
+  if (first == "none") return;
+  Camera c;
+  double h = 0;
+  auto [p, ec] = std::from_chars(first.data(), first.data() + first.size(), h);
+  if (ec != std::errc() || p != first.data() + first.size() || !std::isfinite(h))
+    r.fail(fmt::format("expected camera hfov or 'none', got '{}'", first));
+  c.hfov_deg = h;
+  c.vfov_deg = r.real("camera vfov");
+  c.near = r.real("camera near");
+  c.far = r.real("camera far");
+  c.incidence_deg = r.real("camera incidence");
+  c.width = static_cast<int>(r.integer("camera width", 1, 16384));
+  c.height = static_cast<int>(r.integer("camera height", 1, 16384));
+  try {
+    c.validate(source);
+  } catch (const InputError& e) {
+    r.fail(e.reason());
   }
+  inst.camera = c;
+}
+
+void read_vpi_views(TextReader& r, std::int64_t n, Instance& inst) {
   r.expect("views");
   auto posed = r.token("'posed' or 'unposed'");
   if (posed != "posed" && posed != "unposed") r.fail(fmt::format("expected 'posed' or 'unposed', got '{}'", posed));
@@ -186,68 +198,90 @@ Instance parse_vpi(const std::string& text, const std::string& source) {
   for (std::int64_t j = 0; j < n; ++j) {
     inst.view_cost[j] = r.real("view cost");
     if (!(inst.view_cost[j] > 0)) r.fail(fmt::format("view {} cost {} must be > 0", j, inst.view_cost[j]));
-    if (posed == "posed") {
-      View& v = inst.views[j];
-      v.cost = inst.view_cost[j];
-      for (int k = 0; k < 3; ++k) v.position[k] = r.real("view position");
-      for (int k = 0; k < 3; ++k) v.direction[k] = r.real("view direction");
-      for (int k = 0; k < 3; ++k) v.up[k] = r.real("view up");
-      if (v.direction.norm() < 1e-12) r.fail(fmt::format("view {} has a zero direction", j));
-    }
+    if (posed != "posed") continue;
+    View& v = inst.views[j];
+    v.cost = inst.view_cost[j];
+    for (int k = 0; k < 3; ++k) v.position[k] = r.real("view position");
+    for (int k = 0; k < 3; ++k) v.direction[k] = r.real("view direction");
+    for (int k = 0; k < 3; ++k) v.up[k] = r.real("view up");
+    if (v.direction.norm() < 1e-12) r.fail(fmt::format("view {} has a zero direction", j));
   }
+}
+
+void read_vpi_faces_and_sets(TextReader& r, const VpiCounts& c, Instance& inst) {
   r.expect("faces");
-  inst.face_weight.resize(m);
-  for (std::int64_t i = 0; i < m; ++i) {
+  inst.face_weight.resize(c.faces);
+  for (std::int64_t i = 0; i < c.faces; ++i) {
     inst.face_weight[i] = r.real("face weight");
     if (inst.face_weight[i] < 0) r.fail(fmt::format("face {} weight {} must be >= 0", i, inst.face_weight[i]));
   }
   r.expect("sets");
   inst.set_offsets.assign(1, 0);
-  inst.set_faces.reserve(static_cast<std::size_t>(nnz));
-  for (std::int64_t j = 0; j < n; ++j) {
-    auto k = r.integer("set size", 0, m);
-    if (static_cast<std::int64_t>(inst.set_faces.size()) + k > nnz)
-      r.fail(fmt::format("view {}: more nonzeros than the {} declared in 'counts'", j, nnz));
+  inst.set_faces.reserve(static_cast<std::size_t>(c.nnz));
+  for (std::int64_t j = 0; j < c.views; ++j) {
+    auto k = r.integer("set size", 0, c.faces);
+    if (static_cast<std::int64_t>(inst.set_faces.size()) + k > c.nnz)
+      r.fail(fmt::format("view {}: more nonzeros than the {} declared in 'counts'", j, c.nnz));
     std::int32_t prev = -1;
     for (std::int64_t q = 0; q < k; ++q) {
-      auto f = static_cast<std::int32_t>(r.integer("face id", 0, m - 1));
+      auto f = static_cast<std::int32_t>(r.integer("face id", 0, c.faces - 1));
       if (f <= prev) r.fail(fmt::format("view {}: face ids must be strictly increasing ({} after {})", j, f, prev));
       prev = f;
       inst.set_faces.push_back(FaceId(f));
     }
     inst.set_offsets.push_back(static_cast<std::int64_t>(inst.set_faces.size()));
   }
-  if (static_cast<std::int64_t>(inst.set_faces.size()) != nnz)
-    r.fail(fmt::format("sets hold {} nonzeros, 'counts' declared {}", inst.set_faces.size(), nnz));
+  if (static_cast<std::int64_t>(inst.set_faces.size()) != c.nnz)
+    r.fail(fmt::format("sets hold {} nonzeros, 'counts' declared {}", inst.set_faces.size(), c.nnz));
+}
+
+void read_vpi_edges(TextReader& r, const VpiCounts& c, Instance& inst) {
   r.expect("edges");
-  inst.edge_length.resize(ne);
+  inst.edge_length.resize(c.edges);
   inst.edge_offsets.assign(1, 0);
-  for (std::int64_t e = 0; e < ne; ++e) {
+  for (std::int64_t e = 0; e < c.edges; ++e) {
     inst.edge_length[e] = r.real("edge length");
     if (inst.edge_length[e] < 0) r.fail("edge length must be >= 0");
-    auto k = r.integer("edge face count", 1, m);
+    auto k = r.integer("edge face count", 1, c.faces);
     std::int32_t prev = -1;
     for (std::int64_t q = 0; q < k; ++q) {
-      auto f = static_cast<std::int32_t>(r.integer("face id", 0, m - 1));
+      auto f = static_cast<std::int32_t>(r.integer("face id", 0, c.faces - 1));
       if (f <= prev) r.fail(fmt::format("edge {}: face ids must be strictly increasing", e));
       prev = f;
       inst.edge_faces.push_back(FaceId(f));
     }
     inst.edge_offsets.push_back(static_cast<std::int64_t>(inst.edge_faces.size()));
   }
+}
+
+void read_vpi_mesh(TextReader& r, const VpiCounts& c, Instance& inst) {
   r.expect("vertices");
-  inst.mesh.vertices.resize(nv);
-  for (std::int64_t v = 0; v < nv; ++v)
+  inst.mesh.vertices.resize(c.vertices);
+  for (std::int64_t v = 0; v < c.vertices; ++v)
     for (int k = 0; k < 3; ++k) inst.mesh.vertices[v][k] = r.real("vertex coordinate");
   r.expect("triangles");
   auto has_tris = r.token("'yes' or 'no'");
   if (has_tris != "yes" && has_tris != "no") r.fail(fmt::format("expected 'yes' or 'no', got '{}'", has_tris));
-  if (has_tris == "yes") {
-    if (nv == 0) r.fail("triangles given but no vertices");
-    inst.mesh.triangles.resize(m);
-    for (std::int64_t f = 0; f < m; ++f)
-      for (int k = 0; k < 3; ++k) inst.mesh.triangles[f][k] = static_cast<std::int32_t>(r.integer("vertex index", 0, nv - 1));
-  }
+  if (has_tris == "no") return;
+  if (c.vertices == 0) r.fail("triangles given but no vertices");
+  inst.mesh.triangles.resize(c.faces);
+  for (std::int64_t f = 0; f < c.faces; ++f)
+    for (int k = 0; k < 3; ++k)
+      inst.mesh.triangles[f][k] = static_cast<std::int32_t>(r.integer("vertex index", 0, c.vertices - 1));
+}
+
+}  // namespace
+
+// The sections of docs/formats.md's native format, in their order.
+Instance parse_vpi(const std::string& text, const std::string& source) {
+  TextReader r(text, source);
+  Instance inst;
+  const VpiCounts c = read_vpi_header(r, text.size(), inst);
+  read_vpi_camera(r, source, inst);
+  read_vpi_views(r, c.views, inst);
+  read_vpi_faces_and_sets(r, c, inst);
+  read_vpi_edges(r, c, inst);
+  read_vpi_mesh(r, c, inst);
   r.expect("end");
   if (!r.at_end()) r.fail("unexpected content after 'end'");
   inst.finalize(source);
