@@ -37,6 +37,11 @@ add_custom_target(vpbench_version ALL
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/vpbench_version.hpp
   COMMENT "vpbench version stamp")
 
+# Warnings of every vpbench library and the binary. Designated initializers
+# name only the fields that differ from their defaults, so GCC's
+# missing-field-initializers warning (part of -Wextra) is off.
+set(VPBENCH_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
+
 add_subdirectory(src)
 add_subdirectory(solvers)
 add_subdirectory(src/campaign)

@@ -7,4 +7,4 @@ add_library(vpsolvers STATIC
 )
 target_include_directories(vpsolvers PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(vpsolvers PUBLIC vpcore PRIVATE PkgConfig::CBC vpbench_cadical PkgConfig::IPOPT vpbench_suitesparse TBB::tbb)
-target_compile_options(vpsolvers PRIVATE -Wall -Wextra)
+target_compile_options(vpsolvers PRIVATE ${VPBENCH_WARNINGS})

@@ -15,4 +15,4 @@ target_link_libraries(vpcore
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE embree assimp::assimp TBB::tbb ZLIB::ZLIB)
 target_include_directories(vpcore SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-target_compile_options(vpcore PRIVATE -Wall -Wextra)
+target_compile_options(vpcore PRIVATE ${VPBENCH_WARNINGS})

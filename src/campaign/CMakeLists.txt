@@ -4,4 +4,4 @@
 add_library(vpcampaign STATIC campaign.cpp records.cpp runner.cpp outcome.cpp jobs.cpp reference.cpp ../report/report.cpp ../report/plots.cpp)
 target_include_directories(vpcampaign PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(vpcampaign PUBLIC vptours vpsolvers vpcore)
-target_compile_options(vpcampaign PRIVATE -Wall -Wextra)
+target_compile_options(vpcampaign PRIVATE ${VPBENCH_WARNINGS})

@@ -205,15 +205,13 @@ std::map<std::size_t, std::string> prepare_instances(const Campaign& c, const st
 // The spec of one run, from the campaign's solver entry and the run's point.
 RunSpec run_spec(const Campaign& c, const Run& r) {
   const auto& cs = c.solvers[r.solver];
-  RunSpec spec;
-  spec.solver = cs.solver;
-  spec.params = cs.params;
-  spec.rcc = r.rcc;
-  spec.time_limit = c.time_limit;
-  spec.seed = r.seed;
-  spec.improve = cs.improve;
-  if (c.iteration_limit > 0) spec.iteration_limit = c.iteration_limit;
-  return spec;
+  return RunSpec{.solver = cs.solver,
+                 .params = cs.params,
+                 .rcc = r.rcc,
+                 .time_limit = c.time_limit,
+                 .iteration_limit = c.iteration_limit > 0 ? c.iteration_limit : -1,
+                 .seed = r.seed,
+                 .improve = cs.improve};
 }
 
 // The command line of one run: `vpbench solve`, exactly as a user types it.

@@ -2,5 +2,5 @@ add_executable(vpbench main.cpp commands.cpp commands_solve.cpp commands_campaig
 target_link_libraries(vpbench PRIVATE vpexplore vpcampaign vptours vpsolvers vpcore CLI11::CLI11)
 target_include_directories(vpbench PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(vpbench vpbench_version)
-target_compile_options(vpbench PRIVATE -Wall -Wextra)
+target_compile_options(vpbench PRIVATE ${VPBENCH_WARNINGS})
 set_target_properties(vpbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

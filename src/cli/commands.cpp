@@ -36,20 +36,19 @@ int scenes() {
 }
 
 int extract(const ExtractArgs& a) {
-  ExtractSpec spec;
-  spec.mesh = a.mesh;
-  spec.scene = a.scene;
-  spec.detail = a.detail;
-  spec.scene_seed = a.scene_seed;
-  spec.views = a.views;
-  spec.camera = a.camera;
-  spec.options.mode = parse_sampling_mode(a.sampling);
-  spec.options.samples = a.samples;
-  spec.options.min_fraction = a.min_fraction;
-  spec.options.min_hits = a.min_hits;
-  spec.options.min_clearance = a.min_clearance;
-  spec.options.drop_inside = !a.keep_inside;
-  spec.options.threads = a.threads;
+  const ExtractSpec spec{.mesh = a.mesh,
+                         .scene = a.scene,
+                         .detail = a.detail,
+                         .scene_seed = a.scene_seed,
+                         .views = a.views,
+                         .camera = a.camera,
+                         .options = {.mode = parse_sampling_mode(a.sampling),
+                                     .samples = a.samples,
+                                     .min_fraction = a.min_fraction,
+                                     .min_hits = a.min_hits,
+                                     .min_clearance = a.min_clearance,
+                                     .threads = a.threads,
+                                     .drop_inside = !a.keep_inside}};
   check_output_path(a.output);
   if (!a.quiet) fmt::print(stderr, "extract: {} ...\n", !a.scene.empty() ? "scene " + a.scene : a.mesh);
   BuildReport rep;

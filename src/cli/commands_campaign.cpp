@@ -41,17 +41,16 @@ int compare(const CompareArgs& a) {
   // Without -o the results go to runs/<campaign name>.
   const std::string out = a.output_dir.empty() ? (fs::path("runs") / c.name).string() : a.output_dir;
   if (fs::exists(out) && !fs::is_directory(out)) throw InputError(out, "", "exists and is not a folder");
-  CompareOptions opt;
-  opt.output_dir = out;
-  opt.self_exe = self_exe();
-  opt.version = vpbench_version();
-  opt.commit = vpbench_commit();
-  opt.jobs = a.jobs;
-  opt.only = a.runs;
-  opt.emit_jobs = a.emit_jobs;
-  opt.emit_slurm = a.emit_slurm;
-  opt.quiet = a.quiet;
-  opt.reproducible = a.reproducible;
+  const CompareOptions opt{.output_dir = out,
+                           .self_exe = self_exe(),
+                           .version = vpbench_version(),
+                           .commit = vpbench_commit(),
+                           .jobs = a.jobs,
+                           .only = a.runs,
+                           .emit_jobs = a.emit_jobs,
+                           .emit_slurm = a.emit_slurm,
+                           .quiet = a.quiet,
+                           .reproducible = a.reproducible};
   CompareSummary s = run_campaign(c, opt);
   if (s.interrupted) return 130;
   return kExitOk;
@@ -70,13 +69,12 @@ int merge(const MergeArgs& a) {
 }
 
 int report(const ReportArgs& a) {
-  ReportOptions opt;
-  opt.results = a.results;
-  opt.output_dir = a.output_dir;
-  opt.optima = a.optima;
-  opt.reference = a.reference;
-  opt.plots = !a.no_plots;
-  opt.quiet = a.quiet;
+  const ReportOptions opt{.results = a.results,
+                          .output_dir = a.output_dir,
+                          .optima = a.optima,
+                          .reference = a.reference,
+                          .plots = !a.no_plots,
+                          .quiet = a.quiet};
   const bool running = std::filesystem::is_directory(a.results) && FolderLock::busy(a.results);
   ReportSummary s = write_report(opt);
   if (running)

@@ -310,15 +310,47 @@ Instance from_rows(std::vector<std::vector<std::int32_t>>& cols_of_row, std::vec
 }
 }  // namespace
 
-Instance parse_orlib_scp(const std::string& text, const std::string& source) {
-  TextReader r(text, source);
+namespace {
+
+// One list of an OR-Library file: its size, then that many distinct 1-based
+// indices in [1, hi] (seen[x] == list marks x as listed already), each
+// handed to add 0-based.
+struct ListNames {
+  const char* list;  // "row": what the list belongs to
+  const char* item;  // "column": what it lists
+  const char* size_what;   // "row size"
+  const char* index_what;  // "column index"
+};
+template <class Add>
+void read_index_list(TextReader& r, std::int64_t list, std::int64_t hi, ListNames names, std::vector<std::int64_t>& seen,
+                     Add&& add) {
+  const auto k = r.integer(names.size_what, 0, hi);
+  for (std::int64_t q = 0; q < k; ++q) {
+    const auto x = r.integer(names.index_what, 1, hi) - 1;
+    if (seen[x] == list) r.fail(fmt::format("{} {} lists {} {} twice", names.list, list + 1, names.item, x + 1));
+    seen[x] = list;
+    add(x);
+  }
+}
+
+// The first line of both OR-Library formats, m rows and n columns, with the
+// memory they will take admitted.
+std::pair<std::int64_t, std::int64_t> read_orlib_counts(TextReader& r, std::size_t text_size) {
   const auto m = r.integer("row count m", 1, kMaxCount);
   const auto n = r.integer("column count n", 1, kMaxCount);
-  check_plausible(r, text.size(), m + n, "row + column");
+  check_plausible(r, text_size, m + n, "row + column");
   // Rows as vectors while reading, then both CSR directions and their 16-bit
   // copies (16 bytes a nonzero): at most one nonzero per two bytes of the file.
-  admit_memory(64.0 * static_cast<double>(m + n) + 16.0 * static_cast<double>(text.size()) / 2.0,
+  admit_memory(64.0 * static_cast<double>(m + n) + 16.0 * static_cast<double>(text_size) / 2.0,
                fmt::format("a set-cover instance of {} rows and {} columns", m, n), r.file(), "line 1");
+  return {m, n};
+}
+
+}  // namespace
+
+Instance parse_orlib_scp(const std::string& text, const std::string& source) {
+  TextReader r(text, source);
+  const auto [m, n] = read_orlib_counts(r, text.size());
   std::vector<double> costs(n);
   for (std::int64_t j = 0; j < n; ++j) {
     costs[j] = r.real("column cost");
@@ -326,16 +358,9 @@ Instance parse_orlib_scp(const std::string& text, const std::string& source) {
   }
   std::vector<std::vector<std::int32_t>> rows(m);
   std::vector<std::int64_t> seen(n, -1);
-  for (std::int64_t i = 0; i < m; ++i) {
-    auto k = r.integer("row size", 0, n);
-    rows[i].reserve(k);
-    for (std::int64_t q = 0; q < k; ++q) {
-      auto j = r.integer("column index", 1, n) - 1;
-      if (seen[j] == i) r.fail(fmt::format("row {} lists column {} twice", i + 1, j + 1));
-      seen[j] = i;
-      rows[i].push_back(static_cast<std::int32_t>(j));
-    }
-  }
+  for (std::int64_t i = 0; i < m; ++i)
+    read_index_list(r, i, n, {"row", "column", "row size", "column index"}, seen,
+                    [&](std::int64_t j) { rows[i].push_back(static_cast<std::int32_t>(j)); });
   if (!r.at_end()) r.fail("unexpected content after the last row");
   Instance inst = from_rows(rows, std::move(costs));
   inst.meta.emplace_back("source_format", "orlib-scp");
@@ -345,26 +370,15 @@ Instance parse_orlib_scp(const std::string& text, const std::string& source) {
 
 Instance parse_orlib_rail(const std::string& text, const std::string& source) {
   TextReader r(text, source);
-  const auto m = r.integer("row count m", 1, kMaxCount);
-  const auto n = r.integer("column count n", 1, kMaxCount);
-  check_plausible(r, text.size(), m + n, "row + column");
-  // Rows as vectors while reading, then both CSR directions and their 16-bit
-  // copies (16 bytes a nonzero): at most one nonzero per two bytes of the file.
-  admit_memory(64.0 * static_cast<double>(m + n) + 16.0 * static_cast<double>(text.size()) / 2.0,
-               fmt::format("a set-cover instance of {} rows and {} columns", m, n), r.file(), "line 1");
+  const auto [m, n] = read_orlib_counts(r, text.size());
   std::vector<double> costs(n);
   std::vector<std::vector<std::int32_t>> rows(m);
   std::vector<std::int64_t> seen(m, -1);
   for (std::int64_t j = 0; j < n; ++j) {
     costs[j] = r.real("column cost");
     if (!(costs[j] > 0)) r.fail(fmt::format("column {} cost {} must be > 0", j + 1, costs[j]));
-    auto k = r.integer("column size", 0, m);
-    for (std::int64_t q = 0; q < k; ++q) {
-      auto i = r.integer("row index", 1, m) - 1;
-      if (seen[i] == j) r.fail(fmt::format("column {} lists row {} twice", j + 1, i + 1));
-      seen[i] = j;
-      rows[i].push_back(static_cast<std::int32_t>(j));
-    }
+    read_index_list(r, j, m, {"column", "row", "column size", "row index"}, seen,
+                    [&](std::int64_t i) { rows[i].push_back(static_cast<std::int32_t>(j)); });
   }
   if (!r.at_end()) r.fail("unexpected content after the last column");
   Instance inst = from_rows(rows, std::move(costs));

@@ -131,26 +131,30 @@ std::string learning_curve(const Solution& sol) {
 // Quality versus time per solver (first answered run), and Kaba Fig. 6: the
 // RL agents' learning curves (first run of each), per instance and rcc.
 void per_instance_curves(const Table& t, const fs::path& results_dir, Output& out, std::vector<Plot>& plots) {
-  for (double rcc : t.rccs)
-    for (const auto& i : t.instances.items) {
-      const std::string name = fmt::format("quality-{}-rcc{}", i, rcc_text(rcc));
-      const Curves c = curves(t, i, rcc, results_dir, name, "steps", quality_curve);
-      if (!c.count) continue;
-      out.emit("plots/" + name + ".dat", c.dat);
-      plots.push_back({name + ".png", fmt::format("set logscale x\nset xlabel 'seconds'\nset ylabel 'best objective'\n"
-                                                  "set key outside right\nset title 'Quality versus time: {}, rcc = {}'\n"
-                                                  "plot {}\n", i, rcc_text(rcc), c.cmds)});
-    }
-  for (double rcc : t.rccs)
-    for (const auto& i : t.instances.items) {
-      const std::string name = fmt::format("learning-{}-rcc{}", i, rcc_text(rcc));
-      const Curves c = curves(t, i, rcc, results_dir, name, "lines", learning_curve);
-      if (!c.count) continue;
-      out.emit("plots/" + name + ".dat", c.dat);
-      plots.push_back({name + ".png", fmt::format("set xlabel 'episode'\nset ylabel 'views per episode (mean)'\n"
-                                                  "set title 'Learning curves (Kaba Fig. 6): {}, rcc = {}'\nplot {}\n",
-                                                  i, rcc_text(rcc), c.cmds)});
-    }
+  struct Kind {
+    const char* prefix;
+    const char* style;
+    CurveOf curve;
+    const char* axes_and_title;  // gnuplot lines before "plot"; {0} instance, {1} rcc
+  };
+  const Kind kinds[] = {
+      {"quality", "steps", quality_curve,
+       "set logscale x\nset xlabel 'seconds'\nset ylabel 'best objective'\n"
+       "set key outside right\nset title 'Quality versus time: {0}, rcc = {1}'\n"},
+      {"learning", "lines", learning_curve,
+       "set xlabel 'episode'\nset ylabel 'views per episode (mean)'\n"
+       "set title 'Learning curves (Kaba Fig. 6): {0}, rcc = {1}'\n"},
+  };
+  for (const Kind& k : kinds)
+    for (double rcc : t.rccs)
+      for (const auto& i : t.instances.items) {
+        const std::string name = fmt::format("{}-{}-rcc{}", k.prefix, i, rcc_text(rcc));
+        const Curves c = curves(t, i, rcc, results_dir, name, k.style, k.curve);
+        if (!c.count) continue;
+        out.emit("plots/" + name + ".dat", c.dat);
+        plots.push_back({name + ".png", fmt::format(fmt::runtime(k.axes_and_title), i, rcc_text(rcc)) + "plot " +
+                                            c.cmds + "\n"});
+      }
 }
 
 // Writes each plot's script and draws it; the Markdown that shows the PNGs.
