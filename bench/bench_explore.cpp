@@ -73,8 +73,9 @@ void run(benchmark::State& state, ExploreScene& sc, const ExploreSettings& s) {
   state.counters["decisions"] = static_cast<double>(r.decisions);
   state.counters["poses_evaluated"] = static_cast<double>(r.poses_evaluated);
   state.counters["observations"] = static_cast<double>(r.observations);
-  state.counters["us_per_pose"] = benchmark::Counter(static_cast<double>(r.poses_evaluated),
-                                                     benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["us_per_pose"] =
+      benchmark::Counter(static_cast<double>(r.poses_evaluated),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_City400m(benchmark::State& state) {

@@ -58,8 +58,10 @@ void BM_Extract(benchmark::State& state) {
     benchmark::DoNotOptimize(seen);
   }
   state.SetLabel(c.label + " " + std::to_string(c.mesh.num_faces()) + " faces");
-  state.counters["views/s"] = benchmark::Counter(static_cast<double>(c.views.size()), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["views/s"] =
+      benchmark::Counter(static_cast<double>(c.views.size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] =
+      benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // The same occlusion rays extraction casts, precomputed, cast by Embree alone.
@@ -90,7 +92,8 @@ void BM_RawEmbreeOcclusion(benchmark::State& state) {
     benchmark::DoNotOptimize(blocked);
   }
   state.SetLabel(c.label + " same rays, Embree only");
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(total), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays/s"] =
+      benchmark::Counter(static_cast<double>(total), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 BENCHMARK(BM_Extract)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -56,7 +56,12 @@ void BM_OrderGapToOptimum(benchmark::State& state) {
   state.counters["worst_gap_pct"] = 100 * worst;
   state.counters["nn_mean_gap_pct"] = 100 * nn_gap / count;
 }
-BENCHMARK(BM_OrderGapToOptimum)->Args({8, 0})->Args({10, 0})->Args({10, 1})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_OrderGapToOptimum)
+    ->Args({8, 0})
+    ->Args({10, 0})
+    ->Args({10, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 void BM_OrderViews(benchmark::State& state) {
   std::mt19937 rng(2);

@@ -114,7 +114,7 @@ void BoundaryCover::build_symmetric_differences() {
   const std::size_t pieces = (inst_.num_edges() + kEdgesPerPiece - 1) / kEdgesPerPiece;
   struct Piece {
     std::vector<std::int32_t, NoInit<std::int32_t>> views;  // grown without zeroing
-    std::vector<double> perimeter;  // the empty state: each view sees exactly one side or none
+    std::vector<double> perimeter;                          // the empty state: each view sees exactly one side or none
   };
   // A word's first four views are written without a loop branch (most words
   // hold 0-3; a loop per word mispredicts its exit): every slot is written,
@@ -148,7 +148,8 @@ void BoundaryCover::build_symmetric_differences() {
         for (std::size_t k = 0; k < w; ++k) {
           std::uint64_t x = a[k] ^ b[k];
           for (std::size_t u = 0; u < kSlots; ++u) {
-            buf[n] = static_cast<std::int32_t>(k * 64 + static_cast<std::size_t>(__builtin_ctzll(x | (std::uint64_t{1} << 63))));
+            buf[n] = static_cast<std::int32_t>(k * 64 +
+                                               static_cast<std::size_t>(__builtin_ctzll(x | (std::uint64_t{1} << 63))));
             lb[n] = len;
             n += x != 0;
             x &= x - 1;
@@ -191,7 +192,8 @@ void BoundaryCover::build_view_bits() {
               8.0 * static_cast<double>(inst_.nnz());
   if (!use_bits_) {
     for (std::size_t j = 0; j < inst_.num_views(); ++j)
-      gain0_[j] = static_cast<std::int64_t>(weight_sum(inst_.faces_of(ViewId(static_cast<std::int32_t>(j))), q_.weight));
+      gain0_[j] =
+          static_cast<std::int64_t>(weight_sum(inst_.faces_of(ViewId(static_cast<std::int32_t>(j))), q_.weight));
     return;
   }
   // Not zeroed here: each row is zeroed by the thread that builds it, just
@@ -225,7 +227,8 @@ double BoundaryCover::exact_gain(std::size_t j) {
       const std::uint64_t* vb = &view_bits_[j * words_];
       for (auto k : open_words_)
         for (std::uint64_t x = vb[k] & ~covered_bits_[k]; x != 0; x &= x - 1)
-          g += static_cast<std::int64_t>(q_.weight[static_cast<std::size_t>(k) * 64 + static_cast<std::size_t>(std::countr_zero(x))]);
+          g += static_cast<std::int64_t>(
+              q_.weight[static_cast<std::size_t>(k) * 64 + static_cast<std::size_t>(std::countr_zero(x))]);
     } else {
       for (FaceId f : inst_.faces_of(ViewId(static_cast<std::int32_t>(j))))
         if (covered_[f.index()] == 0) g += static_cast<std::int64_t>(q_.weight[f.index()]);
@@ -313,8 +316,7 @@ void BoundaryCover::apply_nonmanifold(std::size_t e, double sign, bool with_new)
   }
 }
 
-void BoundaryCover::cover_faces(std::size_t begin, std::size_t end, std::int64_t* gain,
-                                std::int64_t* bnd) const {
+void BoundaryCover::cover_faces(std::size_t begin, std::size_t end, std::int64_t* gain, std::int64_t* bnd) const {
   // covered_: 1 covered before this selection, 2 newly covered by it, 0 not.
   // Each edge of a newly covered face f changes state; with g its other face:
   //   mesh boundary (no g):  -len for the views of f (its rim closes);
@@ -364,9 +366,7 @@ void BoundaryCover::cover_faces(std::size_t begin, std::size_t end, std::int64_t
   }
 }
 
-bool BoundaryCover::meets(double required) const {
-  return area_ >= q_.required(required, inst_.num_faces());
-}
+bool BoundaryCover::meets(double required) const { return area_ >= q_.required(required, inst_.num_faces()); }
 
 double BoundaryCover::boundary() {
   if (stale_) refresh();
@@ -406,7 +406,8 @@ void BoundaryCover::refresh() {
   update_open_words();
   for (auto k : open_words_)
     for (std::uint64_t x = ~covered_bits_[k]; x != 0; x &= x - 1) {
-      FaceId f(static_cast<std::int32_t>(static_cast<std::size_t>(k) * 64 + static_cast<std::size_t>(std::countr_zero(x))));
+      FaceId f(
+          static_cast<std::int32_t>(static_cast<std::size_t>(k) * 64 + static_cast<std::size_t>(std::countr_zero(x))));
       for (EdgeId e : inst_.edges_of(f)) visit(e.index());
     }
   for (auto e : rim_edges_) visit(static_cast<std::size_t>(e));
@@ -597,8 +598,8 @@ double BoundaryCover::delta_boundary_from_scratch(ViewId v) {
         before += covered_[g.index()] == 1;
         after += covered_[g.index()] == 1 || in_v[g.index()];
       }
-      dl += q_.length[e.index()] * (static_cast<int>(on_boundary(e.index(), after)) -
-                                    static_cast<int>(on_boundary(e.index(), before)));
+      dl += q_.length[e.index()] *
+            (static_cast<int>(on_boundary(e.index(), after)) - static_cast<int>(on_boundary(e.index(), before)));
     }
   }
   return dl * q_.length_quantum;

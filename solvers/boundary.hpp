@@ -104,7 +104,7 @@ class BoundaryCover {
     inst_.visit_views_of(f, [&](auto views) { add_to(views, d, acc); });
   }
   double exact_gain(std::size_t j);  // quantized, from the bitsets unless fresh
-  bool overlaps(std::size_t j);       // does view j see a covered face?
+  bool overlaps(std::size_t j);      // does view j see a covered face?
   double score_with(std::size_t j, double gain, double lambda) const;
   bool on_boundary(std::size_t e, int covered) const {
     int d = static_cast<int>(degree_[e]);
@@ -145,12 +145,12 @@ class BoundaryCover {
     }
   };
   std::vector<std::uint64_t, NoInit<std::uint64_t>> view_bits_;  // views x words_
-  std::size_t words_ = 0;   // of a face bitset (covered_bits_, a row of view_bits_)
-  bool use_bits_ = true;    // else exact gains and overlaps from the face lists
+  std::size_t words_ = 0;  // of a face bitset (covered_bits_, a row of view_bits_)
+  bool use_bits_ = true;   // else exact gains and overlaps from the face lists
 
   std::vector<char> selected_, covered_;  // covered_: 0, 1, or 2 while a selection is applied
   std::vector<std::uint64_t> covered_bits_;
-  std::vector<std::int32_t> open_words_;  // words of covered_bits_ with an uncovered face
+  std::vector<std::int32_t> open_words_;            // words of covered_bits_ with an uncovered face
   std::uint32_t open_epoch_ = 0, cover_epoch_ = 0;  // open_words_ is current when equal
   // Quantized boundary change per view, exact after every selection; area
   // gains exact when fresh_ == epoch_ (select keeps them so; select_lazy
@@ -168,8 +168,8 @@ class BoundaryCover {
   };
   std::vector<Candidate> heap_;
   std::vector<std::int32_t> edge_mark_, touched_views_, new_faces_;
-  std::vector<int> inc_;                 // per-view scratch on non-manifold edges
-  ThreadSums split_;  // a large selection's per-thread area and boundary sums
+  std::vector<int> inc_;  // per-view scratch on non-manifold edges
+  ThreadSums split_;      // a large selection's per-thread area and boundary sums
   std::vector<ViewId> order_;
   double area_ = 0, boundary_ = 0;
   std::int32_t stamp_ = 0;

@@ -14,9 +14,8 @@ namespace vp {
 
 ChildResult run_in_child(const Termination& term, double deadline_s,
                          const std::function<void(const std::function<void(const std::string&)>& send)>& work) {
-  const Spawned child = spawn_writer([&](const WriteFn& write) {
-    work([&](const std::string& bytes) { write(bytes.data(), bytes.size()); });
-  });
+  const Spawned child = spawn_writer(
+      [&](const WriteFn& write) { work([&](const std::string& bytes) { write(bytes.data(), bytes.size()); }); });
   const int fd = child.fd;
   const pid_t pid = child.pid;
   ChildResult result;
@@ -31,8 +30,10 @@ ChildResult run_in_child(const Termination& term, double deadline_s,
     char buf[1 << 16];
     ssize_t got = ::read(fd, buf, sizeof buf);
     if (got < 0) break;
-    if (got == 0) eof = true;
-    else result.output.append(buf, static_cast<std::size_t>(got));
+    if (got == 0)
+      eof = true;
+    else
+      result.output.append(buf, static_cast<std::size_t>(got));
   }
   ::close(fd);
   ::kill(pid, SIGKILL);

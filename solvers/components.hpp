@@ -10,9 +10,9 @@
 namespace vp {
 
 struct Components {
-  int count = 0;                   // components holding at least one face
-  std::vector<int> of_view;        // component id, or -1 for a view that sees nothing
-  std::vector<int> of_face;        // component id, or -1 for an uncoverable face
+  int count = 0;             // components holding at least one face
+  std::vector<int> of_view;  // component id, or -1 for a view that sees nothing
+  std::vector<int> of_face;  // component id, or -1 for an uncoverable face
 };
 
 Components independent_components(const Instance& inst);

@@ -77,24 +77,25 @@ std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Terminat
   // factorisation of a large partial-cover LP can outlast a short run: it
   // runs in a child process ended at the deadline (solvers/child.hpp), which
   // sends the value and then the multipliers by face as doubles.
-  const ChildResult child = run_in_child(term, term.time_limit(), [&](const std::function<void(const std::string&)>& send) {
-    const CoverModel model = build_cover_model(inst, rcc);
-    OsiClpSolverInterface lp;
-    lp.messageHandler()->setLogLevel(0);
-    lp.getModelPtr()->setLogLevel(0);
-    lp.loadProblem(model.matrix, model.col_lo.data(), model.col_hi.data(), model.obj.data(), model.row_lo.data(),
-                   model.row_hi.data());
-    lp.initialSolve();
-    if (!lp.isProvenOptimal()) return;
-    std::vector<double> out(1 + inst.num_faces(), 0.0);
-    out[0] = lp.getObjValue();
-    const double* price = lp.getRowPrice();
-    // >= rows of full cover have duals >= 0; the linking rows y_i - sum x <= 0
-    // of partial cover have duals <= 0, negated.
-    for (std::size_t k = 0; k < model.faces.size(); ++k)
-      out[1 + model.faces[k]] = std::max(0.0, model.partial ? -price[k] : price[k]);
-    send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
-  });
+  const ChildResult child =
+      run_in_child(term, term.time_limit(), [&](const std::function<void(const std::string&)>& send) {
+        const CoverModel model = build_cover_model(inst, rcc);
+        OsiClpSolverInterface lp;
+        lp.messageHandler()->setLogLevel(0);
+        lp.getModelPtr()->setLogLevel(0);
+        lp.loadProblem(model.matrix, model.col_lo.data(), model.col_hi.data(), model.obj.data(), model.row_lo.data(),
+                       model.row_hi.data());
+        lp.initialSolve();
+        if (!lp.isProvenOptimal()) return;
+        std::vector<double> out(1 + inst.num_faces(), 0.0);
+        out[0] = lp.getObjValue();
+        const double* price = lp.getRowPrice();
+        // >= rows of full cover have duals >= 0; the linking rows y_i - sum x <= 0
+        // of partial cover have duals <= 0, negated.
+        for (std::size_t k = 0; k < model.faces.size(); ++k)
+          out[1 + model.faces[k]] = std::max(0.0, model.partial ? -price[k] : price[k]);
+        send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
+      });
   if (!child.finished || child.output.size() != (1 + inst.num_faces()) * sizeof(double)) return std::nullopt;
   std::vector<double> in(1 + inst.num_faces());
   std::memcpy(in.data(), child.output.data(), child.output.size());

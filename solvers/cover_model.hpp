@@ -33,5 +33,4 @@ struct CoverModel {
 
 CoverModel build_cover_model(const Instance& inst, double rcc);
 
-
 }  // namespace vp

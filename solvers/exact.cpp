@@ -151,7 +151,8 @@ std::vector<std::vector<ViewId>> uncovered_groups(const Problem& p, const std::v
       pool.push_back(static_cast<std::int32_t>(i));
   std::vector<std::uint64_t> bits(pool.size() * words, 0);
   for (std::size_t k = 0; k < pool.size(); ++k)
-    for (ViewId v : inst.views_of(FaceId(pool[k]))) bits[k * words + v.index() / 64] |= std::uint64_t(1) << (v.index() % 64);
+    for (ViewId v : inst.views_of(FaceId(pool[k])))
+      bits[k * words + v.index() / 64] |= std::uint64_t(1) << (v.index() % 64);
   double pool_weight = 0;
   for (auto f : pool) pool_weight += inst.face_weight[f];
   std::vector<char> used(pool.size(), 0);
@@ -290,7 +291,8 @@ class Exact final : public Solver {
       // under assumptions (docs/performance.md, "exact").
       CardinalitySat sat(n, k + 1);
       if (!partial)
-        for (std::size_t i = 0; i < p.inst.num_faces(); ++i) sat.add_row(p.inst.views_of(FaceId(static_cast<std::int32_t>(i))));
+        for (std::size_t i = 0; i < p.inst.num_faces(); ++i)
+          sat.add_row(p.inst.views_of(FaceId(static_cast<std::int32_t>(i))));
       for (const auto& g : groups) sat.add_row(g);
       const auto excluded = excluded_by_reduced_cost(p.inst, p.rcc, r.multipliers, k * unit);
       for (ViewId v : excluded) sat.exclude(v);
@@ -309,9 +311,9 @@ class Exact final : public Solver {
       }
       if (res == 20) {
         ++k;
-        progress.bound(k * unit, fmt::format("SAT: no cover of {} views ({} excluded by reduced cost{})", k - 1,
-                                             excluded.size(),
-                                             partial ? fmt::format(", {} uncovered-area clauses", groups.size()) : ""));
+        progress.bound(k * unit,
+                       fmt::format("SAT: no cover of {} views ({} excluded by reduced cost{})", k - 1, excluded.size(),
+                                   partial ? fmt::format(", {} uncovered-area clauses", groups.size()) : ""));
         r.bound_proof = "sat (CaDiCaL)";
         proven = k >= upper;
       } else if (res == 10) {
@@ -327,7 +329,8 @@ class Exact final : public Solver {
     r.selected = answer;
     // A bound only with what proves it: the optimum, a SAT refutation, or
     // the LP's multipliers (k is then their rounded bound).
-    if (proven || !r.bound_proof.empty() || !r.multipliers.empty()) r.lower_bound = proven ? cost : std::min(cost, k * unit);
+    if (proven || !r.bound_proof.empty() || !r.multipliers.empty())
+      r.lower_bound = proven ? cost : std::min(cost, k * unit);
     if (proven && r.bound_proof.empty())
       r.bound_proof = proof_beyond(p.inst, p.rcc, r.multipliers, cost, "sat (CaDiCaL)");
     r.status = proven ? SolveStatus::Optimal : term.timed_out() ? SolveStatus::TimeLimit : SolveStatus::Feasible;

@@ -20,11 +20,16 @@ namespace vp {
 
 std::string to_string(ParamType t) {
   switch (t) {
-    case ParamType::Int: return "int";
-    case ParamType::Real: return "real";
-    case ParamType::Bool: return "bool";
-    case ParamType::String: return "string";
-    case ParamType::RealList: return "real-list";
+    case ParamType::Int:
+      return "int";
+    case ParamType::Real:
+      return "real";
+    case ParamType::Bool:
+      return "bool";
+    case ParamType::String:
+      return "string";
+    case ParamType::RealList:
+      return "real-list";
   }
   return "?";
 }
@@ -72,7 +77,8 @@ void check_value(const ParamSpec& p, const std::string& v) {
       }
       break;
     }
-    case ParamType::String: break;
+    case ParamType::String:
+      break;
   }
 }
 }  // namespace
@@ -89,8 +95,9 @@ ParamSet ParamSet::parse(const SolverInfo& info, const std::vector<std::string>&
     if (it == info.params.end()) {
       std::string names;
       for (const auto& p : info.params) names += (names.empty() ? "" : ", ") + p.name;
-      throw InputError("", "", fmt::format("solver {} has no parameter '{}' (it has: {})", info.name, k,
-                                           names.empty() ? "none" : names));
+      throw InputError(
+          "", "",
+          fmt::format("solver {} has no parameter '{}' (it has: {})", info.name, k, names.empty() ? "none" : names));
     }
     check_value(*it, v);
     ps.values_[k] = v;
@@ -138,11 +145,21 @@ nlohmann::json ParamSet::to_json() const {
   for (const auto& p : specs_) {
     const auto& v = values_.at(p.name);
     switch (p.type) {
-      case ParamType::Int: j[p.name] = std::stoll(v); break;
-      case ParamType::Real: j[p.name] = get_real(p.name); break;
-      case ParamType::Bool: j[p.name] = get_bool(p.name); break;
-      case ParamType::RealList: j[p.name] = get_list(p.name); break;
-      case ParamType::String: j[p.name] = v; break;
+      case ParamType::Int:
+        j[p.name] = std::stoll(v);
+        break;
+      case ParamType::Real:
+        j[p.name] = get_real(p.name);
+        break;
+      case ParamType::Bool:
+        j[p.name] = get_bool(p.name);
+        break;
+      case ParamType::RealList:
+        j[p.name] = get_list(p.name);
+        break;
+      case ParamType::String:
+        j[p.name] = v;
+        break;
     }
   }
   return j;
@@ -190,7 +207,8 @@ void Progress::print(const std::string& comment) {
   last_print_ = term_.elapsed();
   std::string ub = std::isfinite(best_) ? fmt::format("{:.6g}", best_) : "-";
   std::string lb = bound_ ? fmt::format("{:.6g}", *bound_) : "-";
-  std::string gap = (bound_ && std::isfinite(best_) && best_ > 0) ? fmt::format("{:.2f}%", 100 * (best_ - *bound_) / best_) : "-";
+  std::string gap =
+      (bound_ && std::isfinite(best_) && best_ > 0) ? fmt::format("{:.2f}%", 100 * (best_ - *bound_) / best_) : "-";
   say(fmt::format("{:>9.3f}s  ub {:>12}  lb {:>12}  gap {:>8}  {}\n", term_.elapsed(), ub, lb, gap, comment));
 }
 
@@ -227,11 +245,16 @@ static SolverResult solve_components(const Instance& work, const Components& com
   bool all_bounds = true;
   auto rank = [](SolveStatus s) {  // weakest wins
     switch (s) {
-      case SolveStatus::Optimal: return 0;
-      case SolveStatus::Feasible: return 1;
-      case SolveStatus::TimeLimit: return 2;
-      case SolveStatus::Infeasible: return 3;
-      case SolveStatus::Error: return 4;
+      case SolveStatus::Optimal:
+        return 0;
+      case SolveStatus::Feasible:
+        return 1;
+      case SolveStatus::TimeLimit:
+        return 2;
+      case SolveStatus::Infeasible:
+        return 3;
+      case SolveStatus::Error:
+        return 4;
     }
     return 4;
   };
@@ -247,9 +270,10 @@ static SolverResult solve_components(const Instance& work, const Components& com
       sub.set_offsets.push_back(static_cast<std::int64_t>(sub.set_faces.size()));
     }
     sub.finalize("component");
-    const double share = term.remaining() * static_cast<double>(nnz[c]) / static_cast<double>(std::max<std::size_t>(nnz_left, 1));
+    const double share =
+        term.remaining() * static_cast<double>(nnz[c]) / static_cast<double>(std::max<std::size_t>(nnz_left, 1));
     nnz_left -= nnz[c];
-    Problem q{sub, p.rcc, p.rcc * sub.coverable_weight() * (1.0 - kCoverageTolerance), p.seed, false,
+    Problem q{sub,          p.rcc,       p.rcc * sub.coverable_weight() * (1.0 - kCoverageTolerance), p.seed, false,
               p.load_model, p.save_model};
     SolverResult r;
     if (term.stop()) {
@@ -265,17 +289,20 @@ static SolverResult solve_components(const Instance& work, const Components& com
       r = entry.make()->solve(q, params, t, quiet);
     }
     if (verbose)
-      say(fmt::format("component {}/{}: {} views x {} faces -> {} views ({})\n", c + 1, comps.count,
-                 sub.num_views(), sub.num_faces(), r.selected.size(), to_string(r.status)));
+      say(fmt::format("component {}/{}: {} views x {} faces -> {} views ({})\n", c + 1, comps.count, sub.num_views(),
+                      sub.num_faces(), r.selected.size(), to_string(r.status)));
     if (rank(r.status) > rank(merged.status)) merged.status = r.status;
     for (ViewId v : r.selected) merged.selected.push_back(ViewId(views[c][v.index()]));
-    if (r.lower_bound) bound += *r.lower_bound;
-    else all_bounds = false;
+    if (r.lower_bound)
+      bound += *r.lower_bound;
+    else
+      all_bounds = false;
     // Faces and views of different components are disjoint, so L(u) of the
     // union is the sum of the components' L(u).
     if (r.multipliers.size() == faces[c].size())
       for (std::size_t k = 0; k < faces[c].size(); ++k) multipliers[faces[c][k]] = r.multipliers[k];
-    else all_multipliers = false;
+    else
+      all_multipliers = false;
     if (!r.bound_proof.empty()) merged.bound_proof = r.bound_proof;
   }
   if (all_bounds) merged.lower_bound = bound;
@@ -313,7 +340,7 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   Progress progress(term, opt.verbose);
   if (opt.verbose && red.reduced)
     say(fmt::format("reduce: {} views x {} faces -> {} x {} ({})\n", inst.num_views(), inst.num_coverable(),
-               work.num_views(), work.num_faces(), red.summary));
+                    work.num_views(), work.num_faces(), red.summary));
 
   Solution sol;
   sol.instance = label;
@@ -348,7 +375,8 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   for (ViewId v : r.selected) sol.selected.push_back(red.original_view(v));
   sol.lower_bound = r.lower_bound;
   sol.bound_proof = r.bound_proof;
-  if (r.multipliers.size() == work.num_faces()) attach_certificate(inst, opt.rcc, red.lift_multipliers(inst, r.multipliers), sol);
+  if (r.multipliers.size() == work.num_faces())
+    attach_certificate(inst, opt.rcc, red.lift_multipliers(inst, r.multipliers), sol);
   sol.trace = progress.trace();
   sol.extra = r.extra;
   if (red.reduced) sol.extra["reduction"] = red.summary;

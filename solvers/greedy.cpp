@@ -50,7 +50,11 @@ namespace {
 class GreedyRun {
  public:
   GreedyRun(const Instance& inst, double required, const CoverState& s)
-      : inst_(inst), q_(inst), n_(inst.num_views()), m_(inst.num_faces()), empty_(s.order().empty()),
+      : inst_(inst),
+        q_(inst),
+        n_(inst.num_views()),
+        m_(inst.num_faces()),
+        empty_(s.order().empty()),
         count_(empty_ ? std::vector<int>(m_, 0) : s.counts()),
         target_(static_cast<std::int64_t>(q_.required(required, m_))),
         // On large instances the passes run on all cores (integer sums: the
@@ -59,7 +63,8 @@ class GreedyRun {
         parts_(inst.nnz() >= (std::size_t{1} << 18)
                    ? static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()))
                    : 1),
-        degree_(m_ > 0 ? static_cast<double>(inst.nnz()) / static_cast<double>(m_) : 0.0), gain_(n_, 0),
+        degree_(m_ > 0 ? static_cast<double>(inst.nnz()) / static_cast<double>(m_) : 0.0),
+        gain_(n_, 0),
         scan_(scan_for_next(inst)) {
     if (!empty_)
       for (std::size_t i = 0; i < m_; ++i)
@@ -178,9 +183,8 @@ class GreedyRun {
     const double pairs = static_cast<double>(inst_.faces_of(v).size()) * degree_;
     inst_.visit_faces_of(v, [&](auto faces) {
       if (parts_ > 1 && pairs >= 4096.0 && pairs >= 8.0 * static_cast<double>(n_ * parts_)) {
-        split_.run(faces.size(), 4 * parts_, n_, gain_.data(), [&](std::size_t a, std::size_t e, std::int64_t* acc) {
-          cover(faces.subspan(a, e - a), acc, -1);
-        });
+        split_.run(faces.size(), 4 * parts_, n_, gain_.data(),
+                   [&](std::size_t a, std::size_t e, std::int64_t* acc) { cover(faces.subspan(a, e - a), acc, -1); });
       } else {
         cover(faces, gain_.data(), -1);
       }

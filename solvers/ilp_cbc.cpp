@@ -125,36 +125,40 @@ std::string run_cbc(const Problem& p, const CoverModel& model_data, const CoverS
   for (int k = 0; k < ny; ++k) start[n + k] = s.count(FaceId(faces[k])) > 0 ? 1.0 : 0.0;
   const double budget = std::max(0.01, term.remaining());
   // The child gets its budget plus a small grace for its final report.
-  return run_in_child(term, term.time_limit() + 0.2, [&](const ReportHandler::Send& send) {
-           CbcModel model(solver);
-           CbcMain0(model);
-           model.setLogLevel(0);
-           model.messageHandler()->setLogLevel(0);
-           model.solver()->messageHandler()->setLogLevel(0);
-           if (auto* clp = dynamic_cast<OsiClpSolverInterface*>(model.solver())) clp->getModelPtr()->setLogLevel(0);
-           model.setBestSolution(start.data(), ncols, s.cost(), true);
-           ReportHandler handler(send, n);
-           model.passInEventHandler(&handler);
-           const std::string log_level = fmt::format("{}", log);
-           const std::string seconds = fmt::format("{}", budget);
-           const std::string seed = fmt::format("{}", static_cast<int>(p.seed % 1000000));
-           const std::string thread_count = fmt::format("{}", threads);
-           const char* argv[] = {"vpbench-cbc", "-log", log_level.c_str(), "-slog", log_level.c_str(),
-                                 "-seconds", seconds.c_str(), "-randomCbcSeed", seed.c_str(), "-threads",
-                                 thread_count.c_str(), "-solve", "-quit"};
-           // The LP relaxation first: its value is a valid bound even when the
-           // deadline comes before CBC's root cuts report one (large
-           // partial-cover models); CBC then starts from this basis.
-           model.solver()->initialSolve();
-           if (model.solver()->isProvenOptimal()) {
-             send(fmt::format("B {}\n", model.solver()->getObjValue()));
-             send(multiplier_line(model.solver()->getRowPrice(), static_cast<int>(faces.size()), model_data.partial));
-           }
-           CbcMain1(static_cast<int>(std::size(argv)), argv, model);
-           handler.send_incumbent(model);
-           send(fmt::format("B {}\nF {} {}\n", model.getBestPossibleObjValue(), model.isProvenOptimal() ? 1 : 0,
-                            model.getNodeCount()));
-         })
+  return run_in_child(
+             term, term.time_limit() + 0.2,
+             [&](const ReportHandler::Send& send) {
+               CbcModel model(solver);
+               CbcMain0(model);
+               model.setLogLevel(0);
+               model.messageHandler()->setLogLevel(0);
+               model.solver()->messageHandler()->setLogLevel(0);
+               if (auto* clp = dynamic_cast<OsiClpSolverInterface*>(model.solver())) clp->getModelPtr()->setLogLevel(0);
+               model.setBestSolution(start.data(), ncols, s.cost(), true);
+               ReportHandler handler(send, n);
+               model.passInEventHandler(&handler);
+               const std::string log_level = fmt::format("{}", log);
+               const std::string seconds = fmt::format("{}", budget);
+               const std::string seed = fmt::format("{}", static_cast<int>(p.seed % 1000000));
+               const std::string thread_count = fmt::format("{}", threads);
+               const char* argv[] = {
+                   "vpbench-cbc",   "-log",           log_level.c_str(), "-slog",    log_level.c_str(),    "-seconds",
+                   seconds.c_str(), "-randomCbcSeed", seed.c_str(),      "-threads", thread_count.c_str(), "-solve",
+                   "-quit"};
+               // The LP relaxation first: its value is a valid bound even when the
+               // deadline comes before CBC's root cuts report one (large
+               // partial-cover models); CBC then starts from this basis.
+               model.solver()->initialSolve();
+               if (model.solver()->isProvenOptimal()) {
+                 send(fmt::format("B {}\n", model.solver()->getObjValue()));
+                 send(multiplier_line(model.solver()->getRowPrice(), static_cast<int>(faces.size()),
+                                      model_data.partial));
+               }
+               CbcMain1(static_cast<int>(std::size(argv)), argv, model);
+               handler.send_incumbent(model);
+               send(fmt::format("B {}\nF {} {}\n", model.getBestPossibleObjValue(), model.isProvenOptimal() ? 1 : 0,
+                                model.getNodeCount()));
+             })
       .output;
 }
 

@@ -38,7 +38,8 @@ class LambdaGreedy final : public Solver {
  public:
   SolverResult solve(const Problem& p, const ParamSet& params, const Termination&, Progress& progress) override {
     double lambda = params.get_real("lambda");
-    return run_sequence(p, params, progress, [&](std::size_t) { return lambda; }, "lambda-greedy");
+    return run_sequence(
+        p, params, progress, [&](std::size_t) { return lambda; }, "lambda-greedy");
   }
 };
 
@@ -46,8 +47,8 @@ class AlternatingLambda final : public Solver {
  public:
   SolverResult solve(const Problem& p, const ParamSet& params, const Termination&, Progress& progress) override {
     double lambda = params.get_real("lambda");
-    return run_sequence(p, params, progress, [&](std::size_t step) { return step % 2 == 0 ? 0.0 : lambda; },
-                        "alternating-lambda");
+    return run_sequence(
+        p, params, progress, [&](std::size_t step) { return step % 2 == 0 ? 0.0 : lambda; }, "alternating-lambda");
   }
 };
 }  // namespace

@@ -48,7 +48,7 @@ class Rwls {
         covered_ += inst_.face_weight[i];
         remove_uncovered(static_cast<std::int32_t>(i));
         for (ViewId k : inst_.views_of(f)) score_[k.index()] -= wa;  // no longer a gain for anyone
-        score_[j] -= wa;                                            // now j's sole-cover loss
+        score_[j] -= wa;                                             // now j's sole-cover loss
       } else if (count_[i] == 1) {
         for (ViewId k : inst_.views_of(f))
           if (selected_[k.index()] && k.value() != j) score_[k.index()] += wa;  // no longer sole cover
@@ -88,7 +88,8 @@ class Rwls {
   std::int32_t best_selected(std::int32_t tabu) const {
     std::int32_t best = -1;
     for (std::size_t j = 0; j < selected_.size(); ++j)
-      if (selected_[j] && static_cast<std::int32_t>(j) != tabu && better(static_cast<std::int32_t>(j), best)) best = static_cast<std::int32_t>(j);
+      if (selected_[j] && static_cast<std::int32_t>(j) != tabu && better(static_cast<std::int32_t>(j), best))
+        best = static_cast<std::int32_t>(j);
     return best;
   }
   std::int32_t best_adder(std::int32_t face, std::int32_t tabu) const {
@@ -196,12 +197,13 @@ class LocalSearch final : public Solver {
 }  // namespace
 
 SolverEntry local_search_entry() {
-  SolverInfo info{"local-search",
-                  "row-weighting local search (RWLS) from greedy: weighted scores, time-stamp ties, tabu on the last "
-                  "move; cost-weighted scores for weighted and partial cover; anytime until the time or iteration limit",
-                  "Gao, Weise & Li 2015 (RWLS)",
-                  {},
-                  {.anytime = true, .stochastic = true, .reduces = true}};
+  SolverInfo info{
+      "local-search",
+      "row-weighting local search (RWLS) from greedy: weighted scores, time-stamp ties, tabu on the last "
+      "move; cost-weighted scores for weighted and partial cover; anytime until the time or iteration limit",
+      "Gao, Weise & Li 2015 (RWLS)",
+      {},
+      {.anytime = true, .stochastic = true, .reduces = true}};
   return {info, [] { return std::make_unique<LocalSearch>(); }};
 }
 

@@ -81,9 +81,12 @@ class CoverLp final : public Ipopt::TNLP {
   bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
     for (Index j = 0; j < n; ++j) xl[j] = 0, xu[j] = 1;
     for (Index i = 0; i < m; ++i) {
-      if (!partial_) gl[i] = 1, gu[i] = 2e19;
-      else if (i < static_cast<Index>(rows_.size())) gl[i] = -2e19, gu[i] = 0;
-      else gl[i] = p_.required - left_out_, gu[i] = 2e19;
+      if (!partial_)
+        gl[i] = 1, gu[i] = 2e19;
+      else if (i < static_cast<Index>(rows_.size()))
+        gl[i] = -2e19, gu[i] = 0;
+      else
+        gl[i] = p_.required - left_out_, gu[i] = 2e19;
     }
     return true;
   }
@@ -156,8 +159,7 @@ class CoverLp final : public Ipopt::TNLP {
     } else {
       double q = std::abs(lambda_.back());
       lb = q * (p_.required - left_out_);
-      for (std::size_t k = 0; k < rows_.size(); ++k)
-        lb -= std::max(0.0, q * inst.face_weight[rows_[k]] - u[rows_[k]]);
+      for (std::size_t k = 0; k < rows_.size(); ++k) lb -= std::max(0.0, q * inst.face_weight[rows_[k]] - u[rows_[k]]);
     }
     for (std::size_t j = 0; j < inst.num_views(); ++j) {
       double s = 0;
@@ -202,8 +204,8 @@ struct LpFrame {
   std::vector<double> x, u;
 
   std::string encode() const {
-    std::vector<double> out = {0, static_cast<double>(complete), static_cast<double>(ipopt_status), objective, bound,
-                               static_cast<double>(rounds.size())};
+    std::vector<double> out = {0,     static_cast<double>(complete),     static_cast<double>(ipopt_status), objective,
+                               bound, static_cast<double>(rounds.size())};
     for (const auto& r : rounds) out.insert(out.end(), {r.rows, r.seconds, r.ipopt_status, r.objective});
     out.insert(out.end(), x.begin(), x.end());
     out.insert(out.end(), u.begin(), u.end());
@@ -261,7 +263,8 @@ void configure_ipopt(Ipopt::IpoptApplication& app, const ParamSet& params) {
   // No ipopt.opt from the working directory: a run depends only on its
   // parameters, which the solution file records.
   std::istringstream no_options_file;
-  if (app.Initialize(no_options_file) != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt initialisation failed");
+  if (app.Initialize(no_options_file) != Ipopt::Solve_Succeeded)
+    throw std::runtime_error("Ipopt initialisation failed");
 }
 
 // Row generation (lazy constraints): solve the LP over a subset of the
@@ -309,8 +312,10 @@ class RowGeneration {
       if (in_[f]) continue;
       double c = 0;
       for (ViewId v : inst.views_of(FaceId(f))) c += x[v.index()];
-      if (c < 1 - 1e-6) violated.emplace_back(c, f);
-      else if (c < near_coverage_) near.emplace_back(c, f);
+      if (c < 1 - 1e-6)
+        violated.emplace_back(c, f);
+      else if (c < near_coverage_)
+        near.emplace_back(c, f);
     }
     if (violated.empty()) return false;
     if (violated.size() < rows_.size() / few_) violated.insert(violated.end(), near.begin(), near.end());
@@ -354,8 +359,8 @@ void solve_lp_by_rows(const Problem& p, const ParamSet& params, const Terminatio
     }
     if (!lp->x().empty()) frame.x = lp->x();
     frame.x.resize(p.inst.num_views(), 0.0);
-    frame.rounds.push_back({static_cast<double>(gen.rows().size()), term.elapsed() - t0, static_cast<double>(st),
-                            lp->objective()});
+    frame.rounds.push_back(
+        {static_cast<double>(gen.rows().size()), term.elapsed() - t0, static_cast<double>(st), lp->objective()});
     frame.ipopt_status = static_cast<int>(st);
     frame.objective = lp->objective();
     frame.complete = solved && !gen.extend(frame.x);
@@ -373,7 +378,7 @@ struct Rounded {
 // each completed greedily and pruned; the best cover, or none when the
 // target cannot be met.
 std::optional<Rounded> round_lp_point(const Problem& p, const ParamSet& params, const Termination& term,
-                                                  const std::vector<double>& x, double bound, Progress& progress) {
+                                      const std::vector<double>& x, double bound, Progress& progress) {
   const Instance& inst = p.inst;
   const double alpha = params.get_real("alpha");
   const std::int64_t rounds = params.get_int("rounds");
@@ -443,9 +448,10 @@ class LpIpopt final : public Solver {
     const bool have_bound = bound > 0;
     if (have_bound && integral_costs(inst)) bound = std::ceil(bound - 1e-6);
     if (have_bound)
-      progress.bound(bound, std::isfinite(lp_objective)
-                                ? fmt::format("LP (Ipopt status {}, objective {:.6g})", frame.ipopt_status, lp_objective)
-                                : fmt::format("LP over {} rounds of rows, not complete", lp_rounds.size()));
+      progress.bound(bound,
+                     std::isfinite(lp_objective)
+                         ? fmt::format("LP (Ipopt status {}, objective {:.6g})", frame.ipopt_status, lp_objective)
+                         : fmt::format("LP over {} rounds of rows, not complete", lp_rounds.size()));
     r.extra["lp_objective"] = std::isfinite(lp_objective) ? nlohmann::json(lp_objective) : nlohmann::json(nullptr);
     r.extra["ipopt_status"] = frame.ipopt_status;
     r.extra["lp_rounds"] = lp_rounds;
@@ -465,26 +471,27 @@ class LpIpopt final : public Solver {
     if (have_bound) r.lower_bound = std::min(bound, best_cost);
     if (r.multipliers.size() != inst.num_faces()) r.multipliers.clear();
     r.status = have_bound && best_cost <= bound + 1e-9 ? SolveStatus::Optimal
-               : term.timed_out()                       ? SolveStatus::TimeLimit
-                                                        : SolveStatus::Feasible;
+               : term.timed_out()                      ? SolveStatus::TimeLimit
+                                                       : SolveStatus::Feasible;
     return r;
   }
 };
 }  // namespace
 
 SolverEntry lp_ipopt_entry() {
-  SolverInfo info{"lp-ipopt",
-                  "LP relaxation by Ipopt (partial-cover form for rcc < 1) with row generation, a weak-duality lower "
-                  "bound from its multipliers, randomized rounding with greedy completion and redundancy removal",
-                  "Raghavan & Thompson 1987 (randomized rounding); Waechter & Biegler 2006 (Ipopt); Dantzig, Fulkerson & "
-                  "Johnson 1954 (row generation)",
-                  {{"rounds", ParamType::Int, "200", 1, 1e9, "rounding repetitions"},
-                   {"alpha", ParamType::Real, "1", 0.01, 100, "scale of the selection probabilities alpha * x_j"},
-                   {"tol", ParamType::Real, "1e-8", 1e-12, 1e-2, "Ipopt convergence tolerance"},
-                   {"rows", ParamType::Int, "1000", 0, 1e9,
-                    "coverage rows of the first LP (fewest views first; rows it violates are added); 0 = all"},
-                   {"log", ParamType::Int, "0", 0, 12, "Ipopt print level (0 = silent)"}},
-                  {.lower_bound = true, .stochastic = true, .reduces = true}};
+  SolverInfo info{
+      "lp-ipopt",
+      "LP relaxation by Ipopt (partial-cover form for rcc < 1) with row generation, a weak-duality lower "
+      "bound from its multipliers, randomized rounding with greedy completion and redundancy removal",
+      "Raghavan & Thompson 1987 (randomized rounding); Waechter & Biegler 2006 (Ipopt); Dantzig, Fulkerson & "
+      "Johnson 1954 (row generation)",
+      {{"rounds", ParamType::Int, "200", 1, 1e9, "rounding repetitions"},
+       {"alpha", ParamType::Real, "1", 0.01, 100, "scale of the selection probabilities alpha * x_j"},
+       {"tol", ParamType::Real, "1e-8", 1e-12, 1e-2, "Ipopt convergence tolerance"},
+       {"rows", ParamType::Int, "1000", 0, 1e9,
+        "coverage rows of the first LP (fewest views first; rows it violates are added); 0 = all"},
+       {"log", ParamType::Int, "0", 0, 12, "Ipopt print level (0 = silent)"}},
+      {.lower_bound = true, .stochastic = true, .reduces = true}};
   return {info, [] { return std::make_unique<LpIpopt>(); }};
 }
 

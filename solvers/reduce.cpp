@@ -14,7 +14,7 @@ namespace vp {
 Reduction identity_reduction(const Instance&) { return {}; }
 
 namespace {
-constexpr std::int64_t kDominanceBudget = 20'000'000;  // element comparisons per list-based pass
+constexpr std::int64_t kDominanceBudget = 20'000'000;         // element comparisons per list-based pass
 constexpr std::size_t kBitsetBytes = std::size_t(512) << 20;  // complete passes up to this much bitset memory
 
 // A family of sorted integer lists in one array (CSR): rows of view ids, or
@@ -40,7 +40,8 @@ Lists transpose(const Lists& lists, std::size_t n) {
   t.items.resize(lists.items.size());
   std::vector<std::int64_t> at(t.offsets.begin(), t.offsets.end() - 1);
   for (std::size_t r = 0; r < lists.size(); ++r)
-    for (auto x : lists[r]) t.items[static_cast<std::size_t>(at[static_cast<std::size_t>(x)]++)] = static_cast<std::int32_t>(r);
+    for (auto x : lists[r])
+      t.items[static_cast<std::size_t>(at[static_cast<std::size_t>(x)]++)] = static_cast<std::int32_t>(r);
   return t;
 }
 
@@ -280,10 +281,11 @@ Reduction reduce_instance(const Instance& inst, double rcc) {
     red.reduced = std::move(next.reduced);
   }
   red.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  red.summary = fmt::format("{} coverable faces merged into {} distinct rows, {} dominated rows and {} dominated "
-                            "columns removed{}",
-                            inst.num_coverable(), red.stats.rows_merged, red.stats.rows_dominated,
-                            red.stats.cols_dominated, red.stats.complete ? "" : " (dominance stopped by its budget)");
+  red.summary = fmt::format(
+      "{} coverable faces merged into {} distinct rows, {} dominated rows and {} dominated "
+      "columns removed{}",
+      inst.num_coverable(), red.stats.rows_merged, red.stats.rows_dominated, red.stats.cols_dominated,
+      red.stats.complete ? "" : " (dominance stopped by its budget)");
   red.reduced->name = inst.name + " (reduced)";
   return red;
 }

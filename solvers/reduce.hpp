@@ -25,13 +25,13 @@ struct ReductionStats {
   std::size_t views = 0, coverable_faces = 0;  // before
   std::size_t rows_merged = 0;                 // distinct rows after merging identical ones
   std::size_t rows_dominated = 0, cols_dominated = 0, cols_empty = 0;
-  bool complete = true;                        // false: a work budget stopped a dominance pass
+  bool complete = true;  // false: a work budget stopped a dominance pass
   double seconds = 0;
 };
 
 struct Reduction {
-  std::unique_ptr<Instance> reduced;  // null: the identity (solve the original)
-  std::vector<ViewId> view_map;       // reduced view -> original view
+  std::unique_ptr<Instance> reduced;      // null: the identity (solve the original)
+  std::vector<ViewId> view_map;           // reduced view -> original view
   std::vector<std::int32_t> row_of_face;  // original face -> reduced face, -1 when dropped
   ReductionStats stats;
   std::string summary;

@@ -34,9 +34,9 @@ struct RunField {
   const char* flag;  // the long option, "--time-limit"
   const char* help;
   RunMember member;
-  bool negated = false;   // a flag that sets a true-by-default member to false ("--no-reduce")
+  bool negated = false;  // a flag that sets a true-by-default member to false ("--no-reduce")
   bool required = false;
-  bool always = false;    // to_argv writes it even at its default (command lines that say what ran)
+  bool always = false;  // to_argv writes it even at its default (command lines that say what ran)
 };
 
 const std::vector<RunField>& run_fields();

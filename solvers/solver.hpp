@@ -76,16 +76,16 @@ class Termination {
  public:
   Termination(double time_limit_s, std::int64_t iteration_limit = -1, double target_objective = -1,
               const std::atomic<bool>* external_stop = nullptr);
-  bool stop() const;                        // time is up or an external stop
+  bool stop() const;  // time is up or an external stop
   bool iteration_exhausted(std::int64_t it) const { return iteration_limit_ >= 0 && it >= iteration_limit_; }
   // Every limit at once, for an anytime loop at iteration `it` whose best
   // objective so far is `best`: time, Ctrl-C, iterations, target.
   bool done(std::int64_t it, double best) const { return stop() || iteration_exhausted(it) || target_reached(best); }
   bool target_reached(double objective) const { return target_ >= 0 && objective <= target_ + 1e-9; }
   double elapsed() const;
-  double remaining() const;                 // seconds, >= 0
+  double remaining() const;  // seconds, >= 0
   double time_limit() const { return time_limit_; }
-  bool timed_out() const;                   // stop() because of the clock
+  bool timed_out() const;  // stop() because of the clock
   std::int64_t iteration_limit() const { return iteration_limit_; }
   const std::atomic<bool>* external() const { return external_; }
 
@@ -102,11 +102,11 @@ class Termination {
 struct Problem {
   const Instance& inst;
   double rcc = 1.0;
-  double required = 0;      // rcc * coverable weight, less the tolerance of verify
+  double required = 0;  // rcc * coverable weight, less the tolerance of verify
   std::uint64_t seed = 1;
-  bool verbose = false;     // progress lines on stderr
-  std::string load_model;   // RL agents: trained weights to start from
-  std::string save_model;   // RL agents: where to save the trained weights
+  bool verbose = false;    // progress lines on stderr
+  std::string load_model;  // RL agents: trained weights to start from
+  std::string save_model;  // RL agents: where to save the trained weights
 };
 
 // Anytime progress: the (time, best objective, bound) trace and a progress table
@@ -137,7 +137,7 @@ class Progress {
 
 struct SolverResult {
   SolveStatus status = SolveStatus::Error;
-  std::vector<ViewId> selected;          // in selection order
+  std::vector<ViewId> selected;  // in selection order
   std::optional<double> lower_bound;
   // Lagrangian multipliers u >= 0 by face of the solver's instance (empty:
   // none) that certify lower_bound or part of it (solution.hpp,

@@ -37,16 +37,19 @@ using test::vpbench;
 std::string tiny_campaign(const std::string& extra = "") {
   return std::string(R"({"format": "vpbench-campaign/1", "name": "tiny",
     "instances": [{"scene": "cube", "views": "sphere:40"},
-                  {"file": ")") + VPBENCH_SOURCE_DIR + R"(/instances/cube-sphere12.vpi", "name": "cube12"}],
+                  {"file": ")") +
+         VPBENCH_SOURCE_DIR + R"(/instances/cube-sphere12.vpi", "name": "cube12"}],
     "solvers": [{"solver": "greedy"}, {"solver": "lambda-greedy", "params": {"lambda": 1}}, {"solver": "annealing"}],
-    "rcc": 1.0, "seeds": [1, 2], "time_limit": 0.3)" + extra + "}";
+    "rcc": 1.0, "seeds": [1, 2], "time_limit": 0.3)" +
+         extra + "}";
 }
 
 // The deterministic campaign of the kill/resume and emit/merge tests.
 std::string det_campaign() {
   return std::string(R"({"format": "vpbench-campaign/1", "name": "det",
     "instances": [{"scene": "cube", "views": "sphere:40"}, {"scene": "sphere", "views": "sphere:30"},
-                  {"file": ")") + VPBENCH_SOURCE_DIR + R"(/instances/cube-sphere12.vpi", "name": "cube12"}],
+                  {"file": ")") +
+         VPBENCH_SOURCE_DIR + R"(/instances/cube-sphere12.vpi", "name": "cube12"}],
     "solvers": [{"solver": "greedy"}, {"solver": "lambda-greedy", "params": {"lambda": [0, 1, 2]}},
                 {"solver": "ilp-cbc"}],
     "rcc": {"from": 0.96, "to": 1.0, "step": 0.02}, "seeds": 1, "time_limit": 20})";
@@ -188,8 +191,8 @@ TEST(Campaign, TinyCampaignEndToEnd) {
     EXPECT_GT(r["memory_peak_mb"].get<double>(), 0);
     ASSERT_TRUE(r["solution"].is_string());
     // The recorded objective is the verifier's, recomputed here again.
-    std::string inst_path = r["instance"] == "cube12" ? std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi"
-                                                      : "";
+    std::string inst_path =
+        r["instance"] == "cube12" ? std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi" : "";
     if (inst_path.empty())
       for (const auto& e : fs::directory_iterator(d / "out" / "cache")) inst_path = e.path().string();
     Instance inst = read_instance(inst_path);
@@ -199,7 +202,8 @@ TEST(Campaign, TinyCampaignEndToEnd) {
     EXPECT_TRUE(v.ok);
     EXPECT_DOUBLE_EQ(v.objective, r["objective"].get<double>());
     EXPECT_EQ(sol.seed, r["seed"].get<std::uint64_t>());
-    if (r["solver"] == "annealing") annealing_seeds.insert({r["instance"].get<std::string>(), r["seed"].get<std::uint64_t>()});
+    if (r["solver"] == "annealing")
+      annealing_seeds.insert({r["instance"].get<std::string>(), r["seed"].get<std::uint64_t>()});
   }
   EXPECT_EQ(annealing_seeds.size(), 4u);
   // Extraction happened once and is cached.
@@ -242,8 +246,7 @@ TEST(Campaign, UnitCostsSolveACopyWithEveryCostOne) {
   EXPECT_EQ(c.instances[1].name, "tiny_unicost");
   EXPECT_NE(c.instances[0].key, c.instances[1].key);
   std::map<std::pair<std::string, std::string>, json> rec;
-  for (const auto& r : recs)
-    rec[{r["instance"].get<std::string>(), r["solver"].get<std::string>()}] = r;
+  for (const auto& r : recs) rec[{r["instance"].get<std::string>(), r["solver"].get<std::string>()}] = r;
   ASSERT_EQ(rec.size(), 4u);
   auto at = [&](const std::string& instance, const std::string& solver) { return rec[{instance, solver}]; };
   EXPECT_EQ(at("weighted", "ilp-cbc")["status"], "OPTIMAL");
@@ -335,7 +338,8 @@ TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
   ASSERT_EQ(recs3.size(), 8u);
   for (const auto& r : recs3) EXPECT_EQ(r["status"], "MEMORY") << r.dump();
   // The report lists the failures.
-  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"), 0);
+  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"),
+            0);
   EXPECT_NE(read_text(d / "rep" / "report.md").find("| CRASH | terminated by signal 6"), std::string::npos);
 }
 
@@ -403,10 +407,24 @@ TEST(Campaign, EmittedJobsThroughParallelMergeToTheDirectRun) {
 
 TEST(Campaign, MergeRejectsDuplicatesAndMixedVersions) {
   auto d = temp_dir();
-  json a = {{"format", "vpbench-record/1"}, {"run_id", "aaaa"}, {"commit", "c1"}, {"campaign_hash", "h"},
-            {"instance", "cube"}, {"solver", "greedy"}, {"label", "greedy"}, {"status", "FEASIBLE"}, {"rcc", 1.0},
-            {"seed", 1}, {"objective", 5.0}, {"views", 5}, {"coverage", 1.0}, {"lower_bound", nullptr},
-            {"time_s", 0.1}, {"time_to_best_s", 0.1}, {"wall_s", 0.2}, {"solution", "solutions/aaaa.json"}};
+  json a = {{"format", "vpbench-record/1"},
+            {"run_id", "aaaa"},
+            {"commit", "c1"},
+            {"campaign_hash", "h"},
+            {"instance", "cube"},
+            {"solver", "greedy"},
+            {"label", "greedy"},
+            {"status", "FEASIBLE"},
+            {"rcc", 1.0},
+            {"seed", 1},
+            {"objective", 5.0},
+            {"views", 5},
+            {"coverage", 1.0},
+            {"lower_bound", nullptr},
+            {"time_s", 0.1},
+            {"time_to_best_s", 0.1},
+            {"wall_s", 0.2},
+            {"solution", "solutions/aaaa.json"}};
   json b = a;
   b["run_id"] = "bbbb";
   write_text(d / "1.jsonl", a.dump() + "\n");
@@ -455,7 +473,8 @@ namespace {
 TEST(Campaign, TourStageRecordsLengthAndCoveragePerMetre) {
   auto d = test::temp_dir();
   auto recs = compare_records(d, std::string(R"({"format": "vpbench-campaign/1", "name": "tours",
-    "instances": [{"file": ")") + VPBENCH_SOURCE_DIR + R"(/instances/knot-small-sphere40.vpi", "name": "knot40"}],
+    "instances": [{"file": ")") + VPBENCH_SOURCE_DIR +
+                                     R"(/instances/knot-small-sphere40.vpi", "name": "knot40"}],
     "solvers": [{"solver": "greedy"}, {"solver": "lambda-greedy"}], "rcc": 0.95, "time_limit": 5,
     "tour": {"robots": 2, "budget": 30, "metres_per_unit": 1}})");
   ASSERT_EQ(recs.size(), 2u);
@@ -471,7 +490,8 @@ TEST(Campaign, TourStageRecordsLengthAndCoveragePerMetre) {
     EXPECT_LE(t["coverage_within_budget"].get<double>(), t["final_coverage"].get<double>());
     EXPECT_TRUE(fs::exists(d / "out" / t["file"].get<std::string>()));
   }
-  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"), 0);
+  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"),
+            0);
   EXPECT_NE(test::read_text(d / "rep" / "report.md").find("## Tours"), std::string::npos);
   // A bad tour setting is refused when the campaign is read.
   test::write_text(d / "bad.json", R"({"format": "vpbench-campaign/1", "name": "x", "instances": [{"scene": "cube"}],
@@ -488,7 +508,8 @@ namespace {
 TEST(Campaign, RlBestDuringTrainingIsVerifiedAndReported) {
   auto d = test::temp_dir();
   const auto recs = compare_records(d, std::string(R"({"format": "vpbench-campaign/1", "name": "rl",
-    "instances": [{"file": ")") + VPBENCH_SOURCE_DIR + R"(/instances/knot-small-sphere40.vpi", "name": "knot40"}],
+    "instances": [{"file": ")") + VPBENCH_SOURCE_DIR +
+                                           R"(/instances/knot-small-sphere40.vpi", "name": "knot40"}],
     "solvers": [{"solver": "greedy"}, {"solver": "rl-sarsa", "params": {"episodes": 300}}], "rcc": 0.99, "time_limit": 10})");
   double greedy = 0, best = 0;
   for (const auto& r : recs) {
@@ -500,7 +521,8 @@ TEST(Campaign, RlBestDuringTrainingIsVerifiedAndReported) {
   }
   EXPECT_GT(best, 0);
   EXPECT_LE(best, greedy);  // Kaba: at least as good as greedy
-  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"), 0);
+  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"),
+            0);
   EXPECT_NE(test::read_text(d / "rep" / "report.md").find("| rl-sarsa (best in training) |"), std::string::npos);
 }
 

@@ -44,7 +44,8 @@ TEST(Cli, SceneExtractInfoConvertSolveVerify) {
   EXPECT_NE(info.out.find("coverable"), std::string::npos);
   ASSERT_EQ(vpbench("convert " + p("knot.vpi") + " " + p("knot.scp") + " --to orlib", d).status, 0);
   ASSERT_EQ(vpbench("convert " + p("knot.scp") + " " + p("back.vpi") + " --to vpi", d).status, 0);
-  auto s = vpbench("solve " + p("knot.vpi") + " --solver lambda-greedy --param lambda=1 --rcc 0.99 -o " + p("l.json"), d);
+  auto s =
+      vpbench("solve " + p("knot.vpi") + " --solver lambda-greedy --param lambda=1 --rcc 0.99 -o " + p("l.json"), d);
   ASSERT_EQ(s.status, 0) << s.out;
   auto v = vpbench("verify " + p("knot.vpi") + " " + p("l.json"), d);
   EXPECT_EQ(v.status, 0) << v.out;

@@ -60,7 +60,8 @@ TEST(Determinism, CampaignRecordsAreByteIdenticalForOneAndTwoJobs) {
   auto d = temp_dir();
   write_text(d / "c.json", std::string(R"({"format": "vpbench-campaign/1", "name": "repro",
     "instances": [{"scene": "cube", "views": "sphere:40"},
-                  {"file": ")") + shipped("knot-small-sphere40.vpi") + R"(", "name": "knot40"}],
+                  {"file": ")") +
+                               shipped("knot-small-sphere40.vpi") + R"(", "name": "knot40"}],
     "solvers": [{"solver": "greedy"}, {"solver": "annealing"}, {"solver": "local-search"},
                 {"solver": "rl-sarsa", "params": {"episodes": 200}}],
     "rcc": [0.99, 1.0], "seeds": [1, 2], "iteration_limit": 300, "time_limit": 60})");

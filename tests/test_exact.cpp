@@ -134,8 +134,8 @@ TEST(Exact, EqualsEnumerationOnRandomInstances) {
       if (unit) methods.push_back("method=sat");
       for (const auto& m : methods) {
         const Solution s = run_exact(inst, rcc, 30, {m, "warm_share=0"});
-        EXPECT_EQ(s.status, SolveStatus::Optimal) << "trial " << trial << " rcc " << rcc << " " << m << " "
-                                                  << s.extra.dump();
+        EXPECT_EQ(s.status, SolveStatus::Optimal)
+            << "trial " << trial << " rcc " << rcc << " " << m << " " << s.extra.dump();
         EXPECT_NEAR(s.objective, opt, 1e-9) << "trial " << trial << " rcc " << rcc << " " << m;
         const Verdict v = verify(inst, s);
         EXPECT_TRUE(v.ok) << "trial " << trial << " " << m << ": " << (v.problems.empty() ? "" : v.problems[0]);

@@ -29,16 +29,16 @@ namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
 
 TEST(Explore, EachVisibilityConstraintOnHandPlacedPoints) {
-  CameraModel cam;  // fov 90, near 1, far 30, incidence 70
+  CameraModel cam;             // fov 90, near 1, far 30, incidence 70
   Pose h{Vec3::Zero(), 0, 0};  // looking along +x
   EXPECT_TRUE(in_view(cam, h, Vec3(10, 0, 0)));
-  EXPECT_TRUE(in_view(cam, h, Vec3(10, 9.9, 0)));     // azimuth 44.7 deg
-  EXPECT_FALSE(in_view(cam, h, Vec3(10, 10.2, 0)));   // azimuth 45.6 deg: eq. (1)
-  EXPECT_FALSE(in_view(cam, h, Vec3(10, 0, 10.2)));   // elevation beyond fov / 2: eq. (1)
-  EXPECT_FALSE(in_view(cam, h, Vec3(-10, 0, 0)));     // behind
-  EXPECT_FALSE(in_view(cam, h, Vec3(30.5, 0, 0)));    // resolution: eq. (2)
-  EXPECT_FALSE(in_view(cam, h, Vec3(0.5, 0, 0)));     // focus: eq. (3)
-  Pose up{Vec3::Zero(), 30 * kPi / 180, 0};           // tilted up 30 deg
+  EXPECT_TRUE(in_view(cam, h, Vec3(10, 9.9, 0)));    // azimuth 44.7 deg
+  EXPECT_FALSE(in_view(cam, h, Vec3(10, 10.2, 0)));  // azimuth 45.6 deg: eq. (1)
+  EXPECT_FALSE(in_view(cam, h, Vec3(10, 0, 10.2)));  // elevation beyond fov / 2: eq. (1)
+  EXPECT_FALSE(in_view(cam, h, Vec3(-10, 0, 0)));    // behind
+  EXPECT_FALSE(in_view(cam, h, Vec3(30.5, 0, 0)));   // resolution: eq. (2)
+  EXPECT_FALSE(in_view(cam, h, Vec3(0.5, 0, 0)));    // focus: eq. (3)
+  Pose up{Vec3::Zero(), 30 * kPi / 180, 0};          // tilted up 30 deg
   EXPECT_TRUE(in_view(cam, up, Vec3(10, 0, 10.2)));
   // Angle of incidence, eq. (4), and occlusion through the scene.
   std::vector<Vec3> pts{Vec3(10, 0, 0), Vec3(10, 3, 0), Vec3(10, -3, 0)};
@@ -123,7 +123,8 @@ TEST(Explore, DescriptorCountersOnATwoVoxelScene) {
   SensedScene s(pts, nrm, 4.0, cam);
   s.grid = VoxelGrid::around(box, 4.0, 0.0);  // exactly 3 x 1 x 1 voxels
   s.in_voxel.assign(s.grid.count(), {});
-  for (std::uint32_t i = 0; i < pts.size(); ++i) s.in_voxel[static_cast<std::size_t>(s.grid.locate(pts[i]))].push_back(i);
+  for (std::uint32_t i = 0; i < pts.size(); ++i)
+    s.in_voxel[static_cast<std::size_t>(s.grid.locate(pts[i]))].push_back(i);
   s.occupied.assign(s.grid.count(), 0);
   Descriptor d(s.grid, 45);
   EXPECT_EQ(d.bins(), 32);
@@ -136,8 +137,8 @@ TEST(Explore, DescriptorCountersOnATwoVoxelScene) {
   int bA = d.bin(h.t - s.grid.centre(A)), bB = d.bin(h.t - s.grid.centre(B));
   EXPECT_EQ(d.F(B, bB), 4u);  // all four seen at once
   EXPECT_EQ(d.F(A, bA), 0u);
-  EXPECT_EQ(d.T(A, bA), 4u);  // four rays crossed A completely
-  EXPECT_EQ(d.T(B, bB), 0u);  // the points' own voxel is not penetrated
+  EXPECT_EQ(d.T(A, bA), 4u);                               // four rays crossed A completely
+  EXPECT_EQ(d.T(B, bB), 0u);                               // the points' own voxel is not penetrated
   EXPECT_EQ(d.T(C0, d.bin(h.t - s.grid.centre(C0))), 0u);  // the camera's voxel
   EXPECT_EQ(d.O(A, bA), 1u);
   EXPECT_EQ(d.O(B, bB), 1u);
@@ -207,9 +208,10 @@ TEST(Explore, BalReaderOnRealAndMalformedFiles) {
 
 TEST(Explore, PlyPointCloudsAreReadWithTheirNormals) {
   auto d = test::temp_dir();
-  test::write_text(d / "pts.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                                  "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
-                                  "end_header\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 2 3 1 0 0\n");
+  test::write_text(d / "pts.ply",
+                   "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                   "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+                   "end_header\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 2 3 1 0 0\n");
   PointCloud pc = read_point_file((d / "pts.ply").string());
   ASSERT_EQ(pc.points.size(), 3u);
   EXPECT_NEAR((pc.points[2] - Vec3(0, 2, 3)).norm(), 0, 1e-6);
@@ -230,12 +232,14 @@ TEST(Explore, PcaAlignsATiltedPlane) {
   Eigen::Matrix3d R = (Eigen::AngleAxisd(0.6, Vec3(1, 2, 0.5).normalized())).toRotationMatrix();
   for (int k = 0; k < 2000; ++k) pc.points.push_back(R * Vec3(u(rng), 0.6 * u(rng), n(rng)) + Vec3(3, -2, 7));
   // A few points above the plane tell up from down (the "basement" rule).
-  for (int k = 0; k < 50; ++k) pc.points.push_back(R * Vec3(0.1 * u(rng), 0.1 * u(rng), 3 + 0.1 * u(rng)) + Vec3(3, -2, 7));
+  for (int k = 0; k < 50; ++k)
+    pc.points.push_back(R * Vec3(0.1 * u(rng), 0.1 * u(rng), 3 + 0.1 * u(rng)) + Vec3(3, -2, 7));
   pc.normals.assign(pc.points.size(), Vec3::Zero());
   pc.observers.assign(pc.points.size(), {});
   align_floor_pca(pc);
   double zz = 0;
-  for (int k = 0; k < 2000; ++k) zz += pc.points[static_cast<std::size_t>(k)].z() * pc.points[static_cast<std::size_t>(k)].z();
+  for (int k = 0; k < 2000; ++k)
+    zz += pc.points[static_cast<std::size_t>(k)].z() * pc.points[static_cast<std::size_t>(k)].z();
   EXPECT_LT(std::sqrt(zz / 2000), 0.2);  // the plane is now z ~ 0 (the bump shifts the mean a little)
   for (std::size_t k = 2000; k < pc.points.size(); ++k) EXPECT_GT(pc.points[k].z(), 1.5);  // up is up
   // With cameras, their mean up decides the sign.
@@ -248,7 +252,7 @@ TEST(Explore, PcaAlignsATiltedPlane) {
 // A symmetric scene: four facade walls facing a central square.
 ExploreScene square_scene(const ExploreSettings& s) {
   TriMesh m;
-  test::add_square(m, 2, 0.0, 40.0, false);                     // ground
+  test::add_square(m, 2, 0.0, 40.0, false);  // ground
   for (int axis = 0; axis < 2; ++axis)
     for (double side : {-1.0, 1.0}) test::add_square(m, axis, side * 25, 6.0, side > 0, Vec3(0, 0, 6));
   TriMesh walls;
@@ -314,8 +318,12 @@ TEST(Explore, StrategiesKeepTheirInvariantsOnASymmetricScene) {
 TEST(Explore, CoordinationHelpsOnTheCity) {
   auto d = test::temp_dir();
   std::string bin = VPBENCH_BINARY;
-  ASSERT_EQ(std::system((bin + " explore --scene city --density 0.2 --robots 3 --strategy all --budget 60 --seed 1 "
-                               "--no-plot -q -o " + (d / "sweep").string()).c_str()), 0);
+  ASSERT_EQ(std::system((bin +
+                         " explore --scene city --density 0.2 --robots 3 --strategy all --budget 60 --seed 1 "
+                         "--no-plot -q -o " +
+                         (d / "sweep").string())
+                            .c_str()),
+            0);
   std::map<std::string, double> f;
   for (const auto& line : [&] {
          std::vector<std::string> v;
@@ -337,7 +345,9 @@ TEST(Explore, SameSeedGivesTheSameFileThroughTheCli) {
   std::string bin = VPBENCH_BINARY;
   std::string a = (d / "a.json").string(), b = (d / "b.json").string();
   for (const auto& out : {a, b})
-    ASSERT_EQ(std::system((bin + " explore --scene city --density 0.2 --robots 2 --budget 100 --seed 3 -q -o " + out).c_str()), 0);
+    ASSERT_EQ(std::system(
+                  (bin + " explore --scene city --density 0.2 --robots 2 --budget 100 --seed 3 -q -o " + out).c_str()),
+              0);
   EXPECT_EQ(test::read_text(a), test::read_text(b));
   nlohmann::json j = parse_json(read_file(a), a);
   EXPECT_EQ(j["format"], "vpbench-explore/1");

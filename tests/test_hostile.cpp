@@ -30,7 +30,8 @@ TEST(Hostile, CampaignNamesThatWouldEscapeOrInjectAreRefused) {
   const fs::path dir = test::temp_dir() / "hostile-names";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  for (const char* file : {"campaign-newline-name.json", "campaign-escaping-name.json", "campaign-absolute-name.json"}) {
+  for (const char* file :
+       {"campaign-newline-name.json", "campaign-escaping-name.json", "campaign-absolute-name.json"}) {
     const auto [rc, err] = run_capture("compare " + bad(file) + " -o " + (dir / "out").string() + " --emit-slurm " +
                                        (dir / "job.sbatch").string());
     EXPECT_EQ(rc, 2) << file << ": " << err;
@@ -175,7 +176,8 @@ TEST(CliConventions, SuggestionsSeedsAndStdout) {
     EXPECT_NE(err.find("seed"), std::string::npos) << err;
   }
   const fs::path out = test::temp_dir() / "stdout-solution.json";
-  ASSERT_EQ(std::system((test::vpbench() + " solve " + inst + " --solver greedy -q -o - > " + out.string()).c_str()), 0);
+  ASSERT_EQ(std::system((test::vpbench() + " solve " + inst + " --solver greedy -q -o - > " + out.string()).c_str()),
+            0);
   EXPECT_NE(test::read_text(out).find("vpbench-solution/1"), std::string::npos);
   EXPECT_FALSE(fs::exists("-"));
 }

@@ -34,13 +34,15 @@ TEST(Limits, InstancesAboveTheMemoryLimitAreRefusedFromTheirCounts) {
 TEST(Limits, CliRefusesExtractionAboveTheLimitWithExitTwoAndNoOutput) {
   auto d = test::temp_dir();
   std::string out = (d / "x.vpi").string();
-  int st = std::system(("VPBENCH_MEMORY_LIMIT_MB=5 " + std::string(VPBENCH_BINARY) + " extract --scene knot -q -o " + out +
-                        " 2>" + (d / "err.txt").string()).c_str());
+  int st = std::system(("VPBENCH_MEMORY_LIMIT_MB=5 " + std::string(VPBENCH_BINARY) + " extract --scene knot -q -o " +
+                        out + " 2>" + (d / "err.txt").string())
+                           .c_str());
   EXPECT_EQ(WEXITSTATUS(st), 2);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_NE(test::read_text(d / "err.txt").find("above the memory limit of 5 MB"), std::string::npos)
       << test::read_text(d / "err.txt");
-  st = std::system((std::string(VPBENCH_BINARY) + " --memory-limit 64 extract --scene cube --views sphere:20 -q -o " + out).c_str());
+  st = std::system(
+      (std::string(VPBENCH_BINARY) + " --memory-limit 64 extract --scene cube --views sphere:20 -q -o " + out).c_str());
   EXPECT_EQ(WEXITSTATUS(st), 0);
   EXPECT_TRUE(fs::exists(out));
 }

@@ -51,7 +51,8 @@ TEST(Mesh, GltfLoadsThroughAssimp) {
   buf.append(reinterpret_cast<const char*>(idx), sizeof idx);
   std::string gltf = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
-    "buffers": [{"byteLength": 60, "uri": "data:application/octet-stream;base64,)" + base64(buf) + R"("}],
+    "buffers": [{"byteLength": 60, "uri": "data:application/octet-stream;base64,)" +
+                     base64(buf) + R"("}],
     "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 12}],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
                   {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
@@ -67,9 +68,9 @@ TEST(Mesh, DegenerateFacesAreDroppedAndCounted) {
   auto dir = test::temp_dir();
   test::write_text(dir / "d.obj",
                    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\n"
-                   "f 1 2 3\n"   // fine
-                   "f 1 2 4\n"   // collinear: zero area
-                   "f 1 1 3\n"); // repeated vertex
+                   "f 1 2 3\n"    // fine
+                   "f 1 2 4\n"    // collinear: zero area
+                   "f 1 1 3\n");  // repeated vertex
   MeshReport r;
   TriMesh m = load_mesh((dir / "d.obj").string(), &r);
   EXPECT_EQ(m.num_faces(), 1u);

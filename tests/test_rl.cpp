@@ -161,7 +161,8 @@ TEST(RlAgents, BestDuringTrainingNeverWorseThanGreedyOnTheKnot) {
     for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
       Solution s = run(inst, agent, {"episodes=500"}, rcc);
       EXPECT_TRUE(verify(inst, s).ok) << agent;
-      EXPECT_LE(s.extra["best_during_training"]["objective"].get<double>(), greedy.objective) << agent << " rcc " << rcc;
+      EXPECT_LE(s.extra["best_during_training"]["objective"].get<double>(), greedy.objective)
+          << agent << " rcc " << rcc;
     }
   }
 }
@@ -170,7 +171,8 @@ TEST(RlAgents, SameSeedSameWeightsAndPlanAndSaveLoadReplans) {
   Instance inst = shipped("knot-small-sphere40.vpi");
   auto dir = test::temp_dir();
   for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
-    std::string m1 = (dir / (std::string(agent) + "-1.json")).string(), m2 = (dir / (std::string(agent) + "-2.json")).string();
+    std::string m1 = (dir / (std::string(agent) + "-1.json")).string(),
+                m2 = (dir / (std::string(agent) + "-2.json")).string();
     Solution a = run(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, "", m1);
     Solution b = run(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, "", m2);
     EXPECT_EQ(a.selected, b.selected) << agent;
@@ -179,7 +181,8 @@ TEST(RlAgents, SameSeedSameWeightsAndPlanAndSaveLoadReplans) {
     Solution c = run(inst, agent, {"episodes=0"}, 1.0, 7, m1, "");
     EXPECT_EQ(c.selected, a.selected) << agent;
     // Resuming: 300 + 300 episodes from the model equal 600 at once.
-    std::string m3 = (dir / (std::string(agent) + "-3.json")).string(), m4 = (dir / (std::string(agent) + "-4.json")).string();
+    std::string m3 = (dir / (std::string(agent) + "-3.json")).string(),
+                m4 = (dir / (std::string(agent) + "-4.json")).string();
     // (explore_episodes counts from the first episode ever trained.)
     run(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, m1, m3);
     run(inst, agent, {"episodes=600", "explore_episodes=100"}, 1.0, 7, "", m4);
@@ -204,7 +207,9 @@ TEST(Rl, LearningLogIsATypedCsv) {
   std::string bin = VPBENCH_BINARY, inst = std::string(VPBENCH_SOURCE_DIR) + "/instances/knot-small-sphere40.vpi";
   std::string log = (d / "curve.csv").string(), sol = (d / "s.json").string();
   ASSERT_EQ(std::system((bin + " solve " + inst + " --solver rl-sarsa --param episodes=500 -q -o " + sol +
-                         " --learning-log " + log).c_str()), 0);
+                         " --learning-log " + log)
+                            .c_str()),
+            0);
   std::istringstream in(test::read_text(log));
   std::string line;
   std::getline(in, line);
@@ -224,7 +229,8 @@ TEST(Rl, LearningLogIsATypedCsv) {
   // Not an RL agent: refused before solving, nothing written.
   std::string sol2 = (d / "g.json").string();
   int st = std::system((bin + " solve " + inst + " --solver greedy -q -o " + sol2 + " --learning-log " +
-                        (d / "x.csv").string() + " 2>/dev/null").c_str());
+                        (d / "x.csv").string() + " 2>/dev/null")
+                           .c_str());
   EXPECT_EQ(WEXITSTATUS(st), 2);
   EXPECT_FALSE(std::filesystem::exists(sol2));
 }

@@ -192,7 +192,8 @@ TEST(Greedy, SameOnOneAndTwoThreadsAndEqualsTheDefinition) {
         std::size_t pick = inst.num_views();
         for (std::size_t j = 0; j < inst.num_views(); ++j) {
           double g = 0;
-          for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) g += covered[f.index()] ? 0.0 : q.weight[f.index()];
+          for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j))))
+            g += covered[f.index()] ? 0.0 : q.weight[f.index()];
           if (g / inst.view_cost[j] > best) {
             best = g / inst.view_cost[j];
             pick = j;
@@ -475,8 +476,8 @@ TEST(CoverState, RemovableEqualsTheFullLossPredicate) {
     for (ViewId v : s.order()) {
       ASSERT_GT(inst.faces_of(v).size(), 512u);
       const double edge = s.covered() - s.loss(v);
-      for (double r : {edge, std::nextafter(edge, 0.0), std::nextafter(edge, 1e300), 0.0, s.covered(),
-                       edge + 1.0, edge - 1.0}) {
+      for (double r :
+           {edge, std::nextafter(edge, 0.0), std::nextafter(edge, 1e300), 0.0, s.covered(), edge + 1.0, edge - 1.0}) {
         EXPECT_EQ(s.removable(v, r), s.covered() - s.loss(v) >= r) << "view " << v.value() << " required " << r;
         refused += s.covered() - s.loss(v) < r;
       }

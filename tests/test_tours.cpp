@@ -60,8 +60,8 @@ TEST(Tours, PathGoesAroundAWallAndEveryStateIsValid) {
   PlannedPath p = planner.plan(a, b);
   ASSERT_TRUE(p.found);
   EXPECT_FALSE(p.straight);
-  EXPECT_GT(p.length, (b - a).norm() + 0.5);     // around the wall's edge at distance >= 1
-  EXPECT_LT(p.length, 3.0 * (b - a).norm());     // and not absurdly long after simplification
+  EXPECT_GT(p.length, (b - a).norm() + 0.5);  // around the wall's edge at distance >= 1
+  EXPECT_LT(p.length, 3.0 * (b - a).norm());  // and not absurdly long after simplification
   ASSERT_GE(p.states.size(), 3u);
   EXPECT_EQ(p.states.front(), a);
   EXPECT_EQ(p.states.back(), b);
@@ -172,10 +172,13 @@ TEST(Tours, KRobotSplitCoversEveryViewOnceAndShortensTheLongest) {
         for (std::size_t v : t) count[v]++;
       EXPECT_EQ(count[0], 0);
       for (std::size_t v = 1; v < pts.size(); ++v) EXPECT_EQ(count[v], 1) << "view " << v;
-      for (std::size_t r = 0; r < ord.tours.size(); ++r) EXPECT_NEAR(ord.lengths[r], route_length(d, ord.tours[r], false), 1e-9);
+      for (std::size_t r = 0; r < ord.tours.size(); ++r)
+        EXPECT_NEAR(ord.lengths[r], route_length(d, ord.tours[r], false), 1e-9);
       double longest = *std::max_element(ord.lengths.begin(), ord.lengths.end());
-      if (obj == TourObjective::MinMax) EXPECT_LT(longest, single);
-      else EXPECT_LE(std::accumulate(ord.lengths.begin(), ord.lengths.end(), 0.0), single + 1e-9);
+      if (obj == TourObjective::MinMax)
+        EXPECT_LT(longest, single);
+      else
+        EXPECT_LE(std::accumulate(ord.lengths.begin(), ord.lengths.end(), 0.0), single + 1e-9);
     }
   }
 }
@@ -206,7 +209,8 @@ TEST(Tours, CoverageCurveIsMonotoneAndEndsAtTheSolutionsCoverage) {
       EXPECT_NEAR(sum, plan.total_length, 1e-9);
       // The path polyline has the tour's length.
       double len = 0;
-      for (std::size_t k = 1; k < plan.tours[0].path.size(); ++k) len += (plan.tours[0].path[k] - plan.tours[0].path[k - 1]).norm();
+      for (std::size_t k = 1; k < plan.tours[0].path.size(); ++k)
+        len += (plan.tours[0].path[k] - plan.tours[0].path[k - 1]).norm();
       EXPECT_NEAR(len, plan.tours[0].length, 1e-6);
     }
     EXPECT_EQ(ev.summary["views"].get<std::size_t>(), sol.selected.size());
@@ -215,8 +219,8 @@ TEST(Tours, CoverageCurveIsMonotoneAndEndsAtTheSolutionsCoverage) {
 
 TEST(Tours, GroundMapBlocksBuildingsAndKeepsTheFloorFree) {
   TriMesh m;
-  test::add_square(m, 2, 0.0, 10.0, false);                  // floor z = 0
-  for (int axis = 0; axis < 2; ++axis) {                     // a 2x2x2 building at the origin, z in [0, 2]
+  test::add_square(m, 2, 0.0, 10.0, false);  // floor z = 0
+  for (int axis = 0; axis < 2; ++axis) {     // a 2x2x2 building at the origin, z in [0, 2]
     test::add_square(m, axis, 1, 1.0, false, Vec3(0, 0, 1));
     test::add_square(m, axis, -1, 1.0, true, Vec3(0, 0, 1));
   }
@@ -227,7 +231,7 @@ TEST(Tours, GroundMapBlocksBuildingsAndKeepsTheFloorFree) {
   no.robot_radius = 0.3;
   NavMap map(m, area, no);
   EXPECT_FALSE(map.free(0.0, 0.0) && map.free(0.95, 0.0));
-  EXPECT_FALSE(map.free(1.2, 0.0));   // within the robot radius of the wall
+  EXPECT_FALSE(map.free(1.2, 0.0));  // within the robot radius of the wall
   EXPECT_TRUE(map.free(1.5, 0.0));
   EXPECT_TRUE(map.free(-5, 5));
   RayScene scene(m);
@@ -253,7 +257,8 @@ TEST(Tours, SameSeedGivesIdenticalToursThroughTheCli) {
   for (int k = 0; k < 3; ++k) {
     std::string out = (d / ("t" + std::to_string(k) + ".json")).string();
     std::string seed = k < 2 ? "7" : "8";
-    ASSERT_EQ(std::system((bin + " tour " + inst + " " + sol + " --robots 2 --seed " + seed + " -q -o " + out).c_str()), 0);
+    ASSERT_EQ(std::system((bin + " tour " + inst + " " + sol + " --robots 2 --seed " + seed + " -q -o " + out).c_str()),
+              0);
     tours[k] = read_tour(out);
   }
   EXPECT_EQ(tours[0]["tours"], tours[1]["tours"]);
@@ -261,7 +266,8 @@ TEST(Tours, SameSeedGivesIdenticalToursThroughTheCli) {
   // --reproducible: byte-identical files (planning_s written as 0).
   std::string r1 = (d / "r1.json").string(), r2 = (d / "r2.json").string();
   for (const auto& o : {r1, r2})
-    ASSERT_EQ(std::system((bin + " tour " + inst + " " + sol + " --robots 2 --seed 7 --reproducible -q -o " + o).c_str()), 0);
+    ASSERT_EQ(
+        std::system((bin + " tour " + inst + " " + sol + " --robots 2 --seed 7 --reproducible -q -o " + o).c_str()), 0);
   EXPECT_EQ(test::read_text(r1), test::read_text(r2));
   // Tour files that break the format are InputErrors (fuzz findings among them:
   // a numeric "format", distances that are not finite).
@@ -275,12 +281,16 @@ TEST(Tours, SameSeedGivesIdenticalToursThroughTheCli) {
   json t = good;
   t["tours"][0]["length"] = "far";
   EXPECT_THROW(parse_tour(t.dump(), "t.json"), InputError);
-  const std::string huge = std::regex_replace(good.dump(), std::regex("\"total_length\":[-0-9.e+]+"), "\"total_length\":1e999");
+  const std::string huge =
+      std::regex_replace(good.dump(), std::regex("\"total_length\":[-0-9.e+]+"), "\"total_length\":1e999");
   ASSERT_NE(huge, good.dump());
   EXPECT_THROW(parse_tour(huge, "t.json"), InputError);
   // Bad input: a solution of another instance, exit 2, no file.
   std::string other = (d / "other.json").string(), out = (d / "bad.tour.json").string();
-  ASSERT_EQ(std::system((bin + " solve " + std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi --solver greedy -q -o " + other).c_str()), 0);
+  ASSERT_EQ(std::system((bin + " solve " + std::string(VPBENCH_SOURCE_DIR) +
+                         "/instances/cube-sphere12.vpi --solver greedy -q -o " + other)
+                            .c_str()),
+            0);
   int st = std::system((bin + " tour " + inst + " " + other + " -q -o " + out + " 2>/dev/null").c_str());
   EXPECT_EQ(WEXITSTATUS(st), 2);
   EXPECT_FALSE(fs::exists(out));

@@ -50,8 +50,8 @@ inline std::string shared_data() {
 }
 
 // Skips the test, saying why, when a file of ../shared/data is absent.
-#define VP_REQUIRE_SHARED(path)                                                                   \
-  do {                                                                                            \
+#define VP_REQUIRE_SHARED(path)                                                                           \
+  do {                                                                                                    \
     if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << (path) << " (skipped)"; \
   } while (0)
 

@@ -38,9 +38,12 @@ namespace rl {
 
 std::string to_string(AgentKind k) {
   switch (k) {
-    case AgentKind::Sarsa: return "rl-sarsa";
-    case AgentKind::WatkinsQ: return "rl-watkins-q";
-    case AgentKind::Td: return "rl-td";
+    case AgentKind::Sarsa:
+      return "rl-sarsa";
+    case AgentKind::WatkinsQ:
+      return "rl-watkins-q";
+    case AgentKind::Td:
+      return "rl-td";
   }
   return "?";
 }
@@ -99,8 +102,8 @@ std::size_t Agent::episode(std::int32_t start, double epsilon, std::mt19937_64& 
   std::size_t guard = 0;
   if (kind_ == AgentKind::Td) {
     for (;;) {
-      net_.accumulate(z, env_.active(), -1);                 // e <- e + grad v(s)
-      double delta = -1.0 - net_.value(z);                   // delta <- r - v(s)
+      net_.accumulate(z, env_.active(), -1);  // e <- e + grad v(s)
+      double delta = -1.0 - net_.value(z);    // delta <- r - v(s)
       if (env_.terminal() || ++guard > static_cast<std::size_t>(n_)) {
         net_.apply(alpha * delta);
         break;
@@ -113,16 +116,16 @@ std::size_t Agent::episode(std::int32_t start, double epsilon, std::mt19937_64& 
       }
       env_.step(a);
       z = net_.preactivation(env_.active());
-      delta += net_.value(z);                                // delta <- delta + v(s')
+      delta += net_.value(z);  // delta <- delta + v(s')
       net_.apply(alpha * delta);
       net_.decay_traces(mu);
-      z = net_.preactivation(env_.active());                 // weights changed
+      z = net_.preactivation(env_.active());  // weights changed
     }
   } else {
     bool explored;
     int a = choose(explored);
     for (;;) {
-      net_.accumulate(z, env_.active(), n_ + a);             // e <- e + grad q(s, a)
+      net_.accumulate(z, env_.active(), n_ + a);  // e <- e + grad q(s, a)
       double delta = -1.0 - q(z, a);
       if (env_.terminal() || ++guard > static_cast<std::size_t>(n_)) {
         net_.apply(alpha * delta);
@@ -136,13 +139,15 @@ std::size_t Agent::episode(std::int32_t start, double epsilon, std::mt19937_64& 
       z = net_.preactivation(env_.active());
       int next;
       if (kind_ == AgentKind::WatkinsQ) {
-        delta += q(z, greedy_action(z));                     // Alg. 2 line 20: max_a q(s', a)
+        delta += q(z, greedy_action(z));  // Alg. 2 line 20: max_a q(s', a)
         net_.apply(alpha * delta);
         z = net_.preactivation(env_.active());
         next = choose(explored);
-        if (explored) net_.clear_traces();                   // line 25: e <- 0
-        else net_.decay_traces(mu);                          // line 23: e <- mu e
-      } else {                                               // SARSA: q(s', a') of the action taken
+        if (explored)
+          net_.clear_traces();  // line 25: e <- 0
+        else
+          net_.decay_traces(mu);  // line 23: e <- mu e
+      } else {                    // SARSA: q(s', a') of the action taken
         next = choose(explored);
         delta += q(z, next);
         net_.apply(alpha * delta);
@@ -194,8 +199,12 @@ std::int32_t Agent::best_start(const std::function<bool()>& stop) const {
 }
 
 nlohmann::json Agent::save(const std::string& fingerprint, const std::vector<double>& lambdas) const {
-  return {{"format", "vpbench-rl-model/1"}, {"agent", to_string(kind_)}, {"instance_fingerprint", fingerprint},
-          {"lambdas", lambdas}, {"episodes_trained", episodes_trained_}, {"seed", cfg_.seed},
+  return {{"format", "vpbench-rl-model/1"},
+          {"agent", to_string(kind_)},
+          {"instance_fingerprint", fingerprint},
+          {"lambdas", lambdas},
+          {"episodes_trained", episodes_trained_},
+          {"seed", cfg_.seed},
           {"network", net_.to_json()}};
 }
 
@@ -204,9 +213,11 @@ void Agent::load(const nlohmann::json& j, const std::string& src, const std::str
   auto bad = [&](const std::string& f, const std::string& why) { throw InputError(src, "field \"" + f + "\"", why); };
   if (!j.is_object() || j.value("format", "") != "vpbench-rl-model/1") bad("format", "expected \"vpbench-rl-model/1\"");
   if (j.value("agent", "") != to_string(kind_)) bad("agent", "model of another agent (" + j.value("agent", "?") + ")");
-  if (j.value("instance_fingerprint", "") != fingerprint) bad("instance_fingerprint", "model trained on another instance");
+  if (j.value("instance_fingerprint", "") != fingerprint)
+    bad("instance_fingerprint", "model trained on another instance");
   if (!j.contains("lambdas") || j["lambdas"] != nlohmann::json(lambdas)) bad("lambdas", "trained with another Lambda");
-  if (!j.contains("episodes_trained") || !j["episodes_trained"].is_number_unsigned()) bad("episodes_trained", "missing");
+  if (!j.contains("episodes_trained") || !j["episodes_trained"].is_number_unsigned())
+    bad("episodes_trained", "missing");
   ValueNetwork net = ValueNetwork::from_json(j["network"], src);
   if (net.inputs() != net_.inputs()) bad("network", "input size does not match the instance");
   net_ = std::move(net);
@@ -231,7 +242,8 @@ nlohmann::json answer_json(const Instance& inst, const std::vector<ViewId>& sel)
   for (ViewId v : sel) s.select(v);
   nlohmann::json ids = nlohmann::json::array();
   for (ViewId v : sel) ids.push_back(v.value());
-  return {{"selected", ids}, {"objective", s.cost()},
+  return {{"selected", ids},
+          {"objective", s.cost()},
           {"coverage", inst.coverable_weight() > 0 ? s.covered() / inst.coverable_weight() : 1.0}};
 }
 
@@ -471,10 +483,12 @@ SolverInfo rl_info(AgentKind k) {
       {"epsilon", ParamType::Real, eps, 0, 1,
        k == AgentKind::WatkinsQ ? "exploration probability during the exploration episodes"
                                 : "exploration probability (§6: none for SARSA and TD)"},
-      {"explore_episodes", ParamType::Int, "-1", -1, 1e9, "episodes with exploration, counted from the first episode ever trained (-1 = half of `episodes`, §6)"},
+      {"explore_episodes", ParamType::Int, "-1", -1, 1e9,
+       "episodes with exploration, counted from the first episode ever trained (-1 = half of `episodes`, §6)"},
       {"lambdas", ParamType::RealList, "0,1", 0, 10, "the action set Lambda (§6: {0, 1})"},
       {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views from the answers"},
-      {"value_analysis", ParamType::Bool, "false", 0, 1, "record estimated vs actual returns from every initial view (Fig. 8)"},
+      {"value_analysis", ParamType::Bool, "false", 0, 1,
+       "record estimated vs actual returns from every initial view (Fig. 8)"},
   };
   const char* cite = k == AgentKind::WatkinsQ ? "Kaba et al. 2017, Alg. 2 (Watkins-Q)"
                      : k == AgentKind::Td     ? "Kaba et al. 2017, Alg. 3 (TD)"
@@ -482,7 +496,9 @@ SolverInfo rl_info(AgentKind k) {
   return {rl::to_string(k),
           "RL lambda-agent: learns which lambda to use at each NBV step (value network with sigmoid hidden layer, "
           "eligibility traces); answer = the greedy policy's plan, plus best_during_training",
-          cite, ps, {.anytime = true, .stochastic = true}};
+          cite,
+          ps,
+          {.anytime = true, .stochastic = true}};
 }
 
 }  // namespace

@@ -42,8 +42,10 @@ void ViewPlanningEnv::materialise() {
   // views was measured before both became cheaper, docs/performance.md).
   const bool many = state_.size() - synced_ > 4;
   for (; synced_ < state_.size(); ++synced_) {
-    if (many) bc_.select_lazy(ViewId(state_[synced_]));
-    else bc_.select(ViewId(state_[synced_]));
+    if (many)
+      bc_.select_lazy(ViewId(state_[synced_]));
+    else
+      bc_.select(ViewId(state_[synced_]));
   }
 }
 

@@ -17,7 +17,7 @@ class Environment {
   virtual ~Environment() = default;
   virtual int num_inputs() const = 0;
   virtual int num_actions() const = 0;
-  virtual int num_starts() const = 0;             // start states are single inputs 0..num_starts-1
+  virtual int num_starts() const = 0;  // start states are single inputs 0..num_starts-1
   virtual void reset(std::int32_t start) = 0;
   virtual bool terminal() = 0;
   virtual const std::vector<std::int32_t>& active() const = 0;  // chosen inputs, in order
@@ -49,8 +49,8 @@ class ViewPlanningEnv final : public Environment {
 
  private:
   struct Entry {
-    std::int8_t terminal = -1;           // -1 unknown
-    std::vector<std::int32_t> next;      // per action; -2 unknown, -1 none
+    std::int8_t terminal = -1;       // -1 unknown
+    std::vector<std::int32_t> next;  // per action; -2 unknown, -1 none
   };
   Entry& entry();
   void materialise();
@@ -63,7 +63,7 @@ class ViewPlanningEnv final : public Environment {
   std::uint64_t key_ = 0;
   std::unordered_map<std::uint64_t, Entry> cache_;
   BoundaryCover bc_;
-  std::size_t synced_ = 0;   // how many of state_ bc_ holds; SIZE_MAX = stale
+  std::size_t synced_ = 0;  // how many of state_ bc_ holds; SIZE_MAX = stale
   std::size_t misses_ = 0;
   double nbv_seconds_ = 0;
 };

@@ -19,8 +19,12 @@ Eigen::VectorXd sigmoid(const Eigen::VectorXd& z) { return (1.0 + (-z.array()).e
 }  // namespace
 
 ValueNetwork::ValueNetwork(int inputs, int hidden, std::uint64_t seed)
-    : w_(hidden), bias_(hidden), W_(hidden, inputs), e_w_(Eigen::VectorXd::Zero(hidden)),
-      e_bias_(Eigen::VectorXd::Zero(hidden)), col_slot_(inputs, -1) {
+    : w_(hidden),
+      bias_(hidden),
+      W_(hidden, inputs),
+      e_w_(Eigen::VectorXd::Zero(hidden)),
+      e_bias_(Eigen::VectorXd::Zero(hidden)),
+      col_slot_(inputs, -1) {
   // "theta <- random network weights" (Alg. 2-3): uniform in [-0.1, 0.1],
   // from a platform-independent generator so runs repeat everywhere.
   std::uint64_t s = seed * 0x2545f4914f6cdd1dULL + 12345;
@@ -43,9 +47,7 @@ double ValueNetwork::value(const Eigen::VectorXd& z, std::int32_t extra) const {
   return out_bias_ + w_.dot(sigmoid(z + W_.col(extra)));
 }
 
-double ValueNetwork::value_dense(const Eigen::VectorXd& x) const {
-  return out_bias_ + w_.dot(sigmoid(bias_ + W_ * x));
-}
+double ValueNetwork::value_dense(const Eigen::VectorXd& x) const { return out_bias_ + w_.dot(sigmoid(bias_ + W_ * x)); }
 
 void ValueNetwork::clear_traces() {
   e_out_ = 0;
@@ -67,10 +69,10 @@ void ValueNetwork::accumulate(const Eigen::VectorXd& z0, const std::vector<std::
   Eigen::VectorXd z = extra >= 0 ? Eigen::VectorXd(z0 + W_.col(extra)) : z0;
   Eigen::VectorXd sig = sigmoid(z);
   Eigen::VectorXd g = (w_.array() * sig.array() * (1.0 - sig.array())).matrix();  // eq. 6a: dPhi/db_i
-  e_out_ += 1.0;                                                                 // dPhi/db = 1
-  e_w_ += sig;                                                                   // eq. 6b: dPhi/dw_i = sigma_i
+  e_out_ += 1.0;                                                                  // dPhi/db = 1
+  e_w_ += sig;                                                                    // eq. 6b: dPhi/dw_i = sigma_i
   e_bias_ += g;
-  auto add_col = [&](std::int32_t j) {                                           // eq. 6b: dPhi/dw_ij = g_i x_j
+  auto add_col = [&](std::int32_t j) {  // eq. 6b: dPhi/dw_ij = g_i x_j
     if (col_slot_[j] < 0) {
       col_slot_[j] = static_cast<std::int32_t>(e_cols_.size());
       e_cols_.push_back(j);
@@ -121,7 +123,8 @@ void ValueNetwork::set_parameters(const Eigen::VectorXd& t) {
 
 nlohmann::json ValueNetwork::to_json() const {
   Eigen::VectorXd t = parameters();
-  return {{"inputs", inputs()}, {"hidden", hidden()}, {"parameters", std::vector<double>(t.data(), t.data() + t.size())}};
+  return {
+      {"inputs", inputs()}, {"hidden", hidden()}, {"parameters", std::vector<double>(t.data(), t.data() + t.size())}};
 }
 
 ValueNetwork ValueNetwork::from_json(const nlohmann::json& j, const std::string& src) {

@@ -49,10 +49,10 @@ class ValueNetwork {
   static ValueNetwork from_json(const nlohmann::json& j, const std::string& source);
 
  private:
-  double out_bias_ = 0;       // b of eq. 5
-  Eigen::VectorXd w_;         // w_i of eq. 5
-  Eigen::VectorXd bias_;      // b_i of eq. 6a
-  Eigen::MatrixXd W_;         // w_ij of eq. 6b, hidden x inputs, column-major
+  double out_bias_ = 0;   // b of eq. 5
+  Eigen::VectorXd w_;     // w_i of eq. 5
+  Eigen::VectorXd bias_;  // b_i of eq. 6a
+  Eigen::MatrixXd W_;     // w_ij of eq. 6b, hidden x inputs, column-major
   // traces
   double e_out_ = 0;
   Eigen::VectorXd e_w_, e_bias_;

@@ -62,12 +62,14 @@ std::vector<double> rcc_list(const Ctx& c, const json& v, const std::string& whe
     if (r <= 0) c.fail(w, "rcc must be in (0, 1]");
     out.push_back(r);
   };
-  if (v.is_number()) one(v, where);
+  if (v.is_number())
+    one(v, where);
   else if (v.is_array() && !v.empty())
     for (std::size_t i = 0; i < v.size(); ++i) one(v[i], fmt::format("{}[{}]", where, i));
   else if (v.is_object()) {
     check_keys(c, v, where, {"from", "to", "step"});
-    if (!v.contains("from") || !v.contains("to") || !v.contains("step")) c.fail(where, "a range needs from, to and step");
+    if (!v.contains("from") || !v.contains("to") || !v.contains("step"))
+      c.fail(where, "a range needs from, to and step");
     double a = number(c, v["from"], where + ".from", 0, 1), b = number(c, v["to"], where + ".to", 0, 1);
     double st = number(c, v["step"], where + ".step", 1e-6, 1);
     if (a <= 0 || b < a) c.fail(where, "need 0 < from <= to <= 1");
@@ -82,8 +84,8 @@ std::vector<double> rcc_list(const Ctx& c, const json& v, const std::string& whe
   return out;
 }
 
-std::vector<std::string> expand_glob(const Ctx& c, const std::string& pattern, const std::string& where,
-                                     bool optional, std::vector<std::string>& skipped) {
+std::vector<std::string> expand_glob(const Ctx& c, const std::string& pattern, const std::string& where, bool optional,
+                                     std::vector<std::string>& skipped) {
   bool is_glob = pattern.find_first_of("*?[") != std::string::npos;
   if (!is_glob) {
     if (fs::is_regular_file(pattern)) return {pattern};
@@ -103,8 +105,10 @@ std::vector<std::string> expand_glob(const Ctx& c, const std::string& pattern, c
   ::globfree(&g);
   std::sort(out.begin(), out.end());
   if (out.empty()) {
-    if (optional) skipped.push_back(fmt::format("{}: no file matches {} (optional, skipped)", where, pattern));
-    else c.fail(where, "no file matches " + pattern);
+    if (optional)
+      skipped.push_back(fmt::format("{}: no file matches {} (optional, skipped)", where, pattern));
+    else
+      c.fail(where, "no file matches " + pattern);
   }
   return out;
 }
@@ -127,7 +131,8 @@ void read_extract_options(const Ctx& c, const json& e, const std::string& w, Ext
   if (e.contains("samples")) s.options.samples = static_cast<int>(number(c, e["samples"], w + ".samples", 1, 7));
   if (e.contains("min_fraction")) s.options.min_fraction = number(c, e["min_fraction"], w + ".min_fraction", 0, 1);
   if (e.contains("min_hits")) s.options.min_hits = static_cast<int>(number(c, e["min_hits"], w + ".min_hits", 1, 1e6));
-  if (e.contains("min_clearance")) s.options.min_clearance = number(c, e["min_clearance"], w + ".min_clearance", -1, 1e12);
+  if (e.contains("min_clearance"))
+    s.options.min_clearance = number(c, e["min_clearance"], w + ".min_clearance", -1, 1e12);
   if (e.contains("keep_inside")) {
     if (!e["keep_inside"].is_boolean()) c.fail(w + ".keep_inside", "expected true or false");
     s.options.drop_inside = !e["keep_inside"].get<bool>();
@@ -162,7 +167,8 @@ std::string unsafe_name(const std::string& name) {
 
 std::string safe_name(const std::string& raw) {
   std::string out;
-  for (unsigned char ch : raw) out += std::isalnum(ch) || ch == '.' || ch == '_' || ch == '-' || ch == '+' ? static_cast<char>(ch) : '_';
+  for (unsigned char ch : raw)
+    out += std::isalnum(ch) || ch == '.' || ch == '_' || ch == '-' || ch == '+' ? static_cast<char>(ch) : '_';
   while (!out.empty() && (out[0] == '.' || out[0] == '-')) out.erase(0, 1);
   if (out.size() > 100) out.resize(100);
   return out.empty() ? "instance" : out;
@@ -227,19 +233,26 @@ void check_tour_start(const Ctx& c, const json& v) {
 // (docs/cli.md) and the evaluation's speed, dwell, budget, metres_per_unit,
 // every value checked here, before the first run, not by each run's tour.
 json parse_tour(const Ctx& c, const json& t) {
-  check_keys(c, t, "tour",
-             {"space", "robots", "start", "closed", "objective", "planner", "safety_radius", "padding", "samples",
-              "query_time", "total_time", "cell", "height_limit", "step", "budget", "metres_per_unit", "speed", "dwell"});
+  check_keys(
+      c, t, "tour",
+      {"space", "robots", "start", "closed", "objective", "planner", "safety_radius", "padding", "samples",
+       "query_time", "total_time", "cell", "height_limit", "step", "budget", "metres_per_unit", "speed", "dwell"});
   for (const auto& [k, v] : t.items()) {
     const std::string w = "tour." + k;
-    if (k == "space") one_of(c, v, w, {"aerial", "ground"});
-    else if (k == "objective") one_of(c, v, w, {"minmax", "sum"});
-    else if (k == "planner") one_of(c, v, w, {"prmstar", "prm", "rrtconnect", "rrtstar"});
-    else if (k == "start") check_tour_start(c, v);
+    if (k == "space")
+      one_of(c, v, w, {"aerial", "ground"});
+    else if (k == "objective")
+      one_of(c, v, w, {"minmax", "sum"});
+    else if (k == "planner")
+      one_of(c, v, w, {"prmstar", "prm", "rrtconnect", "rrtstar"});
+    else if (k == "start")
+      check_tour_start(c, v);
     else if (k == "closed") {
       if (!v.is_boolean()) c.fail(w, "expected true or false");
-    } else if (k == "robots") number(c, v, w, 1, 1000);
-    else number(c, v, w, k == "height_limit" || k == "step" || k == "budget" ? -1 : 0, 1e12);
+    } else if (k == "robots")
+      number(c, v, w, 1, 1000);
+    else
+      number(c, v, w, k == "height_limit" || k == "step" || k == "budget" ? -1 : 0, 1e12);
   }
   return t;
 }
@@ -247,7 +260,8 @@ json parse_tour(const Ctx& c, const json& t) {
 // An extraction is checked as far as it can be without building it: the
 // scene's name, the view generator's text (and its view file), the camera.
 void check_extraction(const Ctx& c, const ExtractSpec& s, const std::string& w) {
-  if (!s.scene.empty() && !is_scene(s.scene)) c.fail(w + ".scene", fmt::format("unknown scene \"{}\" (vpbench scenes)", s.scene));
+  if (!s.scene.empty() && !is_scene(s.scene))
+    c.fail(w + ".scene", fmt::format("unknown scene \"{}\" (vpbench scenes)", s.scene));
   try {
     if (!s.views.empty()) check_views_spec(s.views);
   } catch (const InputError& err) {
@@ -309,8 +323,10 @@ std::vector<CampaignInstance> instance_sources(const Ctx& c, const json& e, cons
 // The instance's name (given, the scene's, or the file's stem) and its key:
 // what the instance is, not where it lives (its settings and its source's bytes).
 void name_instance(const Ctx& c, const json& e, const std::string& w, CampaignInstance& ci) {
-  if (e.contains("name")) ci.name = text(c, e["name"], w + ".name");
-  else if (ci.extract && !ci.spec.scene.empty()) ci.name = ci.spec.scene;
+  if (e.contains("name"))
+    ci.name = text(c, e["name"], w + ".name");
+  else if (ci.extract && !ci.spec.scene.empty())
+    ci.name = ci.spec.scene;
   else {
     fs::path p(ci.extract ? ci.spec.mesh : ci.file);
     ci.name = safe_name(p.extension() == ".gz" ? p.stem().stem().string() : p.stem().string());
@@ -319,7 +335,8 @@ void name_instance(const Ctx& c, const json& e, const std::string& w, CampaignIn
   }
   if (e.contains("prefix")) ci.name = text(c, e["prefix"], w + ".prefix") + ci.name;
   // Instance names become file names in the output folder.
-  if (const std::string why = unsafe_name(ci.name); !why.empty()) c.fail(w + (e.contains("prefix") ? ".prefix" : ".name"), why);
+  if (const std::string why = unsafe_name(ci.name); !why.empty())
+    c.fail(w + (e.contains("prefix") ? ".prefix" : ".name"), why);
   if (ci.extract) ci.spec.name = ci.name;
   ci.key = ci.extract ? "extract:" + spec_hash(ci.spec) : "file:" + hash_hex(read_file(ci.file)) + ":" + ci.format;
   if (ci.unit_costs) ci.key = "unit-costs:" + hash_hex(ci.key);
@@ -333,19 +350,22 @@ void parse_instances(const Ctx& c, const json& j, const std::string& path, Campa
   for (std::size_t i = 0; i < j["instances"].size(); ++i) {
     const json& e = j["instances"][i];
     const std::string w = fmt::format("instances[{}]", i);
-    check_keys(c, e, w,
-               {"file", "orlib", "mesh", "scene", "name", "prefix", "format", "costs", "optional", "rcc", "views", "camera",
-                "sampling", "samples", "min_fraction", "min_hits", "min_clearance", "keep_inside", "detail", "seed"});
-    const int kinds = int(e.contains("file")) + int(e.contains("orlib")) + int(e.contains("mesh")) + int(e.contains("scene"));
+    check_keys(c, e, w, {"file",         "orlib",    "mesh",          "scene",       "name",   "prefix",   "format",
+                         "costs",        "optional", "rcc",           "views",       "camera", "sampling", "samples",
+                         "min_fraction", "min_hits", "min_clearance", "keep_inside", "detail", "seed"});
+    const int kinds =
+        int(e.contains("file")) + int(e.contains("orlib")) + int(e.contains("mesh")) + int(e.contains("scene"));
     if (kinds != 1) c.fail(w, "give exactly one of \"file\", \"orlib\", \"mesh\", \"scene\"");
     std::optional<std::vector<double>> rcc;
     if (e.contains("rcc")) rcc = rcc_list(c, e["rcc"], w + ".rcc");
     std::vector<CampaignInstance> found = instance_sources(c, e, w, base, camp);
-    if (e.contains("name") && found.size() > 1) c.fail(w + ".name", "a name cannot be given to a pattern matching several files");
+    if (e.contains("name") && found.size() > 1)
+      c.fail(w + ".name", "a name cannot be given to a pattern matching several files");
     for (auto& ci : found) {
       ci.rcc = rcc;
       name_instance(c, e, w, ci);
-      if (!names.insert(ci.name).second) c.fail(w, fmt::format("two instances are named \"{}\"; give one a \"name\"", ci.name));
+      if (!names.insert(ci.name).second)
+        c.fail(w, fmt::format("two instances are named \"{}\"; give one a \"name\"", ci.name));
       camp.instances.push_back(std::move(ci));
     }
   }
@@ -439,7 +459,8 @@ void check_run_count(const Ctx& c, const Campaign& camp, std::size_t max_runs) {
     for (const auto& cs : camp.solvers) count += rccs * static_cast<double>(cs.stochastic ? camp.seeds.size() : 1);
   }
   if (count > static_cast<double>(max_runs))
-    c.fail("top level", fmt::format("the campaign has {:.0f} runs, more than {} (compare --max-runs)", count, max_runs));
+    c.fail("top level",
+           fmt::format("the campaign has {:.0f} runs, more than {} (compare --max-runs)", count, max_runs));
 }
 
 }  // namespace
@@ -448,8 +469,8 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path, std
   Ctx c{path};
   json j = parse_json(text_in, path);
   check_keys(c, j, "top level",
-             {"format", "name", "description", "instances", "solvers", "rcc", "seeds", "time_limit",
-              "iteration_limit", "timeout_grace", "memory_limit_mb", "tour"});
+             {"format", "name", "description", "instances", "solvers", "rcc", "seeds", "time_limit", "iteration_limit",
+              "timeout_grace", "memory_limit_mb", "tour"});
   if (!j.contains("format") || j["format"] != "vpbench-campaign/1")
     c.fail("format", "expected \"format\": \"vpbench-campaign/1\"");
   Campaign camp;

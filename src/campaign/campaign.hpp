@@ -22,11 +22,11 @@ namespace vp {
 // extracted once into the output folder's cache.
 struct CampaignInstance {
   std::string name;
-  std::string key;                  // stable identity (spec as written + content hash)
-  std::string file;                 // instance file (Kind::File); resolved path
-  std::string format = "auto";      // for files
-  bool extract = false;             // true: build from `spec` (mesh or scene)
-  bool unit_costs = false;          // files: every view cost 1 (OR-Library "unicost")
+  std::string key;              // stable identity (spec as written + content hash)
+  std::string file;             // instance file (Kind::File); resolved path
+  std::string format = "auto";  // for files
+  bool extract = false;         // true: build from `spec` (mesh or scene)
+  bool unit_costs = false;      // files: every view cost 1 (OR-Library "unicost")
   ExtractSpec spec;
   // Extracted and unit-cost instances are written once to the output
   // folder's cache/ (instance_path), files are read where they are.
@@ -35,33 +35,33 @@ struct CampaignInstance {
 };
 
 struct CampaignSolver {
-  std::string label;                // row name in reports (default: solver[, params])
+  std::string label;  // row name in reports (default: solver[, params])
   std::string solver;
   std::vector<std::string> params;  // key=value, one point of the sweep
   bool improve = false;
-  bool stochastic = false;          // from the registry: several seeds only when true
+  bool stochastic = false;  // from the registry: several seeds only when true
 };
 
 struct Campaign {
   std::string name, description;
-  std::string path;                 // the campaign file
-  std::string hash;                 // of the expanded campaign (instances, solvers, limits)
+  std::string path;  // the campaign file
+  std::string hash;  // of the expanded campaign (instances, solvers, limits)
   std::vector<CampaignInstance> instances;
   std::vector<CampaignSolver> solvers;
   std::vector<double> rcc{1.0};
   std::vector<std::uint64_t> seeds{1};
   double time_limit = 60;
   std::int64_t iteration_limit = -1;  // per run, -1 = none (`vpbench solve --iteration-limit`)
-  double timeout_grace = 10;        // a run is killed at time_limit * 1.1 + grace
+  double timeout_grace = 10;          // a run is killed at time_limit * 1.1 + grace
   std::optional<double> memory_limit_mb;
-  nlohmann::json tour;              // optional tour stage after each run (docs/formats.md; null: none)
-  std::vector<std::string> skipped; // optional sources that were absent, with the reason
+  nlohmann::json tour;               // optional tour stage after each run (docs/formats.md; null: none)
+  std::vector<std::string> skipped;  // optional sources that were absent, with the reason
 };
 
 struct Run {
-  std::string id;                   // 16 hex digits
-  std::size_t instance = 0;         // index into Campaign::instances
-  std::size_t solver = 0;           // index into Campaign::solvers
+  std::string id;            // 16 hex digits
+  std::size_t instance = 0;  // index into Campaign::instances
+  std::size_t solver = 0;    // index into Campaign::solvers
   double rcc = 1.0;
   std::uint64_t seed = 1;
 };

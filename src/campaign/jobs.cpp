@@ -42,9 +42,9 @@ void write_slurm_array(const Campaign& c, const CompareOptions& opt, const JobPa
     o << "#!/bin/bash\n# vpbench campaign " << quote(c.name) << ": " << pending.size()
       << " runs as a Slurm job array. Submit with: sbatch " << quote(opt.emit_slurm) << "\n"
       << "# then: vpbench merge " << quote(p.out) << " -o " << quote(p.out + "/results.jsonl") << "\n"
-      << "#SBATCH --job-name=vpbench-" << c.name << "\n#SBATCH --array=0-"
-      << (pending.empty() ? 0 : pending.size() - 1) << "\n#SBATCH --cpus-per-task=1\n#SBATCH --time="
-      << static_cast<long>(minutes) << "\n#SBATCH --mem=" << static_cast<long>(c.memory_limit_mb.value_or(4096) + 512)
+      << "#SBATCH --job-name=vpbench-" << c.name << "\n#SBATCH --array=0-" << (pending.empty() ? 0 : pending.size() - 1)
+      << "\n#SBATCH --cpus-per-task=1\n#SBATCH --time=" << static_cast<long>(minutes)
+      << "\n#SBATCH --mem=" << static_cast<long>(c.memory_limit_mb.value_or(4096) + 512)
       << "M\n#SBATCH --output=" << quote(p.out + "/logs/slurm-%A_%a.out") << "\nset -euo pipefail\nRUNS=(";
     for (const auto& r : pending) o << "\n  " << r.id;
     o << "\n)\nexec " << quote(p.self) << " compare " << quote(p.campaign) << " -o " << quote(p.out)

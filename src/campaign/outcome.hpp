@@ -14,10 +14,10 @@ namespace vp {
 
 // What the runner knows of a run's process when it has ended.
 struct RunExit {
-  int wstatus = 0;      // as wait4 reports it
-  std::string killed;   // "TIMEOUT" / "MEMORY" when the runner ended it, else empty
+  int wstatus = 0;     // as wait4 reports it
+  std::string killed;  // "TIMEOUT" / "MEMORY" when the runner ended it, else empty
   double wall_s = 0;
-  double peak_mb = 0;   // the larger of the polled group RSS and wait4's maxrss
+  double peak_mb = 0;  // the larger of the polled group RSS and wait4's maxrss
 };
 
 // Where a record's run executed.

@@ -175,12 +175,15 @@ std::vector<json> merge_records(const std::vector<std::string>& inputs) {
         throw InputError(f, "", fmt::format("run {} is also in {}: duplicated record", id, it->second));
       seen[id] = f;
       std::string c = r.value("commit", ""), h = r.value("campaign_hash", "");
-      if (commit.empty()) commit = c, commit_file = f;
+      if (commit.empty())
+        commit = c, commit_file = f;
       else if (c != commit)
         throw InputError(f, "", fmt::format("records of vpbench {} mixed with {} from {}", c, commit, commit_file));
-      if (campaign.empty()) campaign = h, campaign_file = f;
+      if (campaign.empty())
+        campaign = h, campaign_file = f;
       else if (h != campaign)
-        throw InputError(f, "", fmt::format("records of campaign {} mixed with {} from {}", h, campaign, campaign_file));
+        throw InputError(f, "",
+                         fmt::format("records of campaign {} mixed with {} from {}", h, campaign, campaign_file));
       out.push_back(std::move(r));
     }
   sort_records(out);

@@ -13,8 +13,8 @@ namespace vp {
 
 struct RecordFile {
   std::string path;
-  std::vector<nlohmann::json> records;   // complete records, in file order
-  std::size_t dropped_partial = 0;       // a torn last line (a kill mid-write), removed
+  std::vector<nlohmann::json> records;  // complete records, in file order
+  std::size_t dropped_partial = 0;      // a torn last line (a kill mid-write), removed
 };
 
 // Reads a .jsonl file. A last line without its newline is a record torn by a

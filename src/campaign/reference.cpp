@@ -13,8 +13,8 @@
 namespace vp {
 
 namespace {
-const char* const kColumns[] = {"instance", "fingerprint", "rcc",      "best_known", "found_by",
-                                "lower_bound", "bound_by",  "proven",   "seconds"};
+const char* const kColumns[] = {"instance",    "fingerprint", "rcc",    "best_known", "found_by",
+                                "lower_bound", "bound_by",    "proven", "seconds"};
 constexpr std::size_t kCount = std::size(kColumns);
 
 std::vector<std::string> split_tabs(const std::string& line) {
@@ -35,7 +35,8 @@ double number(const std::string& s, const std::string& path, std::size_t line, c
     used = 0;
   }
   if (used != s.size() || s.empty() || !std::isfinite(v))
-    throw InputError(path, fmt::format("line {}, column {}", line, column), fmt::format("'{}' is not a finite number", s));
+    throw InputError(path, fmt::format("line {}, column {}", line, column),
+                     fmt::format("'{}' is not a finite number", s));
   return v;
 }
 
@@ -78,7 +79,8 @@ Reference read_reference(const std::string& path) {
     r.instance = f[0];
     r.fingerprint = f[1];
     r.rcc = number(f[2], path, lineno, "rcc");
-    if (!(r.rcc > 0 && r.rcc <= 1)) throw InputError(path, fmt::format("line {}, column rcc", lineno), "outside (0, 1]");
+    if (!(r.rcc > 0 && r.rcc <= 1))
+      throw InputError(path, fmt::format("line {}, column rcc", lineno), "outside (0, 1]");
     if (f[3] != "-") r.best_known = number(f[3], path, lineno, "best_known");
     r.found_by = f[4];
     if (f[5] != "-") r.lower_bound = number(f[5], path, lineno, "lower_bound");

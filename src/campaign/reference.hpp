@@ -19,8 +19,8 @@ struct ReferenceRow {
   std::string found_by;
   std::optional<double> lower_bound;
   std::string bound_by;
-  bool proven = false;    // best_known <= lower_bound: the optimum
-  double seconds = 0;     // wall time of the run that gave the bound
+  bool proven = false;  // best_known <= lower_bound: the optimum
+  double seconds = 0;   // wall time of the run that gave the bound
 };
 
 struct Reference {

@@ -94,7 +94,8 @@ fs::path create_result_folder(const CompareOptions& opt) {
   const fs::path dir(opt.output_dir);
   std::error_code made;
   fs::create_directories(dir, made);
-  if (made || !fs::is_directory(dir)) throw InputError(opt.output_dir, "", "cannot create the result folder: " + made.message());
+  if (made || !fs::is_directory(dir))
+    throw InputError(opt.output_dir, "", "cannot create the result folder: " + made.message());
   check_output_path((dir / "campaign.json").string());
   return dir;
 }
@@ -111,7 +112,7 @@ void claim_folder(const Campaign& c, const CompareOptions& opt, const fs::path& 
                                    meta.value("campaign", "?"), meta.value("campaign_hash", "?"), c.name, c.hash));
     return;
   }
-  json meta = {{"format", "vpbench-campaign-folder/1"}, {"campaign", c.name}, {"campaign_hash", c.hash},
+  json meta = {{"format", "vpbench-campaign-folder/1"},          {"campaign", c.name},   {"campaign_hash", c.hash},
                {"campaign_file", fs::absolute(c.path).string()}, {"created", iso_now()}, {"commit", opt.commit}};
   write_file_atomic(meta_path.string(), [&](std::ostream& o) { o << meta.dump(2) << '\n'; });
 }
@@ -150,8 +151,10 @@ std::set<std::string> recorded_ids(const std::vector<Run>& runs, const CompareOp
   for (const auto& r : rf.records) {
     // Resuming with another build would mix versions in one result set.
     if (r.value("commit", "") != opt.commit)
-      throw InputError(rf.path, "", fmt::format("holds records of vpbench {}, this is {}; resume with that build or "
-                                                "use another folder", r.value("commit", "?"), opt.commit));
+      throw InputError(rf.path, "",
+                       fmt::format("holds records of vpbench {}, this is {}; resume with that build or "
+                                   "use another folder",
+                                   r.value("commit", "?"), opt.commit));
     done.insert(r["run_id"].get<std::string>());
   }
   return done;
@@ -191,12 +194,15 @@ std::map<std::size_t, std::string> prepare_instances(const Campaign& c, const st
       fmt::print(stderr, "compare: {} -> {}\n", ci.extract ? "extracting " + ci.name : ci.file + " with every cost 1",
                  path);
     try {
-      if (ci.extract) extract_to(ci, path, opt.quiet);
-      else write_unit_cost_copy(ci, path);
+      if (ci.extract)
+        extract_to(ci, path, opt.quiet);
+      else
+        write_unit_cost_copy(ci, path);
     } catch (const InputError& e) {
       failed[i] = e.what();
-      if (!opt.quiet) fmt::print(stderr, "compare: cannot {} {}: {}\n", ci.extract ? "extract" : "read",
-                                 ci.extract ? ci.name : ci.file, e.what());
+      if (!opt.quiet)
+        fmt::print(stderr, "compare: cannot {} {}: {}\n", ci.extract ? "extract" : "read",
+                   ci.extract ? ci.name : ci.file, e.what());
     }
   }
   return failed;
@@ -243,7 +249,12 @@ class Scheduler {
  public:
   Scheduler(const Campaign& c, const CompareOptions& opt, const fs::path& dir, std::vector<Run> pending,
             std::map<std::size_t, std::string> failed, bool sharded)
-      : c_(c), opt_(opt), dir_(dir), pending_(std::move(pending)), failed_(std::move(failed)), sharded_(sharded),
+      : c_(c),
+        opt_(opt),
+        dir_(dir),
+        pending_(std::move(pending)),
+        failed_(std::move(failed)),
+        sharded_(sharded),
         ctx_{host_name(), opt.version, opt.commit} {
     for (const auto& r : pending_) remaining_[r.instance]++;
   }
@@ -296,13 +307,16 @@ json Scheduler::tour_stage(const Active& a) {
   fs::remove(out);
   Command cmd{{opt_.self_exe, "tour", instance_path(ci, opt_.output_dir), a.solution, "-o", out, "--seed",
                std::to_string(a.run.seed), "-q"},
-              a.log, true, ""};
+              a.log,
+              true,
+              ""};
   for (auto& f : tour_flags(c_.tour)) cmd.args.push_back(f);
   if (opt_.reproducible) cmd.args.push_back("--reproducible");
   const CommandExit e = run_command(cmd, c_.tour.value("total_time", 600.0) + c_.timeout_grace);
   if (e.timed_out) return {{"status", "TIMEOUT"}, {"planning_s", e.seconds}};
   if (e.code() != 0 || !fs::exists(out))
-    return {{"status", WIFSIGNALED(e.wstatus) ? "CRASH" : "ERROR"}, {"message", last_line(a.log)},
+    return {{"status", WIFSIGNALED(e.wstatus) ? "CRASH" : "ERROR"},
+            {"message", last_line(a.log)},
             {"planning_s", e.seconds}};
   try {
     const json t = read_tour(out);

@@ -13,12 +13,12 @@ namespace vp {
 
 struct CompareOptions {
   std::string output_dir;
-  std::string self_exe;            // the vpbench binary the runs execute
-  std::string version, commit;     // recorded in every record
-  int jobs = 1;                    // runs at once (timings are fairest with 1)
-  std::vector<std::string> only;   // run ids: execute just these (emitted jobs), records in shards/
-  std::string emit_jobs;           // write one command per pending run here instead of running
-  std::string emit_slurm;          // write a Slurm array script here instead of running
+  std::string self_exe;           // the vpbench binary the runs execute
+  std::string version, commit;    // recorded in every record
+  int jobs = 1;                   // runs at once (timings are fairest with 1)
+  std::vector<std::string> only;  // run ids: execute just these (emitted jobs), records in shards/
+  std::string emit_jobs;          // write one command per pending run here instead of running
+  std::string emit_slurm;         // write a Slurm array script here instead of running
   bool quiet = false;
   // Records and solution files without timings, host or dates, and in run-id
   // order: the same campaign gives byte-identical files for any -j.
@@ -27,7 +27,7 @@ struct CompareOptions {
 
 struct CompareSummary {
   std::size_t total = 0, skipped = 0, done = 0, failed = 0;
-  bool interrupted = false;         // Ctrl-C / SIGTERM: in-flight runs killed, not recorded
+  bool interrupted = false;  // Ctrl-C / SIGTERM: in-flight runs killed, not recorded
 };
 
 // Runs (or emits) the campaign's pending runs; returns what happened.

@@ -26,12 +26,14 @@ namespace vp::cli {
 int scene(const SceneArgs& a) {
   TriMesh m = make_scene(a.name, SceneParams{a.detail, a.seed});
   write_mesh(m, a.output, a.ascii);
-  fmt::print(stderr, "scene {}: {} vertices, {} triangles -> {}\n", a.name, m.vertices.size(), m.triangles.size(), a.output);
+  fmt::print(stderr, "scene {}: {} vertices, {} triangles -> {}\n", a.name, m.vertices.size(), m.triangles.size(),
+             a.output);
   return kExitOk;
 }
 
 int scenes() {
-  for (const auto& s : scene_catalogue()) fmt::print("{:<8} {}  (default views {})\n", s.name, s.description, s.default_views);
+  for (const auto& s : scene_catalogue())
+    fmt::print("{:<8} {}  (default views {})\n", s.name, s.description, s.default_views);
   return kExitOk;
 }
 
@@ -61,7 +63,8 @@ int extract(const ExtractArgs& a) {
                  rep.mesh_faces, rep.mesh.degenerate_dropped, rep.mesh.boundary_edges, rep.mesh.nonmanifold_edges);
     fmt::print(stderr, "views: {} candidates ({}), {} kept, {} inside the solid, {} too close to the surface\n",
                rep.candidate_views, rep.views_spec, inst.num_views(), st.dropped_inside, st.dropped_close);
-    fmt::print(stderr, "visibility: {} faces, {} nonzeros, {} rays, {:.3f} s ({:.0f} views/s); coverable {:.2f}% of the area\n",
+    fmt::print(stderr,
+               "visibility: {} faces, {} nonzeros, {} rays, {:.3f} s ({:.0f} views/s); coverable {:.2f}% of the area\n",
                rep.mesh_faces, inst.nnz(), st.rays, st.seconds, inst.num_views() / std::max(st.seconds, 1e-9),
                100.0 * inst.coverable_weight() / std::max(inst.total_weight(), 1e-300));
     fmt::print(stderr, "wrote {} (fingerprint {})\n", a.output, inst.fingerprint());
@@ -77,14 +80,16 @@ nlohmann::json reduction_report(const Instance& inst, double rcc) {
   const Reduction red = reduce_instance(inst, rcc);
   const ReductionStats& st = red.stats;
   nlohmann::json j = {{"rcc", rcc},
-                      {"rows", {{"coverable", st.coverable_faces},
-                                {"distinct", st.rows_merged},
-                                {"dominated", st.rows_dominated},
-                                {"left", red.reduced->num_faces()}}},
-                      {"views", {{"total", st.views},
-                                 {"empty", st.cols_empty},
-                                 {"dominated", st.cols_dominated},
-                                 {"left", red.reduced->num_views()}}},
+                      {"rows",
+                       {{"coverable", st.coverable_faces},
+                        {"distinct", st.rows_merged},
+                        {"dominated", st.rows_dominated},
+                        {"left", red.reduced->num_faces()}}},
+                      {"views",
+                       {{"total", st.views},
+                        {"empty", st.cols_empty},
+                        {"dominated", st.cols_dominated},
+                        {"left", red.reduced->num_views()}}},
                       {"complete", st.complete},
                       {"seconds", st.seconds}};
   const Instance& work = *red.reduced;
@@ -105,10 +110,12 @@ void print_reductions(const nlohmann::json& r) {
              r["complete"].get<bool>() ? "" : " (dominance stopped by its work budget)", r["seconds"].get<double>());
   const auto& rows = r["rows"];
   const auto& views = r["views"];
-  fmt::print("  rows        {} coverable -> {} distinct -> {} after {} dominated\n", rows["coverable"].get<std::size_t>(),
-             rows["distinct"].get<std::size_t>(), rows["left"].get<std::size_t>(), rows["dominated"].get<std::size_t>());
+  fmt::print("  rows        {} coverable -> {} distinct -> {} after {} dominated\n",
+             rows["coverable"].get<std::size_t>(), rows["distinct"].get<std::size_t>(), rows["left"].get<std::size_t>(),
+             rows["dominated"].get<std::size_t>());
   fmt::print("  views       {} -> {} ({} see no row, {} dominated)\n", views["total"].get<std::size_t>(),
-             views["left"].get<std::size_t>(), views["empty"].get<std::size_t>(), views["dominated"].get<std::size_t>());
+             views["left"].get<std::size_t>(), views["empty"].get<std::size_t>(),
+             views["dominated"].get<std::size_t>());
   if (r.contains("reduced_cost_fixing")) {
     const auto& f = r["reduced_cost_fixing"];
     fmt::print("  fixing      LP {:.6g}, greedy's cover {}: {} views in no better cover (LP reduced costs)\n",
@@ -148,7 +155,8 @@ int info(const InfoArgs& a) {
     j["views"] = inst.num_views();
     j["faces"] = inst.num_faces();
     j["nnz"] = inst.nnz();
-    j["edges"] = {{"total", inst.num_edges()}, {"boundary", boundary}, {"interior", interior}, {"nonmanifold", nonmanifold}};
+    j["edges"] = {
+        {"total", inst.num_edges()}, {"boundary", boundary}, {"interior", interior}, {"nonmanifold", nonmanifold}};
     j["total_weight"] = inst.total_weight();
     j["coverable_weight"] = inst.coverable_weight();
     j["coverable_faces"] = inst.num_coverable();
@@ -250,7 +258,8 @@ int render(const RenderArgs& a) {
     for (const auto& r : t["tours"]) {
       std::vector<Vec3> path;
       for (const auto& p : r.value("path", nlohmann::json::array()))
-        if (p.is_array() && p.size() == 3) path.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+        if (p.is_array() && p.size() == 3)
+          path.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
       opt.paths.push_back(std::move(path));
     }
   }

@@ -23,11 +23,11 @@ int scene(const SceneArgs& a);
 int scenes();
 
 struct ExtractArgs {
-  std::string mesh;            // mesh file, or empty with scene set
+  std::string mesh;  // mesh file, or empty with scene set
   std::string scene;
   double detail = 1.0;
   std::uint64_t scene_seed = 1;
-  std::string views;           // generator spec; empty = the scene's default / sphere:300
+  std::string views;  // generator spec; empty = the scene's default / sphere:300
   std::string camera;
   std::string sampling = "faces";
   int samples = 1;

@@ -15,7 +15,6 @@
 #include "core/error.hpp"
 #include "report/report.hpp"
 
-
 namespace vp::cli {
 
 namespace fs = std::filesystem;
@@ -78,9 +77,10 @@ int report(const ReportArgs& a) {
   const bool running = std::filesystem::is_directory(a.results) && FolderLock::busy(a.results);
   ReportSummary s = write_report(opt);
   if (running)
-    s.warnings.push_back(fmt::format("{} is still being written by a running campaign: the report has the complete "
-                                     "records so far",
-                                     a.results));
+    s.warnings.push_back(
+        fmt::format("{} is still being written by a running campaign: the report has the complete "
+                    "records so far",
+                    a.results));
   if (!a.quiet) {
     for (const auto& w : s.warnings) fmt::print(stderr, "report: warning: {}\n", w);
     fmt::print(stderr, "report: wrote {} files; start with {}/report.md\n", s.files.size(), a.output_dir);

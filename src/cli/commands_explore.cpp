@@ -27,8 +27,11 @@ namespace {
 // What a run was made from, so render-map can rebuild the same scene.
 json source_spec(const ExploreArgs& a) {
   if (!a.scene.empty() || a.source.empty())
-    return {{"kind", "scene"}, {"scene", a.scene.empty() ? "city" : a.scene}, {"detail", a.detail},
-            {"seed", a.scene_seed}, {"density", a.density}};
+    return {{"kind", "scene"},
+            {"scene", a.scene.empty() ? "city" : a.scene},
+            {"detail", a.detail},
+            {"seed", a.scene_seed},
+            {"density", a.density}};
   std::string ext = fs::path(a.source).extension().string();
   return {{"kind", ext == ".txt" || ext == ".bal" ? "bal" : "points"}, {"path", fs::absolute(a.source).string()}};
 }
@@ -40,7 +43,8 @@ ExploreScene load_scene(const json& spec, const ExploreSettings& s, bool quiet) 
   po.voxel = s.voxel_m / s.metres_per_unit;
   std::string kind = spec.value("kind", "");
   if (kind == "scene") {
-    mesh = make_scene(spec["scene"].get<std::string>(), SceneParams{spec["detail"].get<double>(), spec["seed"].get<std::uint64_t>()});
+    mesh = make_scene(spec["scene"].get<std::string>(),
+                      SceneParams{spec["detail"].get<double>(), spec["seed"].get<std::uint64_t>()});
     pc = sample_facades(*mesh, spec["density"].get<double>(), spec["seed"].get<std::uint64_t>(),
                         "scene:" + spec["scene"].get<std::string>());
     po.align = false;  // already z-up
@@ -54,8 +58,9 @@ ExploreScene load_scene(const json& spec, const ExploreSettings& s, bool quiet) 
   }
   PrepareReport rep = prepare_cloud(pc, po);
   if (!quiet)
-    fmt::print(stderr, "explore: {}: {} points in, {} clipped, {} sparse dropped, {} kept; normals {} estimated, {} "
-                       "visible from everywhere{}\n",
+    fmt::print(stderr,
+               "explore: {}: {} points in, {} clipped, {} sparse dropped, {} kept; normals {} estimated, {} "
+               "visible from everywhere{}\n",
                pc.source, rep.input, rep.clipped, rep.sparse_dropped, rep.kept, rep.normals_estimated,
                rep.normals_unreliable, rep.flipped_up ? "; up axis flipped to match the cameras" : "");
   return ExploreScene(std::move(pc), rep, s, mesh ? &*mesh : nullptr);
@@ -92,7 +97,8 @@ std::vector<int> robot_counts(const std::string& text) {
   while (std::getline(ss, part, ',')) {
     char* end = nullptr;
     long v = std::strtol(part.c_str(), &end, 10);
-    if (end == part.c_str() || *end || v < 1 || v > 100) throw InputError("", "--robots", "\"" + text + "\" is not a list of counts in [1, 100]");
+    if (end == part.c_str() || *end || v < 1 || v > 100)
+      throw InputError("", "--robots", "\"" + text + "\" is not a list of counts in [1, 100]");
     out.push_back(static_cast<int>(v));
   }
   if (out.empty()) throw InputError("", "--robots", "empty");
@@ -107,7 +113,8 @@ int explore_cmd(const ExploreArgs& a) {
   std::vector<int> counts = robot_counts(a.robots);
   std::vector<Strategy> strategies;
   if (a.strategy == "all")
-    strategies = {Strategy::Coordinated, Strategy::Uncoordinated, Strategy::SemiRandom, Strategy::Random, Strategy::Offline};
+    strategies = {Strategy::Coordinated, Strategy::Uncoordinated, Strategy::SemiRandom, Strategy::Random,
+                  Strategy::Offline};
   else
     strategies = {parse_strategy(a.strategy)};
   json spec = source_spec(a);
@@ -120,27 +127,37 @@ int explore_cmd(const ExploreArgs& a) {
     for (int k : counts) {
       auto t0 = std::chrono::steady_clock::now();
       OfflineReport off;
-      ExploreResult r = st == Strategy::Offline ? offline_plan(scene, s, k, "greedy", 8.0, &off) : explore(scene, s, st, k);
+      ExploreResult r =
+          st == Strategy::Offline ? offline_plan(scene, s, k, "greedy", 8.0, &off) : explore(scene, s, st, k);
       double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       json j = result_json(scene, s, r);
       j["source_spec"] = spec;
       if (st == Strategy::Offline)
-        j["offline"] = {{"candidates", off.candidates}, {"nonzeros", off.nonzeros}, {"selected", off.selected},
-                        {"solver", off.solver}, {"lattice_m", 8.0}};
+        j["offline"] = {{"candidates", off.candidates},
+                        {"nonzeros", off.nonzeros},
+                        {"selected", off.selected},
+                        {"solver", off.solver},
+                        {"lattice_m", 8.0}};
       std::string file = sweep ? (fs::path(a.output) / fmt::format("{}-{}.json", to_string(st), k)).string() : a.output;
       write_file_atomic(file, [&](std::ostream& o) { o << j.dump(1) << '\n'; });
       if (!a.quiet)
-        fmt::print(stderr, "explore: {} x{}: observed {:.4f} of {} points within {} m per robot; {} stops; {:.2f} s -> {}\n",
-                   to_string(st), k, r.observed_fraction, scene.cloud.points.size(), s.budget_m,
-                   [&] {
-                     std::size_t n = 0;
-                     for (const auto& rr : r.robots) n += rr.stops.size();
-                     return n;
-                   }(),
-                   secs, file);
-      records.push_back({{"format", "vpbench-explore-record/1"}, {"source", scene.source}, {"strategy", to_string(st)},
-                         {"robots", k}, {"seed", s.seed}, {"budget_m", s.budget_m},
-                         {"observed_fraction", r.observed_fraction}, {"file", fs::path(file).filename().string()}});
+        fmt::print(
+            stderr, "explore: {} x{}: observed {:.4f} of {} points within {} m per robot; {} stops; {:.2f} s -> {}\n",
+            to_string(st), k, r.observed_fraction, scene.cloud.points.size(), s.budget_m,
+            [&] {
+              std::size_t n = 0;
+              for (const auto& rr : r.robots) n += rr.stops.size();
+              return n;
+            }(),
+            secs, file);
+      records.push_back({{"format", "vpbench-explore-record/1"},
+                         {"source", scene.source},
+                         {"strategy", to_string(st)},
+                         {"robots", k},
+                         {"seed", s.seed},
+                         {"budget_m", s.budget_m},
+                         {"observed_fraction", r.observed_fraction},
+                         {"file", fs::path(file).filename().string()}});
       runs.push_back({fmt::format("{}-{}", to_string(st), k), std::move(r)});
     }
   if (!sweep) return kExitOk;
@@ -151,7 +168,8 @@ int explore_cmd(const ExploreArgs& a) {
   write_file_atomic((d / "fig5.csv").string(), [&](std::ostream& o) {
     o << "strategy,robots,observed_fraction\n";
     for (const auto& r : records)
-      o << fmt::format("{},{},{}\n", r["strategy"].get<std::string>(), r["robots"].get<int>(), r["observed_fraction"].get<double>());
+      o << fmt::format("{},{},{}\n", r["strategy"].get<std::string>(), r["robots"].get<int>(),
+                       r["observed_fraction"].get<double>());
   });
   // Curves of every run, and the Fig. 5 summary, through gnuplot.
   std::string dat, plot_curves, plot_fig5, fig5dat;
@@ -167,23 +185,27 @@ int explore_cmd(const ExploreArgs& a) {
   for (Strategy st : strategies) {
     fig5dat += "# " + to_string(st) + "\n";
     for (const auto& r : records)
-      if (r["strategy"] == to_string(st)) fig5dat += fmt::format("{} {}\n", r["robots"].get<int>(), r["observed_fraction"].get<double>());
+      if (r["strategy"] == to_string(st))
+        fig5dat += fmt::format("{} {}\n", r["robots"].get<int>(), r["observed_fraction"].get<double>());
     fig5dat += "\n\n";
-    plot_fig5 += fmt::format("{}'fig5.dat' index {} with linespoints lw 2 title '{}'", idx ? ", " : "", idx, to_string(st));
+    plot_fig5 +=
+        fmt::format("{}'fig5.dat' index {} with linespoints lw 2 title '{}'", idx ? ", " : "", idx, to_string(st));
     ++idx;
   }
   write_file_atomic((d / "curves.dat").string(), [&](std::ostream& o) { o << dat; });
   write_file_atomic((d / "fig5.dat").string(), [&](std::ostream& o) { o << fig5dat; });
   write_file_atomic((d / "plots.gp").string(), [&](std::ostream& o) {
     o << "set terminal pngcairo size 1000,600 noenhanced\nset grid\nset key outside right\n"
-      << "set output 'curves.png'\nset xlabel 'distance travelled per robot (m)'\nset ylabel 'fraction of points observed'\n"
+      << "set output 'curves.png'\nset xlabel 'distance travelled per robot (m)'\nset ylabel 'fraction of points "
+         "observed'\n"
       << "set title 'Observed points versus distance: " << scene.source << "'\nplot " << plot_curves << "\n"
       << "set output 'fig5.png'\nset xlabel 'robots'\nset ylabel 'fraction observed within " << s.budget_m << " m'\n"
       << "set xtics 1\nset title 'Tamassia Fig. 5: " << scene.source << "'\nplot " << plot_fig5 << "\n";
   });
   if (!a.no_plot) {
     const int rc = run_gnuplot("plots.gp", d.string());
-    if (rc != 0) fmt::print(stderr, "explore: warning: gnuplot {} (plots.gp kept)\n", rc == 127 ? "not found" : "failed");
+    if (rc != 0)
+      fmt::print(stderr, "explore: warning: gnuplot {} (plots.gp kept)\n", rc == 127 ? "not found" : "failed");
   }
   if (!a.quiet) fmt::print(stderr, "explore: fig5.csv, fig5.jsonl, curves.png, fig5.png in {}\n", a.output);
   return kExitOk;
@@ -202,9 +224,9 @@ int tune_utility_cmd(const ExploreArgs& a) {
   r["source_spec"] = spec;
   write_file_atomic(a.output, [&](std::ostream& o) { o << r.dump(2) << '\n'; });
   if (!a.quiet)
-    fmt::print(stderr, "tune-utility: A={:.4g} B={:.4g} C={:.4g}: observed {:.4f} after {} runs -> {}\n", r["A"].get<double>(),
-               r["B"].get<double>(), r["C"].get<double>(), r["observed_fraction"].get<double>(), r["evaluations"].get<int>(),
-               a.output);
+    fmt::print(stderr, "tune-utility: A={:.4g} B={:.4g} C={:.4g}: observed {:.4f} after {} runs -> {}\n",
+               r["A"].get<double>(), r["B"].get<double>(), r["C"].get<double>(), r["observed_fraction"].get<double>(),
+               r["evaluations"].get<int>(), a.output);
   return kExitOk;
 }
 

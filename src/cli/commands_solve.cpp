@@ -61,15 +61,22 @@ int solvers(bool json) {
     for (const auto& e : solver_registry()) {
       nlohmann::json ps = nlohmann::json::array();
       for (const auto& p : e.info.params)
-        ps.push_back({{"name", p.name}, {"type", to_string(p.type)}, {"default", p.default_value},
-                      {"min", p.min}, {"max", p.max}, {"help", p.help}});
-      arr.push_back({{"name", e.info.name}, {"summary", e.info.summary}, {"citation", e.info.citation},
+        ps.push_back({{"name", p.name},
+                      {"type", to_string(p.type)},
+                      {"default", p.default_value},
+                      {"min", p.min},
+                      {"max", p.max},
+                      {"help", p.help}});
+      arr.push_back({{"name", e.info.name},
+                     {"summary", e.info.summary},
+                     {"citation", e.info.citation},
                      {"params", ps},
-                     {"capabilities", {{"proves_optimality", e.info.caps.proves_optimality},
-                                       {"lower_bound", e.info.caps.lower_bound},
-                                       {"anytime", e.info.caps.anytime},
-                                       {"stochastic", e.info.caps.stochastic},
-                                       {"reduces", e.info.caps.reduces}}}});
+                     {"capabilities",
+                      {{"proves_optimality", e.info.caps.proves_optimality},
+                       {"lower_bound", e.info.caps.lower_bound},
+                       {"anytime", e.info.caps.anytime},
+                       {"stochastic", e.info.caps.stochastic},
+                       {"reduces", e.info.caps.reduces}}}});
     }
     fmt::print("{}\n", arr.dump(2));
     return kExitOk;
@@ -103,7 +110,8 @@ int solve(const SolveArgs& a) {
   auto previous = std::signal(SIGINT, on_sigint);
   Solution sol = run_solver(inst, a.instance, opt);
   std::signal(SIGINT, previous);
-  if (const char* env = std::getenv("VPBENCH_FAULT"); env && std::string(env) == "invalid:" + a.run.solver && !sol.selected.empty())
+  if (const char* env = std::getenv("VPBENCH_FAULT");
+      env && std::string(env) == "invalid:" + a.run.solver && !sol.selected.empty())
     sol.selected.pop_back();  // a solver whose answer misses what it claims (fault injection, docs/reliability.md)
   const double seconds = sol.time_s;
   if (a.reproducible) drop_measurements(sol);
@@ -112,7 +120,9 @@ int solve(const SolveArgs& a) {
     // Kaba Fig. 6 as a typed log: one CSV row per block of episodes.
     write_file_atomic(a.learning_log, [&](std::ostream& o) {
       o << "episode,mean_views\n";
-      for (const auto& p : sol.extra.value("learning_curve", nlohmann::json::object()).value("points", nlohmann::json::array())) o << p[0].dump() << ',' << p[1].dump() << '\n';
+      for (const auto& p :
+           sol.extra.value("learning_curve", nlohmann::json::object()).value("points", nlohmann::json::array()))
+        o << p[0].dump() << ',' << p[1].dump() << '\n';
     });
   }
   // The summary is advice: the solution is written, so a stderr that
@@ -167,7 +177,8 @@ int demo(const DemoArgs& a) {
       std::string lb = sol.lower_bound ? fmt::format("{:.0f}", *sol.lower_bound) : "-";
       fmt::print("  {:<20} {:>6} {:>6} {:>10.6f} {:>8} {:>8.3f}s  {} ({})\n", e.info.name, rcc, sol.selected.size(),
                  sol.coverage, lb, sol.time_s, v.ok ? "yes" : "NO", to_string(sol.status));
-      write_solution(sol, (fs::path(a.output_dir) / fmt::format("{}-{}-rcc{}.json", a.scene, e.info.name, rcc)).string());
+      write_solution(sol,
+                     (fs::path(a.output_dir) / fmt::format("{}-{}-rcc{}.json", a.scene, e.info.name, rcc)).string());
     }
   fmt::print("\nfiles in {}/ ; try: vpbench info {}\n", a.output_dir, path);
   return kExitOk;

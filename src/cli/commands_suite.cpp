@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <map>
 
 #include "campaign/campaign.hpp"
 #include "campaign/records.hpp"
@@ -21,7 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 // The reference beside the suite file, when there is one.
 std::optional<Reference> suite_reference_file(const SuiteBuildArgs& a) {
-  const std::string path = !a.reference.empty() ? a.reference : (fs::path(a.suite).parent_path() / "REFERENCE.tsv").string();
+  const std::string path =
+      !a.reference.empty() ? a.reference : (fs::path(a.suite).parent_path() / "REFERENCE.tsv").string();
   if (a.reference.empty() && !fs::exists(path)) return std::nullopt;
   return read_reference(path);
 }
@@ -49,7 +51,8 @@ int suite_build(const SuiteBuildArgs& a) {
     }
     const std::string file = ci.name + ".vpi";
     write_vpi(inst, (fs::path(a.output_dir) / file).string());
-    listing += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\n", ci.name, file, fp, inst.num_views(), inst.num_faces(), inst.nnz());
+    listing +=
+        fmt::format("{}\t{}\t{}\t{}\t{}\t{}\n", ci.name, file, fp, inst.num_views(), inst.num_faces(), inst.nnz());
     ++built;
     fmt::print(stderr, "suite: {} ({} views, {} faces, {} nonzeros, fingerprint {}{})\n", ci.name, inst.num_views(),
                inst.num_faces(), inst.nnz(), fp, expected.empty() ? "" : ", as in the reference");
@@ -69,9 +72,15 @@ int suite_reference(const SuiteReferenceArgs& a) {
   }
   if (records.empty()) throw InputError(a.results.front(), "", "holds no records");
   Reference ref = reference_from_records(records);
-  ref.comments.push_back(fmt::format(" reference values derived by `vpbench suite reference` from {} records", records.size()));
-  ref.comments.push_back(fmt::format(" campaign {}, commit {}, host {}", records.front().value("campaign", "?"),
-                                     records.front().value("commit", "?"), records.front().value("host", "?")));
+  // Where the values come from: every campaign, build and host among the records.
+  std::map<std::string, std::size_t> sources;
+  for (const auto& r : records)
+    ++sources[fmt::format("{} (commit {}, host {})", r.value("campaign", "?"), r.value("commit", "?"),
+                          r.value("host", "?"))];
+  ref.comments.push_back(
+      fmt::format(" reference values derived by `vpbench suite reference` from {} records:", records.size()));
+  for (const auto& [what, n] : sources)
+    ref.comments.push_back(fmt::format("   {}: {} record{}", what, n, n == 1 ? "" : "s"));
   write_reference(ref, a.output);
   std::size_t proven = 0;
   for (const auto& r : ref.rows) proven += r.proven;

@@ -45,11 +45,13 @@ int tour(const TourArgs& a) {
   if (a.reproducible) plan.planning_s = 0;
   write_tour(plan, summary, a.output);
   if (!a.quiet) {
-    fmt::print(stderr, "tour: {} views, {} robot(s), total length {:.3f}, longest {:.3f} (nearest neighbour alone {:.3f}); "
-                       "{} queries: {} straight, {} planned, {} via the start; {:.2f} s -> {}\n",
-               summary["views"].get<std::size_t>(), plan.tours.size(), plan.total_length, plan.max_length, plan.nn_length,
-               plan.queries, plan.straight, plan.planned, plan.via_start, planning_s, a.output);
-    for (ViewId v : plan.unreachable) fmt::print(stderr, "tour: view {} is unreachable (no collision-free path)\n", v.value());
+    fmt::print(stderr,
+               "tour: {} views, {} robot(s), total length {:.3f}, longest {:.3f} (nearest neighbour alone {:.3f}); "
+               "{} queries: {} straight, {} planned, {} via the start; {:.2f} s -> {}\n",
+               summary["views"].get<std::size_t>(), plan.tours.size(), plan.total_length, plan.max_length,
+               plan.nn_length, plan.queries, plan.straight, plan.planned, plan.via_start, planning_s, a.output);
+    for (ViewId v : plan.unreachable)
+      fmt::print(stderr, "tour: view {} is unreachable (no collision-free path)\n", v.value());
   }
   return kExitOk;
 }
@@ -74,7 +76,8 @@ int evaluate(const EvaluateArgs& a) {
   write_file_atomic((d / "summary.json").string(), [&](std::ostream& o) { o << ev.summary.dump(2) << '\n'; });
   if (!a.no_plot) {
     write_file_atomic((d / "curve.gp").string(), [&](std::ostream& o) {
-      o << "set terminal pngcairo size 900,600 noenhanced\nset output 'curve.png'\nset grid\nset datafile separator ','\n"
+      o << "set terminal pngcairo size 900,600 noenhanced\nset output 'curve.png'\nset grid\nset datafile separator "
+           "','\n"
         << "set xlabel 'distance travelled per robot (m)'\nset ylabel 'covered fraction of the coverable area'\n"
         << "set yrange [0:1.02]\nset key bottom right\n"
         << fmt::format("set title 'Coverage versus distance: {} ({} robot(s))'\n", t.value("solver", "?"),

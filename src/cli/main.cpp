@@ -109,7 +109,8 @@ struct RegisterRunField {
   CLI::Option* operator()(bool vp::RunSpec::*m) const {
     if (!f.negated) return c->add_flag(f.flag, spec.*m, f.help);
     bool* target = &(spec.*m);
-    return c->add_flag_callback(f.flag, [target] { *target = false; }, f.help);
+    return c->add_flag_callback(
+        f.flag, [target] { *target = false; }, f.help);
   }
   CLI::Option* operator()(std::uint64_t vp::RunSpec::*m) const {
     return c->add_option(f.flag, spec.*m, f.help)->check(seed_check())->capture_default_str();
@@ -138,8 +139,9 @@ namespace {
 // vpbench demo
 std::vector<Verb> add_demo(CLI::App& app) {
   auto a = std::make_shared<vp::cli::DemoArgs>();
-  auto* demo_c = app.add_subcommand("demo", "Run the main job end to end on an embedded scene: scene -> views -> "
-                                            "extraction -> instance -> solvers -> verification");
+  auto* demo_c = app.add_subcommand("demo",
+                                    "Run the main job end to end on an embedded scene: scene -> views -> "
+                                    "extraction -> instance -> solvers -> verification");
   demo_c->add_option("--scene", a->scene, "Embedded scene")->capture_default_str();
   demo_c->add_option("-o,--output-dir", a->output_dir, "Folder for the files it writes")->capture_default_str();
   demo_c->add_option("--time-limit", a->time_limit, "Seconds per solver run")->capture_default_str();
@@ -150,11 +152,14 @@ std::vector<Verb> add_demo(CLI::App& app) {
 // vpbench scene, vpbench scenes
 std::vector<Verb> add_scene(CLI::App& app) {
   auto a = std::make_shared<vp::cli::SceneArgs>();
-  auto* scene_c = app.add_subcommand("scene", "Write an embedded procedural scene as a mesh file (.ply .obj .off .stl)");
+  auto* scene_c =
+      app.add_subcommand("scene", "Write an embedded procedural scene as a mesh file (.ply .obj .off .stl)");
   scene_c->add_option("name", a->name, "Scene name (see `vpbench scenes`)")->required();
   scene_c->add_option("-o,--output", a->output, "Output mesh file")->required();
   scene_c->add_option("--detail", a->detail, "Resolution multiplier in (0, 16]")->capture_default_str();
-  scene_c->add_option("--seed", a->seed, "Seed for scenes with random parts")->check(seed_check())->capture_default_str();
+  scene_c->add_option("--seed", a->seed, "Seed for scenes with random parts")
+      ->check(seed_check())
+      ->capture_default_str();
   scene_c->add_flag("--ascii", a->ascii, "ASCII instead of binary PLY");
   auto* scenes_c = app.add_subcommand("scenes", "List the embedded procedural scenes");
 
@@ -164,7 +169,8 @@ std::vector<Verb> add_scene(CLI::App& app) {
 // vpbench extract
 std::vector<Verb> add_extract(CLI::App& app) {
   auto a = std::make_shared<vp::cli::ExtractArgs>();
-  auto* ex_c = app.add_subcommand("extract", "Build a set-cover instance: candidate views x camera x Embree visibility");
+  auto* ex_c =
+      app.add_subcommand("extract", "Build a set-cover instance: candidate views x camera x Embree visibility");
   ex_c->add_option("mesh", a->mesh, "Mesh file (any format assimp reads)");
   ex_c->add_option("--scene", a->scene, "Use an embedded scene instead of a mesh file");
   ex_c->add_option("--detail", a->detail, "Scene resolution multiplier")->capture_default_str();
@@ -180,11 +186,13 @@ std::vector<Verb> add_extract(CLI::App& app) {
       ->check(CLI::IsMember({"faces", "pixels"}))
       ->capture_default_str();
   ex_c->add_option("--samples", a->samples, "Sample points per face, 1 (centroid) to 7")->capture_default_str();
-  ex_c->add_option("--min-fraction", a->min_fraction, "Fraction of a face's samples that must be seen")->capture_default_str();
+  ex_c->add_option("--min-fraction", a->min_fraction, "Fraction of a face's samples that must be seen")
+      ->capture_default_str();
   ex_c->add_option("--min-hits", a->min_hits, "Pixel rays a face needs (pixels mode)")->capture_default_str();
   ex_c->add_option("--min-clearance", a->min_clearance, "Drop views closer than this to the surface (default: near)");
   ex_c->add_flag("--keep-inside", a->keep_inside, "Keep views inside a closed mesh's solid");
-  ex_c->add_option("-j,--threads", a->threads, "Threads (0 = all cores); output is identical for any count")->capture_default_str();
+  ex_c->add_option("-j,--threads", a->threads, "Threads (0 = all cores); output is identical for any count")
+      ->capture_default_str();
   ex_c->add_option("-o,--output", a->output, "Output instance file (.vpi)")->required();
   ex_c->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
 
@@ -213,8 +221,9 @@ std::vector<Verb> add_info(CLI::App& app) {
 // vpbench convert
 std::vector<Verb> add_convert(CLI::App& app) {
   auto a = std::make_shared<vp::cli::ConvertArgs>();
-  auto* conv_c = app.add_subcommand("convert", "Convert an instance: native format, OR-Library scp, or its exact "
-                                              "integer program as MPS or CPLEX-LP (any MIP solver reads them)");
+  auto* conv_c = app.add_subcommand("convert",
+                                    "Convert an instance: native format, OR-Library scp, or its exact "
+                                    "integer program as MPS or CPLEX-LP (any MIP solver reads them)");
   conv_c->add_option("input", a->input, "Input instance")->required();
   conv_c->add_option("output", a->output, "Output file")->required();
   conv_c->add_option("--to", a->to, "vpi, orlib, mps or lp (default: from the output's extension .vpi .scp .mps .lp)")
@@ -241,14 +250,16 @@ std::vector<Verb> add_solvers(CLI::App& app) {
 // vpbench solve
 std::vector<Verb> add_solve(CLI::App& app) {
   auto a = std::make_shared<vp::cli::SolveArgs>();
-  auto* solve_c = app.add_subcommand("solve", "Solve an instance with one solver; the answer is verified before it is written");
+  auto* solve_c =
+      app.add_subcommand("solve", "Solve an instance with one solver; the answer is verified before it is written");
   solve_c->add_option("instance", a->instance, "Instance file")->required();
   add_run_options(solve_c, a->run);
   solve_c->add_option("--format", a->format, "auto, vpi, orlib, rail")->capture_default_str();
   solve_c->add_flag("--reproducible", a->reproducible,
                     "Write times as 0 (time_s, trace, timing): same seed and --iteration-limit -> byte-identical file");
-  solve_c->add_option("--learning-log", a->learning_log, "RL agents: write the learning curve (episode, mean views; "
-                                                         "Kaba Fig. 6) as CSV here");
+  solve_c->add_option("--learning-log", a->learning_log,
+                      "RL agents: write the learning curve (episode, mean views; "
+                      "Kaba Fig. 6) as CSV here");
   solve_c->add_option("-o,--output", a->output, "Solution file (JSON)")->required();
   solve_c->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
 
@@ -270,8 +281,9 @@ std::vector<Verb> add_verify(CLI::App& app) {
 // vpbench render
 std::vector<Verb> add_render(CLI::App& app) {
   auto a = std::make_shared<vp::cli::RenderArgs>();
-  auto* render_c = app.add_subcommand("render", "Picture of a solution's coverage (faces coloured by their first covering "
-                                                "view, uncovered grey, cameras drawn) as PNG, and optionally a coloured PLY");
+  auto* render_c = app.add_subcommand("render",
+                                      "Picture of a solution's coverage (faces coloured by their first covering "
+                                      "view, uncovered grey, cameras drawn) as PNG, and optionally a coloured PLY");
   render_c->add_option("instance", a->instance, "Instance file with a mesh (from vpbench extract)")->required();
   render_c->add_option("solution", a->solution, "Solution file")->required();
   render_c->add_option("-o,--output", a->output, "PNG file")->required();
@@ -289,29 +301,40 @@ std::vector<Verb> add_render(CLI::App& app) {
 // vpbench tour
 std::vector<Verb> add_tour(CLI::App& app) {
   auto a = std::make_shared<vp::cli::TourArgs>();
-  auto* tour_c = app.add_subcommand("tour", "Chain a solution's views into collision-free tours (OMPL) for one or K robots: "
-                                            "path lengths, visit order, coverage versus distance");
+  auto* tour_c = app.add_subcommand("tour",
+                                    "Chain a solution's views into collision-free tours (OMPL) for one or K robots: "
+                                    "path lengths, visit order, coverage versus distance");
   tour_c->add_option("instance", a->instance, "Instance file with mesh and poses (from vpbench extract)")->required();
   tour_c->add_option("solution", a->solution, "Solution file")->required();
   tour_c->add_option("-o,--output", a->output, "Tour file (JSON, vpbench-tour/1)")->required();
-  tour_c->add_option("--space", a->space, "aerial (R^3, clearance from the mesh) or ground (SE(2) on the projected map)")
-      ->check(CLI::IsMember({"aerial", "ground"}))->capture_default_str();
+  tour_c
+      ->add_option("--space", a->space, "aerial (R^3, clearance from the mesh) or ground (SE(2) on the projected map)")
+      ->check(CLI::IsMember({"aerial", "ground"}))
+      ->capture_default_str();
   tour_c->add_option("--robots", a->robots, "Number of robots")->check(CLI::Range(1, 1000))->capture_default_str();
-  tour_c->add_option("--start", a->start, "auto (a take-off point outside the scene), x,y,z, or view:ID")->capture_default_str();
+  tour_c->add_option("--start", a->start, "auto (a take-off point outside the scene), x,y,z, or view:ID")
+      ->capture_default_str();
   tour_c->add_flag("--closed", a->closed, "Return to the start (closed tours)");
-  tour_c->add_flag("--reproducible", a->reproducible, "Write planning_s as 0: the same command and seed give a byte-identical file");
+  tour_c->add_flag("--reproducible", a->reproducible,
+                   "Write planning_s as 0: the same command and seed give a byte-identical file");
   tour_c->add_option("--objective", a->objective, "K robots: minmax (the longest tour) or sum")
-      ->check(CLI::IsMember({"minmax", "sum"}))->capture_default_str();
+      ->check(CLI::IsMember({"minmax", "sum"}))
+      ->capture_default_str();
   tour_c->add_option("--planner", a->planner, "OMPL planner: prmstar, prm (roadmap reused), rrtconnect, rrtstar")
-      ->check(CLI::IsMember({"prmstar", "prm", "rrtconnect", "rrtstar"}))->capture_default_str();
-  tour_c->add_option("--safety-radius", a->safety_radius, "Clearance / robot radius in scene units (default 1 % of the "
-                                                          "mesh's bounding diagonal)");
-  tour_c->add_option("--padding", a->padding, "Grow the planning box by this fraction of its diagonal")->capture_default_str();
+      ->check(CLI::IsMember({"prmstar", "prm", "rrtconnect", "rrtstar"}))
+      ->capture_default_str();
+  tour_c->add_option("--safety-radius", a->safety_radius,
+                     "Clearance / robot radius in scene units (default 1 % of the "
+                     "mesh's bounding diagonal)");
+  tour_c->add_option("--padding", a->padding, "Grow the planning box by this fraction of its diagonal")
+      ->capture_default_str();
   tour_c->add_option("--samples", a->samples, "Roadmap samples per growth round")->capture_default_str();
   tour_c->add_option("--query-time", a->query_time, "Seconds per query (tree planners)")->capture_default_str();
-  tour_c->add_option("--total-time", a->total_time, "Seconds for all planning; beyond it the command fails")->capture_default_str();
+  tour_c->add_option("--total-time", a->total_time, "Seconds for all planning; beyond it the command fails")
+      ->capture_default_str();
   tour_c->add_option("--cell", a->cell, "Ground: map cell size (default diagonal / 256)");
-  tour_c->add_option("--height-limit", a->height_limit, "Ground: obstacles up to this height above the floor (default all)");
+  tour_c->add_option("--height-limit", a->height_limit,
+                     "Ground: obstacles up to this height above the floor (default all)");
   tour_c->add_option("--step", a->step, "Ground: obstacles start this far above the floor (default 1 % of the height)");
   tour_c->add_option("--seed", a->seed, "Seed of OMPL's random numbers")->check(seed_check())->capture_default_str();
   tour_c->add_option("--format", a->format, "auto, vpi")->capture_default_str();
@@ -323,8 +346,9 @@ std::vector<Verb> add_tour(CLI::App& app) {
 // vpbench evaluate
 std::vector<Verb> add_evaluate(CLI::App& app) {
   auto a = std::make_shared<vp::cli::EvaluateArgs>();
-  auto* eval_c = app.add_subcommand("evaluate", "Coverage versus distance of a tour file: summary on stdout; with -o the "
-                                                "curve (CSV), summary (JSON) and plot (PNG)");
+  auto* eval_c = app.add_subcommand("evaluate",
+                                    "Coverage versus distance of a tour file: summary on stdout; with -o the "
+                                    "curve (CSV), summary (JSON) and plot (PNG)");
   eval_c->add_option("tour", a->tour, "Tour file (vpbench tour)")->required();
   eval_c->add_option("-o,--output-dir", a->output_dir, "Folder for curve.csv, summary.json, curve.png");
   eval_c->add_option("--instance", a->instance, "Instance file (default: the one the tour names)");
@@ -348,7 +372,8 @@ std::vector<Verb> add_explore(CLI::App& app) {
     c->add_option("--scene-seed", a->scene_seed, "Scene seed")->check(seed_check())->capture_default_str();
     c->add_option("--robots", a->robots, "Robot count, or a list (1,2,3,5) for a sweep")->capture_default_str();
     c->add_option("--budget", a->budget, "Travel budget per robot, metres")->capture_default_str();
-    c->add_option("--metres-per-unit", a->metres_per_unit, "Metres per scene unit (BAL gauges are arbitrary)")->capture_default_str();
+    c->add_option("--metres-per-unit", a->metres_per_unit, "Metres per scene unit (BAL gauges are arbitrary)")
+        ->capture_default_str();
     c->add_option("--voxel", a->voxel, "Voxel side, metres (§V-B: 4)")->capture_default_str();
     c->add_option("--utility", a->utility, "A, B, C from a tune-utility file");
     c->add_option("--A", a->A, "Utility weight of the gain (eq. 9)");
@@ -358,21 +383,30 @@ std::vector<Verb> add_explore(CLI::App& app) {
     c->add_option("--seed", a->seed, "Seed (random strategies, OMPL)")->check(seed_check())->capture_default_str();
     c->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   };
-  auto* explore_c = app.add_subcommand("explore", "Online multi-robot exploration with the directional visual descriptor "
-                                                  "(Tamassia et al.) under a travel budget");
+  auto* explore_c = app.add_subcommand("explore",
+                                       "Online multi-robot exploration with the directional visual descriptor "
+                                       "(Tamassia et al.) under a travel budget");
   add_explore_options(explore_c);
-  explore_c->add_option("--strategy", a->strategy, "coordinated, uncoordinated, random, semi-random, offline (set cover "
-                                                  "+ tour on candidate ground poses), or all")
-      ->check(CLI::IsMember({"coordinated", "uncoordinated", "random", "semi-random", "offline", "all"}))->capture_default_str();
-  explore_c->add_option("-o,--output", a->output, "Result file (one run) or folder (a sweep: several robot counts or strategies)")->required();
+  explore_c
+      ->add_option("--strategy", a->strategy,
+                   "coordinated, uncoordinated, random, semi-random, offline (set cover "
+                   "+ tour on candidate ground poses), or all")
+      ->check(CLI::IsMember({"coordinated", "uncoordinated", "random", "semi-random", "offline", "all"}))
+      ->capture_default_str();
+  explore_c
+      ->add_option("-o,--output", a->output,
+                   "Result file (one run) or folder (a sweep: several robot counts or strategies)")
+      ->required();
   explore_c->add_flag("--no-plot", a->no_plot, "Sweeps: no PNG");
-  auto* tune_c = app.add_subcommand("tune-utility", "Tune A, B, C of the utility (eq. 9) with NLopt BOBYQA on one robot "
-                                                    "(the paper's tuning phase)");
+  auto* tune_c = app.add_subcommand("tune-utility",
+                                    "Tune A, B, C of the utility (eq. 9) with NLopt BOBYQA on one robot "
+                                    "(the paper's tuning phase)");
   add_explore_options(tune_c);
   tune_c->add_option("--max-evals", a->max_evals, "Exploration runs NLopt may spend")->capture_default_str();
   tune_c->add_option("-o,--output", a->output, "Utility file (JSON)")->required();
   auto rm = std::make_shared<vp::cli::RenderMapArgs>();
-  auto* rmap_c = app.add_subcommand("render-map", "Top-down map of exploration runs: obstacles, observed points, paths (Fig. 6/7)");
+  auto* rmap_c = app.add_subcommand("render-map",
+                                    "Top-down map of exploration runs: obstacles, observed points, paths (Fig. 6/7)");
   rmap_c->add_option("runs", rm->runs, "Result files of vpbench explore (same scene)")->required();
   rmap_c->add_option("-o,--output", rm->output, "PNG file")->required();
   rmap_c->add_option("--width", rm->width, "Image width")->capture_default_str();
@@ -386,18 +420,23 @@ std::vector<Verb> add_explore(CLI::App& app) {
 std::vector<Verb> add_compare(CLI::App& app) {
   auto a = std::make_shared<vp::cli::CompareArgs>();
   auto* compare_c = app.add_subcommand(
-      "compare", "Run a campaign (instances x solvers x rcc x seeds), each run isolated and verified, records appended "
-                 "to DIR/results.jsonl; re-running resumes. Or emit the runs as jobs for GNU parallel / Slurm");
+      "compare",
+      "Run a campaign (instances x solvers x rcc x seeds), each run isolated and verified, records appended "
+      "to DIR/results.jsonl; re-running resumes. Or emit the runs as jobs for GNU parallel / Slurm");
   compare_c->add_option("campaign", a->campaign, "Campaign file (JSON, docs/formats.md)")->required();
-  compare_c->add_option("-o,--output-dir", a->output_dir, "Result folder (records, solutions, logs, instance cache); "
-                                                           "default runs/<campaign name>");
+  compare_c->add_option("-o,--output-dir", a->output_dir,
+                        "Result folder (records, solutions, logs, instance cache); "
+                        "default runs/<campaign name>");
   compare_c->add_option("--max-runs", a->max_runs, "Refuse a campaign that expands to more runs than this")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40));
-  compare_c->add_option("-j,--jobs", a->jobs, "Runs at once (1 gives the fairest timings)")->capture_default_str()->check(CLI::Range(1, 1024));
+  compare_c->add_option("-j,--jobs", a->jobs, "Runs at once (1 gives the fairest timings)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
   compare_c->add_option("--run", a->runs, "Execute only this run id (repeatable); records go to DIR/shards/ID.jsonl");
-  compare_c->add_option("--emit-jobs", a->emit_jobs, "Write one self-contained command per pending run to this file "
-                                                      "(for GNU parallel), extract the instances, and stop");
+  compare_c->add_option("--emit-jobs", a->emit_jobs,
+                        "Write one self-contained command per pending run to this file "
+                        "(for GNU parallel), extract the instances, and stop");
   compare_c->add_option("--emit-slurm", a->emit_slurm, "Write a Slurm array script for the pending runs, and stop");
   compare_c->add_flag("--list", a->list, "Print the run ids and what they are, and stop");
   compare_c->add_flag("--reproducible", a->reproducible,
@@ -411,8 +450,9 @@ std::vector<Verb> add_compare(CLI::App& app) {
 // vpbench merge
 std::vector<Verb> add_merge(CLI::App& app) {
   auto a = std::make_shared<vp::cli::MergeArgs>();
-  auto* merge_c = app.add_subcommand("merge", "Combine result shards (files, or folders with results.jsonl / shards/) into one "
-                                              "result set; duplicated runs and mixed vpbench versions are rejected");
+  auto* merge_c = app.add_subcommand("merge",
+                                     "Combine result shards (files, or folders with results.jsonl / shards/) into one "
+                                     "result set; duplicated runs and mixed vpbench versions are rejected");
   merge_c->add_option("inputs", a->inputs, "Result files or folders")->required();
   merge_c->add_option("-o,--output", a->output, "Merged .jsonl file")->required();
 
@@ -421,17 +461,22 @@ std::vector<Verb> add_merge(CLI::App& app) {
 
 // vpbench suite build, suite reference
 std::vector<Verb> add_suite(CLI::App& app) {
-  auto* suite_c = app.add_subcommand("suite", "The view-planning instance suite: build its instances, derive its "
-                                             "reference values");
+  auto* suite_c = app.add_subcommand("suite",
+                                     "The view-planning instance suite: build its instances, derive its "
+                                     "reference values");
   suite_c->require_subcommand(1);
   auto sb = std::make_shared<vp::cli::SuiteBuildArgs>();
   auto* suite_build_c = suite_c->add_subcommand(
-      "build", "Extract every instance of a suite file (bench/suite/suite.json); refuse one whose fingerprint differs "
-               "from the reference beside it");
-  suite_build_c->add_option("suite", sb->suite, "Suite file (a campaign file: its instances are the suite)")->required();
-  suite_build_c->add_option("-o,--output-dir", sb->output_dir, "Folder for the instance files and suite.tsv")->required();
-  suite_build_c->add_option("--reference", sb->reference, "Reference values to check against (default: REFERENCE.tsv "
-                                                         "beside the suite file, when present)");
+      "build",
+      "Extract every instance of a suite file (bench/suite/suite.json); refuse one whose fingerprint differs "
+      "from the reference beside it");
+  suite_build_c->add_option("suite", sb->suite, "Suite file (a campaign file: its instances are the suite)")
+      ->required();
+  suite_build_c->add_option("-o,--output-dir", sb->output_dir, "Folder for the instance files and suite.tsv")
+      ->required();
+  suite_build_c->add_option("--reference", sb->reference,
+                            "Reference values to check against (default: REFERENCE.tsv "
+                            "beside the suite file, when present)");
   auto sr = std::make_shared<vp::cli::SuiteReferenceArgs>();
   auto* suite_ref_c = suite_c->add_subcommand(
       "reference", "Reference values (best cover, best certified bound, per instance and rcc) from campaign results");
@@ -445,11 +490,13 @@ std::vector<Verb> add_suite(CLI::App& app) {
 // vpbench report
 std::vector<Verb> add_report(CLI::App& app) {
   auto a = std::make_shared<vp::cli::ReportArgs>();
-  auto* report_c = app.add_subcommand("report", "Tables (Markdown, CSV) in the papers' layout and plots (PNG, gnuplot) "
-                                                "from a result folder");
+  auto* report_c = app.add_subcommand("report",
+                                      "Tables (Markdown, CSV) in the papers' layout and plots (PNG, gnuplot) "
+                                      "from a result folder");
   report_c->add_option("results", a->results, "Result folder of `vpbench compare` (or a .jsonl file)")->required();
   report_c->add_option("-o,--output-dir", a->output_dir, "Report folder")->required();
-  report_c->add_option("--optima", a->optima, "TSV of best-known values (columns instance, best_known), e.g. OR-Library OPTIMA.tsv");
+  report_c->add_option("--optima", a->optima,
+                       "TSV of best-known values (columns instance, best_known), e.g. OR-Library OPTIMA.tsv");
   report_c->add_option("--reference", a->reference,
                        "Reference values of an instance suite (bench/suite/REFERENCE.tsv): gaps to certified bounds");
   report_c->add_flag("--no-plots", a->no_plots, "Tables only");
@@ -461,15 +508,17 @@ std::vector<Verb> add_report(CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"vpbench: model-based view planning as a verified set-cover benchmark.\n"
-               "Data flow: mesh -> candidate views -> Embree visibility -> instance -> solver -> verified solution."};
+  CLI::App app{
+      "vpbench: model-based view planning as a verified set-cover benchmark.\n"
+      "Data flow: mesh -> candidate views -> Embree visibility -> instance -> solver -> verified solution."};
   app.set_version_flag("--version", std::string(vp::cli::vpbench_version()) + " (" + vp::cli::vpbench_commit() + ")");
   app.require_subcommand(1);
   double memory_limit_mb = 0;
   app.add_option("--memory-limit", memory_limit_mb,
                  "MB: refuse instances and extractions estimated above this (default: available memory)");
-  app.footer("Exit status: 0 ok, 1 check failed (e.g. verify), 2 bad input, 3 internal error.\n"
-             "Formats and semantics: docs/formats.md, docs/cli.md.");
+  app.footer(
+      "Exit status: 0 ok, 1 check failed (e.g. verify), 2 bad input, 3 internal error.\n"
+      "Formats and semantics: docs/formats.md, docs/cli.md.");
   std::vector<Verb> verbs;
   for (auto add : {add_demo, add_scene, add_extract, add_info, add_convert, add_solvers, add_solve, add_verify,
                    add_render, add_tour, add_evaluate, add_explore, add_compare, add_merge, add_suite, add_report})

@@ -2,8 +2,7 @@
 
 namespace vp {
 
-static std::string format_input_error(const std::string& file, const std::string& position,
-                                      const std::string& reason) {
+static std::string format_input_error(const std::string& file, const std::string& position, const std::string& reason) {
   std::string s;
   if (!file.empty()) s += file;
   if (!position.empty()) s += (s.empty() ? "" : ":") + position;

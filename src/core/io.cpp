@@ -63,8 +63,7 @@ std::string read_file(const std::string& path) {
   int rc = gzclose(f);
   if (rc != Z_OK && rc != Z_BUF_ERROR)
     throw InputError(path, fmt::format("byte {}", out.size()), "corrupt or truncated gzip stream");
-  if (rc == Z_BUF_ERROR)
-    throw InputError(path, fmt::format("byte {}", out.size()), "truncated gzip stream");
+  if (rc == Z_BUF_ERROR) throw InputError(path, fmt::format("byte {}", out.size()), "truncated gzip stream");
   return out;
 }
 

@@ -31,7 +31,10 @@ class Fnv1a {
   void bytes(const void* data, std::size_t n);
   void u64(std::uint64_t v) { bytes(&v, sizeof v); }
   void f64(double v);
-  void str(std::string_view s) { u64(s.size()); bytes(s.data(), s.size()); }
+  void str(std::string_view s) {
+    u64(s.size());
+    bytes(s.data(), s.size());
+  }
   std::uint64_t digest() const { return h_; }
   std::string hex() const;
 

@@ -51,7 +51,9 @@ nlohmann::json parse_json(const std::string& text, const std::string& source) {
     if (too_deep) throw InputError(source, "", fmt::format("JSON nested deeper than {} levels", kMaxJsonDepth));
     return j;
   } catch (const nlohmann::json::parse_error& e) {
-    if (too_deep) throw InputError(source, fmt::format("byte {}", e.byte), fmt::format("JSON nested deeper than {} levels", kMaxJsonDepth));
+    if (too_deep)
+      throw InputError(source, fmt::format("byte {}", e.byte),
+                       fmt::format("JSON nested deeper than {} levels", kMaxJsonDepth));
     throw InputError(source, fmt::format("byte {}", e.byte), "invalid JSON");
   } catch (const nlohmann::json::out_of_range& e) {
     const std::size_t byte = number_overflow_byte(text);

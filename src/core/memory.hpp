@@ -9,8 +9,8 @@
 
 namespace vp {
 
-void set_memory_limit_mb(double mb);   // <= 0: back to the default
-double memory_limit_bytes();           // +inf when unknown
+void set_memory_limit_mb(double mb);  // <= 0: back to the default
+double memory_limit_bytes();          // +inf when unknown
 
 // Throws InputError(file, position, "... needs about X MB ... limit Y MB ...")
 // when `bytes` exceeds the limit.

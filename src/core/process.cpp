@@ -60,8 +60,10 @@ IsolatedResult run_isolated(const ChildWork& work) {
   char buf[1 << 16];
   for (;;) {
     const ssize_t n = ::read(child.fd, buf, sizeof buf);
-    if (n > 0) r.output.append(buf, static_cast<std::size_t>(n));
-    else if (n == 0 || errno != EINTR) break;
+    if (n > 0)
+      r.output.append(buf, static_cast<std::size_t>(n));
+    else if (n == 0 || errno != EINTR)
+      break;
   }
   ::close(child.fd);
   int status = 0;
@@ -99,8 +101,10 @@ int spawn_command(const Command& cmd) {
     ::dup2(nul, 0);
     ::dup2(log_fd, 1);
     ::dup2(log_fd, 2);
-    if (search) ::execvp(argv[0], argv.data());
-    else ::execv(argv[0], argv.data());
+    if (search)
+      ::execvp(argv[0], argv.data());
+    else
+      ::execv(argv[0], argv.data());
     ::_exit(127);
   }
   ::close(log_fd);

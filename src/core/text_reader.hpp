@@ -11,13 +11,13 @@ class TextReader {
  public:
   TextReader(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
 
-  bool at_end();                      // only whitespace (and # comments if enabled) left
+  bool at_end();                             // only whitespace (and # comments if enabled) left
   std::string_view token(const char* what);  // next token, error at end of file
   std::int64_t integer(const char* what);
   std::int64_t integer(const char* what, std::int64_t lo, std::int64_t hi);
-  double real(const char* what);      // finite only
+  double real(const char* what);  // finite only
   void expect(std::string_view word);
-  std::string rest_of_line();         // the remainder of the current line, trimmed
+  std::string rest_of_line();  // the remainder of the current line, trimmed
   [[noreturn]] void fail(const std::string& reason) const;
   std::size_t line() const { return line_; }
   const std::string& file() const { return file_; }

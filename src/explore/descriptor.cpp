@@ -27,13 +27,15 @@ VoxelGrid VoxelGrid::around(const std::vector<Vec3>& pts, double size, double ma
   g.nx = std::max(1, static_cast<int>(std::ceil(ext.x() / size)));
   g.ny = std::max(1, static_cast<int>(std::ceil(ext.y() / size)));
   g.nz = std::max(1, static_cast<int>(std::ceil(ext.z() / size)));
-  if (static_cast<double>(g.nx) * g.ny * g.nz > 5e7) throw std::invalid_argument("more than 5e7 voxels: use larger voxels");
+  if (static_cast<double>(g.nx) * g.ny * g.nz > 5e7)
+    throw std::invalid_argument("more than 5e7 voxels: use larger voxels");
   return g;
 }
 
 std::int64_t VoxelGrid::locate(const Vec3& p) const {
   Vec3 q = (p - origin) / size;
-  int x = static_cast<int>(std::floor(q.x())), y = static_cast<int>(std::floor(q.y())), z = static_cast<int>(std::floor(q.z()));
+  int x = static_cast<int>(std::floor(q.x())), y = static_cast<int>(std::floor(q.y())),
+      z = static_cast<int>(std::floor(q.z()));
   if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return -1;
   return index(x, y, z);
 }
@@ -109,7 +111,7 @@ double ang_delta(double a, double b) {
 bool in_view(const CameraModel& cam, const Pose& h, const Vec3& x) {
   Vec3 r = x - h.t;
   double dist = r.norm();
-  if (!(dist < cam.far) || !(dist > cam.near)) return false;                  // eq. (2), (3)
+  if (!(dist < cam.far) || !(dist > cam.near)) return false;  // eq. (2), (3)
   double half = 0.5 * deg(cam.fov_deg);
   return ang_delta(h.yaw, azimuth(r)) <= half && ang_delta(h.tilt, elevation(r)) <= half;  // eq. (1)
 }
@@ -151,7 +153,8 @@ void Descriptor::set_F(std::int64_t k, int b, std::uint32_t v) {
   f = v;
 }
 
-SensedScene::SensedScene(const std::vector<Vec3>& pts, const std::vector<Vec3>& nrm, double voxel, const CameraModel& cam)
+SensedScene::SensedScene(const std::vector<Vec3>& pts, const std::vector<Vec3>& nrm, double voxel,
+                         const CameraModel& cam)
     : points(&pts), normals(&nrm), grid(VoxelGrid::around(pts, voxel, voxel)) {
   in_voxel.assign(grid.count(), {});
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -177,7 +180,8 @@ std::vector<std::int64_t> SensedScene::visible_voxels(const CameraModel& cam, co
   std::vector<std::int64_t> out;
   int r = static_cast<int>(std::ceil(cam.far / grid.size)) + 1;
   Vec3 q = (h.t - grid.origin) / grid.size;
-  int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y())), cz = static_cast<int>(std::floor(q.z()));
+  int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y())),
+      cz = static_cast<int>(std::floor(q.z()));
   for (int z = std::max(0, cz - r); z <= std::min(grid.nz - 1, cz + r); ++z)
     for (int y = std::max(0, cy - r); y <= std::min(grid.ny - 1, cy + r); ++y)
       for (int x = std::max(0, cx - r); x <= std::min(grid.nx - 1, cx + r); ++x) {
@@ -192,7 +196,8 @@ std::vector<std::uint32_t> SensedScene::visible_points(const CameraModel& cam, c
   const double cos_eps = std::cos(deg(cam.incidence_deg));
   int r = static_cast<int>(std::ceil(cam.far / grid.size)) + 1;
   Vec3 q = (h.t - grid.origin) / grid.size;
-  int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y())), cz = static_cast<int>(std::floor(q.z()));
+  int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y())),
+      cz = static_cast<int>(std::floor(q.z()));
   for (int z = std::max(0, cz - r); z <= std::min(grid.nz - 1, cz + r); ++z)
     for (int y = std::max(0, cy - r); y <= std::min(grid.ny - 1, cy + r); ++y)
       for (int x = std::max(0, cx - r); x <= std::min(grid.nx - 1, cx + r); ++x)
@@ -210,8 +215,8 @@ std::vector<std::uint32_t> SensedScene::visible_points(const CameraModel& cam, c
   return out;
 }
 
-void observe(Descriptor& d, const SensedScene& s, const Pose& h,
-             const std::vector<std::uint32_t>& visible_pts, const std::vector<std::int64_t>& visible_vox) {
+void observe(Descriptor& d, const SensedScene& s, const Pose& h, const std::vector<std::uint32_t>& visible_pts,
+             const std::vector<std::int64_t>& visible_vox) {
   const VoxelGrid& g = s.grid;
   for (auto k : visible_vox) d.O(k, d.bin(h.t - g.centre(k)))++;
   // F: the points of each voxel seen now, by the voxel's bin.
@@ -219,8 +224,10 @@ void observe(Descriptor& d, const SensedScene& s, const Pose& h,
   for (auto i : visible_pts) {
     auto k = g.locate((*s.points)[i]);
     if (k < 0) continue;
-    if (!per_voxel.empty() && per_voxel.back().first == k) per_voxel.back().second++;
-    else per_voxel.push_back({k, 1});
+    if (!per_voxel.empty() && per_voxel.back().first == k)
+      per_voxel.back().second++;
+    else
+      per_voxel.push_back({k, 1});
   }
   std::sort(per_voxel.begin(), per_voxel.end());
   for (std::size_t a = 0; a < per_voxel.size();) {

@@ -26,10 +26,10 @@ struct VoxelGrid {
   double size = 1;
   int nx = 1, ny = 1, nz = 1;
   static VoxelGrid around(const std::vector<Vec3>& pts, double size, double margin);
-  std::size_t count() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz); }
-  std::int64_t index(int x, int y, int z) const {
-    return (static_cast<std::int64_t>(z) * ny + y) * nx + x;
+  std::size_t count() const {
+    return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
   }
+  std::int64_t index(int x, int y, int z) const { return (static_cast<std::int64_t>(z) * ny + y) * nx + x; }
   std::int64_t locate(const Vec3& p) const;  // -1 outside
   Vec3 centre(std::int64_t k) const;
   void coords(std::int64_t k, int& x, int& y, int& z) const;
@@ -40,11 +40,11 @@ struct VoxelGrid {
 std::vector<std::int64_t> traverse(const VoxelGrid& g, const Vec3& a, const Vec3& b);
 
 struct CameraModel {
-  double fov_deg = 90;          // eq. (1), on both angles
-  double near = 1;              // eq. (3), delta_min
-  double far = 30;              // eq. (2), delta_max
-  double incidence_deg = 70;    // eq. (4), epsilon
-  int occluder_points = 3;      // voxels with this many points block rays
+  double fov_deg = 90;        // eq. (1), on both angles
+  double near = 1;            // eq. (3), delta_min
+  double far = 30;            // eq. (2), delta_max
+  double incidence_deg = 70;  // eq. (4), epsilon
+  int occluder_points = 3;    // voxels with this many points block rays
 };
 
 // A pose h = (t, tilt, yaw) (eq. 7): tilt is the elevation of the optical
@@ -63,14 +63,26 @@ class Descriptor {
  public:
   Descriptor(const VoxelGrid& g, double sigma_deg);
   int bins() const { return nv_ * nh_; }
-  int bin(const Vec3& dir) const;      // eq. (8) on a direction
-  int specular(int b) const;           // eq. (12)
-  std::uint32_t& F(std::int64_t k, int b) { return f_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)]; }
-  std::uint32_t& T(std::int64_t k, int b) { return t_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)]; }
-  std::uint32_t& O(std::int64_t k, int b) { return o_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)]; }
-  std::uint32_t F(std::int64_t k, int b) const { return f_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)]; }
-  std::uint32_t T(std::int64_t k, int b) const { return t_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)]; }
-  std::uint32_t O(std::int64_t k, int b) const { return o_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)]; }
+  int bin(const Vec3& dir) const;  // eq. (8) on a direction
+  int specular(int b) const;       // eq. (12)
+  std::uint32_t& F(std::int64_t k, int b) {
+    return f_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)];
+  }
+  std::uint32_t& T(std::int64_t k, int b) {
+    return t_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)];
+  }
+  std::uint32_t& O(std::int64_t k, int b) {
+    return o_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)];
+  }
+  std::uint32_t F(std::int64_t k, int b) const {
+    return f_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)];
+  }
+  std::uint32_t T(std::int64_t k, int b) const {
+    return t_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)];
+  }
+  std::uint32_t O(std::int64_t k, int b) const {
+    return o_[static_cast<std::size_t>(k) * bins_ + static_cast<std::size_t>(b)];
+  }
   // eq. (13): observations from the front, plus from the back when the voxel
   // is transparent (penetrations front + back > tau).
   double cov(std::int64_t k, int b, double tau) const;
@@ -107,7 +119,7 @@ struct SensedScene {
 // The descriptor update of one observation from h (§III-C): O for every
 // visible voxel, F = max(F, points seen in the voxel now), T for the voxels
 // each camera-to-point ray crosses completely before reaching the point.
-void observe(Descriptor& d, const SensedScene& s, const Pose& h,
-             const std::vector<std::uint32_t>& visible_pts, const std::vector<std::int64_t>& visible_vox);
+void observe(Descriptor& d, const SensedScene& s, const Pose& h, const std::vector<std::uint32_t>& visible_pts,
+             const std::vector<std::int64_t>& visible_vox);
 
 }  // namespace vp

@@ -27,16 +27,22 @@ Strategy parse_strategy(const std::string& s) {
   if (s == "random") return Strategy::Random;
   if (s == "semi-random") return Strategy::SemiRandom;
   if (s == "offline") return Strategy::Offline;
-  throw InputError("", "--strategy", "\"" + s + "\" is not coordinated, uncoordinated, random, semi-random, offline or all");
+  throw InputError("", "--strategy",
+                   "\"" + s + "\" is not coordinated, uncoordinated, random, semi-random, offline or all");
 }
 
 std::string to_string(Strategy s) {
   switch (s) {
-    case Strategy::Coordinated: return "coordinated";
-    case Strategy::Uncoordinated: return "uncoordinated";
-    case Strategy::Random: return "random";
-    case Strategy::SemiRandom: return "semi-random";
-    case Strategy::Offline: return "offline";
+    case Strategy::Coordinated:
+      return "coordinated";
+    case Strategy::Uncoordinated:
+      return "uncoordinated";
+    case Strategy::Random:
+      return "random";
+    case Strategy::SemiRandom:
+      return "semi-random";
+    case Strategy::Offline:
+      return "offline";
   }
   return "?";
 }
@@ -106,7 +112,8 @@ bool ExploreScene::can_drive(double x, double y) const {
   int ix = static_cast<int>(std::floor((x - map->x0()) / map->cell()));
   int iy = static_cast<int>(std::floor((y - map->y0()) / map->cell()));
   if (ix < 0 || iy < 0 || ix >= map->nx() || iy >= map->ny()) return false;
-  return drivable[static_cast<std::size_t>(iy) * static_cast<std::size_t>(map->nx()) + static_cast<std::size_t>(ix)] != 0;
+  return drivable[static_cast<std::size_t>(iy) * static_cast<std::size_t>(map->nx()) + static_cast<std::size_t>(ix)] !=
+         0;
 }
 
 PlannerSettings ground_planner_settings(const ExploreScene& sc, const ExploreSettings& s) {
@@ -152,11 +159,13 @@ std::vector<Vec3> start_positions(const ExploreScene& sc, const ExploreSettings&
   {
     const double spacing = std::max(2 * s.robot_radius_m / u + map.cell(), 1.0 / u);
     for (const auto& c : free_cells) {
-      bool far_enough = std::all_of(starts.begin(), starts.end(), [&](const Vec3& q) { return (q - c).norm() >= spacing; });
+      bool far_enough =
+          std::all_of(starts.begin(), starts.end(), [&](const Vec3& q) { return (q - c).norm() >= spacing; });
       if (far_enough && (starts.empty() || planner.motion_valid(starts[0], c))) starts.push_back(c);
       if (static_cast<int>(starts.size()) == nrobots) break;
     }
-    if (static_cast<int>(starts.size()) < nrobots) throw InputError(sc.source, "", "not enough free room to place the robots");
+    if (static_cast<int>(starts.size()) < nrobots)
+      throw InputError(sc.source, "", "not enough free room to place the robots");
   }
   return starts;
 }
@@ -177,7 +186,7 @@ namespace {
 struct Robot {
   Pose pose;
   Pose target;
-  double cost = 0;         // metres of budget used on arrival at `target`
+  double cost = 0;  // metres of budget used on arrival at `target`
   bool active = true;
   bool travelling = false;
   std::vector<Vec3> pending_path;
@@ -249,10 +258,18 @@ class Exploration {
 };
 
 Exploration::Exploration(const ExploreScene& sc, const ExploreSettings& s, Strategy strategy, int nrobots)
-    : sc_(sc), s_(s), strategy_(strategy), u_(s.metres_per_unit), sensed_(*sc.sensed), g_(sc.sensed->grid),
-      cam_(sc.camera), cam_z_(sc.floor + s.camera_height_m / s.metres_per_unit),
-      descriptor_driven_(strategy == Strategy::Coordinated || strategy == Strategy::Uncoordinated), rng_(s.seed),
-      planner_(sc.map, ground_planner_settings(sc, s)), robots_(static_cast<std::size_t>(nrobots)),
+    : sc_(sc),
+      s_(s),
+      strategy_(strategy),
+      u_(s.metres_per_unit),
+      sensed_(*sc.sensed),
+      g_(sc.sensed->grid),
+      cam_(sc.camera),
+      cam_z_(sc.floor + s.camera_height_m / s.metres_per_unit),
+      descriptor_driven_(strategy == Strategy::Coordinated || strategy == Strategy::Uncoordinated),
+      rng_(s.seed),
+      planner_(sc.map, ground_planner_settings(sc, s)),
+      robots_(static_cast<std::size_t>(nrobots)),
       seen_(sc.cloud.points.size(), 0) {
   const std::vector<Vec3> starts = start_positions(sc, s, planner_, nrobots);
   for (int r = 0; r < nrobots; ++r) {
@@ -487,7 +504,8 @@ ExploreResult Exploration::run() {
     if (next == robots_.size()) break;
     arrive(next);
   }
-  std::stable_sort(res_.curve.begin(), res_.curve.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(res_.curve.begin(), res_.curve.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   // The team's fraction is cumulative: make the curve a running maximum in distance order.
   double best = 0;
   for (auto& p : res_.curve) best = p.second = std::max(best, p.second);
@@ -501,19 +519,39 @@ ExploreResult Exploration::run() {
 
 ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy strategy, int nrobots) {
   if (nrobots < 1) throw InputError("", "--robots", "must be >= 1");
-  if (strategy == Strategy::Offline) throw std::invalid_argument("the offline plan is explore/offline.hpp's offline_plan");
+  if (strategy == Strategy::Offline)
+    throw std::invalid_argument("the offline plan is explore/offline.hpp's offline_plan");
   return Exploration(sc, s, strategy, nrobots).run();
 }
 
 json settings_json(const ExploreSettings& s) {
-  return {{"metres_per_unit", s.metres_per_unit}, {"voxel_m", s.voxel_m}, {"sigma_deg", s.sigma_deg},
-          {"fov_deg", s.camera.fov_deg}, {"near_m", s.camera.near}, {"far_m", s.camera.far},
-          {"incidence_deg", s.camera.incidence_deg}, {"occluder_points", s.camera.occluder_points},
-          {"tau", s.tau}, {"beta", s.beta}, {"c", s.c}, {"p", s.p}, {"A", s.A}, {"B", s.B}, {"C", s.C},
-          {"budget_m", s.budget_m}, {"rotation_cost_m", s.rotation_cost_m}, {"camera_height_m", s.camera_height_m},
-          {"reach_m", s.reach_m}, {"lattice_m", s.lattice_m}, {"tilts_deg", s.tilts_deg},
-          {"random_step_m", s.random_step_m}, {"robot_radius_m", s.robot_radius_m}, {"map_cell_m", s.map_cell_m},
-          {"obstacle_low_m", s.obstacle_low_m}, {"obstacle_high_m", s.obstacle_high_m}, {"start", s.start}};
+  return {{"metres_per_unit", s.metres_per_unit},
+          {"voxel_m", s.voxel_m},
+          {"sigma_deg", s.sigma_deg},
+          {"fov_deg", s.camera.fov_deg},
+          {"near_m", s.camera.near},
+          {"far_m", s.camera.far},
+          {"incidence_deg", s.camera.incidence_deg},
+          {"occluder_points", s.camera.occluder_points},
+          {"tau", s.tau},
+          {"beta", s.beta},
+          {"c", s.c},
+          {"p", s.p},
+          {"A", s.A},
+          {"B", s.B},
+          {"C", s.C},
+          {"budget_m", s.budget_m},
+          {"rotation_cost_m", s.rotation_cost_m},
+          {"camera_height_m", s.camera_height_m},
+          {"reach_m", s.reach_m},
+          {"lattice_m", s.lattice_m},
+          {"tilts_deg", s.tilts_deg},
+          {"random_step_m", s.random_step_m},
+          {"robot_radius_m", s.robot_radius_m},
+          {"map_cell_m", s.map_cell_m},
+          {"obstacle_low_m", s.obstacle_low_m},
+          {"obstacle_high_m", s.obstacle_high_m},
+          {"start", s.start}};
 }
 
 json result_json(const ExploreScene& sc, const ExploreSettings& s, const ExploreResult& r) {
@@ -521,8 +559,10 @@ json result_json(const ExploreScene& sc, const ExploreSettings& s, const Explore
   for (std::size_t k = 0; k < r.robots.size(); ++k) {
     json stops = json::array(), path = json::array();
     for (const auto& st : r.robots[k].stops)
-      stops.push_back({{"t", {st.pose.t.x(), st.pose.t.y(), st.pose.t.z()}}, {"tilt_deg", st.pose.tilt * 180 / kPi},
-                       {"yaw_deg", st.pose.yaw * 180 / kPi}, {"distance_m", st.distance},
+      stops.push_back({{"t", {st.pose.t.x(), st.pose.t.y(), st.pose.t.z()}},
+                       {"tilt_deg", st.pose.tilt * 180 / kPi},
+                       {"yaw_deg", st.pose.yaw * 180 / kPi},
+                       {"distance_m", st.distance},
                        {"observed_fraction", st.observed_fraction}});
     for (const auto& p : r.robots[k].path) path.push_back({p.x(), p.y(), p.z()});
     robots.push_back({{"robot", k}, {"distance_m", r.robots[k].distance}, {"poses", stops}, {"path", path}});
@@ -535,19 +575,25 @@ json result_json(const ExploreScene& sc, const ExploreSettings& s, const Explore
           {"robots", r.robots.size()},
           {"seed", s.seed},
           {"settings", settings_json(s)},
-          {"scene", {{"points", sc.cloud.points.size()}, {"input_points", sc.prepared.input},
-                     {"clipped", sc.prepared.clipped}, {"sparse_dropped", sc.prepared.sparse_dropped},
-                     {"normals_estimated", sc.prepared.normals_estimated},
-                     {"normals_unreliable", sc.prepared.normals_unreliable}, {"voxels", sc.sensed->grid.count()},
-                     {"floor", sc.floor}, {"map_cells", sc.map->nx() * sc.map->ny()},
-                     {"map_occupied", sc.map->occupied_cells()}}},
+          {"scene",
+           {{"points", sc.cloud.points.size()},
+            {"input_points", sc.prepared.input},
+            {"clipped", sc.prepared.clipped},
+            {"sparse_dropped", sc.prepared.sparse_dropped},
+            {"normals_estimated", sc.prepared.normals_estimated},
+            {"normals_unreliable", sc.prepared.normals_unreliable},
+            {"voxels", sc.sensed->grid.count()},
+            {"floor", sc.floor},
+            {"map_cells", sc.map->nx() * sc.map->ny()},
+            {"map_occupied", sc.map->occupied_cells()}}},
           {"per_robot", robots},
           {"curve", {{"columns", {"distance_m", "observed_fraction"}}, {"points", curve}}},
           {"observed_points", r.observed},
           {"observed_fraction", r.observed_fraction}};
 }
 
-void render_map_png(const ExploreScene& sc, const std::vector<ExploreResult>& runs, const std::string& path, int width) {
+void render_map_png(const ExploreScene& sc, const std::vector<ExploreResult>& runs, const std::string& path,
+                    int width) {
   const NavMap& m = *sc.map;
   const double sx = static_cast<double>(width) / (m.nx() * m.cell());
   const int height = std::max(1, static_cast<int>(std::lround(m.ny() * m.cell() * sx)));

@@ -29,35 +29,35 @@ struct ExploreSettings {
   double metres_per_unit = 1.0;
   double voxel_m = 4.0;
   double sigma_deg = 45.0;
-  CameraModel camera;             // fov 90, near 1 m, far 30 m, epsilon 70 (metres converted at run time)
-  double tau = 5;                 // eq. (13)
+  CameraModel camera;                  // fov 90, near 1 m, far 30 m, epsilon 70 (metres converted at run time)
+  double tau = 5;                      // eq. (13)
   double beta = 2000, c = 1, p = 0.1;  // eq. (15)
   // eq. (9): utility weights (gain, per metre, per radian). From `vpbench
   // tune-utility --scene city --robots 1 --budget 400` (Sbplx, 40 runs, seed 1,
   // start B = 20, C = 50: observed 0.1669 -> 0.1726), held fixed as in §V-B.
   double A = 1, B = 20, C = 59.4;
-  double budget_m = 400;          // per robot
-  double rotation_cost_m = 0.2;   // metres of budget a radian of rotation costs
+  double budget_m = 400;         // per robot
+  double rotation_cost_m = 0.2;  // metres of budget a radian of rotation costs
   double camera_height_m = 1.0;
-  double reach_m = 20;            // candidate positions within this distance ...
-  double lattice_m = 4;           // ... on a lattice of this spacing
+  double reach_m = 20;   // candidate positions within this distance ...
+  double lattice_m = 4;  // ... on a lattice of this spacing
   std::vector<double> tilts_deg{0, 30};
-  double random_step_m = 10;      // random / semi-random walk
+  double random_step_m = 10;  // random / semi-random walk
   double robot_radius_m = 0.5;
   double map_cell_m = 1.0;
   double obstacle_low_m = 0.5, obstacle_high_m = 2.5;  // navigation map band above the floor
   std::uint64_t seed = 1;
-  std::string start;              // "x,y" in scene units; empty = the free cell nearest the cloud's centre
+  std::string start;  // "x,y" in scene units; empty = the free cell nearest the cloud's centre
 };
 
 struct RobotRun {
   struct Stop {
     Pose pose;
-    double distance = 0;          // cumulative travel cost (metres) when observing here
-    double observed_fraction = 0; // of all points, team-wide, after this observation
+    double distance = 0;           // cumulative travel cost (metres) when observing here
+    double observed_fraction = 0;  // of all points, team-wide, after this observation
   };
   std::vector<Stop> stops;
-  std::vector<Vec3> path;         // travelled polyline (scene units)
+  std::vector<Vec3> path;  // travelled polyline (scene units)
   double distance = 0;
 };
 
@@ -78,7 +78,7 @@ struct ExploreScene {
   double floor = 0;
   std::unique_ptr<SensedScene> sensed;
   std::shared_ptr<NavMap> map;
-  CameraModel camera;             // in scene units
+  CameraModel camera;  // in scene units
   // Free cells of the map's largest 4-connected free region: where robots
   // can drive (building interiors and isolated pockets are excluded).
   std::vector<std::uint8_t> drivable;
@@ -106,6 +106,7 @@ nlohmann::json settings_json(const ExploreSettings& s);
 
 // Top-down map (Fig. 6/7): obstacles grey, points green when observed and
 // red otherwise, robot paths in colours, starts black.
-void render_map_png(const ExploreScene& scene, const std::vector<ExploreResult>& runs, const std::string& path, int width);
+void render_map_png(const ExploreScene& scene, const std::vector<ExploreResult>& runs, const std::string& path,
+                    int width);
 
 }  // namespace vp

@@ -24,7 +24,8 @@ ExploreResult offline_plan(const ExploreScene& sc, const ExploreSettings& s, int
     for (double x = map.x0() + 0.5 * step; x < map.x0() + map.nx() * map.cell(); x += step) {
       if (!sc.can_drive(x, y)) continue;
       for (double tilt : s.tilts_deg)
-        for (double a = -180; a < 180 - 1e-9; a += s.sigma_deg) poses.push_back(Pose{Vec3(x, y, cam_z), tilt * kPi / 180, a * kPi / 180});
+        for (double a = -180; a < 180 - 1e-9; a += s.sigma_deg)
+          poses.push_back(Pose{Vec3(x, y, cam_z), tilt * kPi / 180, a * kPi / 180});
     }
   if (poses.empty()) throw InputError(sc.source, "", "no drivable candidate pose for the offline plan");
   // The instance: poses x points.
@@ -84,13 +85,15 @@ ExploreResult offline_plan(const ExploreScene& sc, const ExploreSettings& s, int
       double c = p.length * u + s.rotation_cost_m * (std::abs(at.tilt - h.tilt) + ang_delta(at.yaw, h.yaw));
       if (cost + c > s.budget_m) break;
       cost += c;
-      for (std::size_t k = 1; k < p.states.size(); ++k) out.robots[r].path.push_back(Vec3(p.states[k].x(), p.states[k].y(), cam_z));
+      for (std::size_t k = 1; k < p.states.size(); ++k)
+        out.robots[r].path.push_back(Vec3(p.states[k].x(), p.states[k].y(), cam_z));
       at = h;
       events.push_back({cost, r, h});
     }
     out.robots[r].distance = cost;
   }
-  std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.distance < b.distance; });
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.distance < b.distance; });
   for (const auto& e : events) {
     for (auto i : sc.sensed->visible_points(sc.camera, e.pose))
       if (!seen[i]) {

@@ -18,6 +18,7 @@ struct OfflineReport {
 };
 
 ExploreResult offline_plan(const ExploreScene& scene, const ExploreSettings& s, int robots,
-                           const std::string& solver = "greedy", double lattice_m = 8.0, OfflineReport* report = nullptr);
+                           const std::string& solver = "greedy", double lattice_m = 8.0,
+                           OfflineReport* report = nullptr);
 
 }  // namespace vp

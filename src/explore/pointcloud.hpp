@@ -15,10 +15,10 @@ namespace vp {
 
 struct PointCloud {
   std::vector<Vec3> points;
-  std::vector<Vec3> normals;                 // unit, or zero: visible from every direction (as in the paper)
+  std::vector<Vec3> normals;                         // unit, or zero: visible from every direction (as in the paper)
   std::vector<std::vector<std::int32_t>> observers;  // BAL: the cameras that observed each point
-  std::vector<Vec3> cameras;                 // BAL camera centres c = -R^T t
-  std::vector<Vec3> camera_up;               // BAL camera up R^T e_y
+  std::vector<Vec3> cameras;                         // BAL camera centres c = -R^T t
+  std::vector<Vec3> camera_up;                       // BAL camera up R^T e_y
   std::string source;
 };
 
@@ -33,12 +33,12 @@ PointCloud read_point_file(const std::string& path);
 PointCloud sample_mesh_points(const TriMesh& mesh, double density, std::uint64_t seed, const std::string& source);
 
 struct PrepareOptions {
-  bool align = true;            // PCA floor alignment (point files; meshes are already z-up)
-  double clip_percent = 1.0;    // keep the [p, 100 - p] percentile box per axis
-  double voxel = 4.0;           // grid of the sparse filter (scene units)
-  int min_points_per_voxel = 2; // points in sparser voxels are dropped
-  bool estimate_normals = true; // local PCA where no normal is given
-  double normal_radius = 0;     // neighbourhood radius; 0 = voxel / 2
+  bool align = true;             // PCA floor alignment (point files; meshes are already z-up)
+  double clip_percent = 1.0;     // keep the [p, 100 - p] percentile box per axis
+  double voxel = 4.0;            // grid of the sparse filter (scene units)
+  int min_points_per_voxel = 2;  // points in sparser voxels are dropped
+  bool estimate_normals = true;  // local PCA where no normal is given
+  double normal_radius = 0;      // neighbourhood radius; 0 = voxel / 2
 };
 
 struct PrepareReport {

@@ -41,8 +41,8 @@ nlohmann::json tune_utility(const ExploreScene& scene, const ExploreSettings& st
         ++st->evaluations;
         st->trace.push_back({{"A", s.A}, {"B", s.B}, {"C", s.C}, {"observed_fraction", f}});
         if (st->verbose)
-          fmt::print(stderr, "tune-utility: [{}] A={:.4g} B={:.4g} C={:.4g}: observed {:.4f}\n", st->evaluations, s.A, s.B,
-                     s.C, f);
+          fmt::print(stderr, "tune-utility: [{}] A={:.4g} B={:.4g} C={:.4g}: observed {:.4f}\n", st->evaluations, s.A,
+                     s.B, s.C, f);
         if (f > st->best) {
           st->best = f;
           st->best_x = x;

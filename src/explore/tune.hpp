@@ -13,7 +13,7 @@ namespace vp {
 
 struct TuneOptions {
   int max_evaluations = 30;
-  double log_range = 2;   // each log10 weight within +-log_range of its start
+  double log_range = 2;  // each log10 weight within +-log_range of its start
   bool verbose = false;
 };
 

@@ -49,15 +49,24 @@ Instance read_instance(const std::string& path, InstanceFormat format) {
   std::string text = read_file(path);
   if (format == InstanceFormat::Auto) {
     std::string base = std::filesystem::path(path).filename().string();
-    if (text.rfind(kMagic, 0) == 0) format = InstanceFormat::Vpi;
-    else if (base.rfind("rail", 0) == 0) format = InstanceFormat::OrlibRail;
-    else format = InstanceFormat::OrlibScp;
+    if (text.rfind(kMagic, 0) == 0)
+      format = InstanceFormat::Vpi;
+    else if (base.rfind("rail", 0) == 0)
+      format = InstanceFormat::OrlibRail;
+    else
+      format = InstanceFormat::OrlibScp;
   }
   Instance inst;
   switch (format) {
-    case InstanceFormat::Vpi: inst = parse_vpi(text, path); break;
-    case InstanceFormat::OrlibRail: inst = parse_orlib_rail(text, path); break;
-    default: inst = parse_orlib_scp(text, path); break;
+    case InstanceFormat::Vpi:
+      inst = parse_vpi(text, path);
+      break;
+    case InstanceFormat::OrlibRail:
+      inst = parse_orlib_rail(text, path);
+      break;
+    default:
+      inst = parse_orlib_scp(text, path);
+      break;
   }
   if (inst.name.empty()) {
     std::string stem = std::filesystem::path(path).filename().string();
@@ -123,7 +132,8 @@ std::string vpi_text(const Instance& inst) {
 
 void write_vpi(const Instance& inst, const std::string& path) {
   std::string text = vpi_text(inst);
-  write_file_atomic(path, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
+  write_file_atomic(path,
+                    [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
 }
 
 namespace {
@@ -316,14 +326,14 @@ namespace {
 // indices in [1, hi] (seen[x] == list marks x as listed already), each
 // handed to add 0-based.
 struct ListNames {
-  const char* list;  // "row": what the list belongs to
-  const char* item;  // "column": what it lists
+  const char* list;        // "row": what the list belongs to
+  const char* item;        // "column": what it lists
   const char* size_what;   // "row size"
   const char* index_what;  // "column index"
 };
 template <class Add>
-void read_index_list(TextReader& r, std::int64_t list, std::int64_t hi, ListNames names, std::vector<std::int64_t>& seen,
-                     Add&& add) {
+void read_index_list(TextReader& r, std::int64_t list, std::int64_t hi, ListNames names,
+                     std::vector<std::int64_t>& seen, Add&& add) {
   const auto k = r.integer(names.size_what, 0, hi);
   for (std::int64_t q = 0; q < k; ++q) {
     const auto x = r.integer(names.index_what, 1, hi) - 1;
@@ -391,15 +401,18 @@ std::vector<std::string> write_orlib_scp(const Instance& inst, const std::string
   std::vector<std::string> warnings;
   for (std::size_t j = 0; j < inst.num_views(); ++j)
     if (inst.view_cost[j] != std::floor(inst.view_cost[j]))
-      throw InputError(path, "", fmt::format("OR-Library scp needs integer costs; view {} costs {}", j, inst.view_cost[j]));
+      throw InputError(path, "",
+                       fmt::format("OR-Library scp needs integer costs; view {} costs {}", j, inst.view_cost[j]));
   bool unit = std::all_of(inst.face_weight.begin(), inst.face_weight.end(), [](double w) { return w == 1.0; });
-  if (!unit) warnings.push_back("face weights (areas) are not representable in scp and were dropped (all rows weigh 1)");
+  if (!unit)
+    warnings.push_back("face weights (areas) are not representable in scp and were dropped (all rows weigh 1)");
   if (inst.num_edges() > 0) warnings.push_back("face adjacency (edges) dropped");
   if (inst.has_geometry()) warnings.push_back("view poses, camera and mesh dropped");
   write_file_atomic(path, [&](std::ostream& out) {
     fmt::print(out, " {} {}\n", inst.num_faces(), inst.num_views());
     for (std::size_t j = 0; j < inst.num_views(); ++j)
-      fmt::print(out, " {}{}", static_cast<long long>(inst.view_cost[j]), (j % 12 == 11 || j + 1 == inst.num_views()) ? "\n" : "");
+      fmt::print(out, " {}{}", static_cast<long long>(inst.view_cost[j]),
+                 (j % 12 == 11 || j + 1 == inst.num_views()) ? "\n" : "");
     for (std::size_t i = 0; i < inst.num_faces(); ++i) {
       auto vs = inst.views_of(FaceId(static_cast<std::int32_t>(i)));
       fmt::print(out, " {}\n", vs.size());

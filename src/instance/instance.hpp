@@ -30,8 +30,8 @@ class Instance {
   std::vector<std::pair<std::string, std::string>> meta;
 
   // --- set cover (what solvers read) ---
-  std::vector<double> view_cost;     // c_j, by ViewId; 8 bytes per view
-  std::vector<double> face_weight;   // a_i, by FaceId; 8 bytes per face
+  std::vector<double> view_cost;             // c_j, by ViewId; 8 bytes per view
+  std::vector<double> face_weight;           // a_i, by FaceId; 8 bytes per face
   std::vector<std::int64_t> set_offsets{0};  // CSR view -> faces; 8 bytes per view
   std::vector<FaceId> set_faces;             // sorted within a view; 4 bytes per nonzero
 
@@ -41,9 +41,9 @@ class Instance {
   std::vector<FaceId> edge_faces;
 
   // --- geometry (optional: poses, camera, mesh for rendering and tours) ---
-  std::vector<View> views;   // empty, or one per view
+  std::vector<View> views;  // empty, or one per view
   std::optional<Camera> camera;
-  TriMesh mesh;              // empty, or triangles = faces in FaceId order
+  TriMesh mesh;  // empty, or triangles = faces in FaceId order
 
   std::size_t num_views() const { return view_cost.size(); }
   std::size_t num_faces() const { return face_weight.size(); }

@@ -148,9 +148,12 @@ void clean_mesh(TriMesh& mesh, MeshReport& report, const std::string& source) {
   report.boundary_edges = report.interior_edges = report.nonmanifold_edges = 0;
   for (std::size_t e = 0; e < edges.size(); ++e) {
     auto d = edges.degree(e);
-    if (d == 1) ++report.boundary_edges;
-    else if (d == 2) ++report.interior_edges;
-    else ++report.nonmanifold_edges;
+    if (d == 1)
+      ++report.boundary_edges;
+    else if (d == 2)
+      ++report.interior_edges;
+    else
+      ++report.nonmanifold_edges;
   }
 }
 

@@ -23,7 +23,7 @@ struct TriMesh {
 
 struct FaceGeometry {
   std::vector<double> area;
-  std::vector<Vec3> normal;    // unit, right-handed from the vertex order
+  std::vector<Vec3> normal;  // unit, right-handed from the vertex order
   std::vector<Vec3> centroid;
 };
 FaceGeometry face_geometry(const TriMesh& mesh);
@@ -41,9 +41,9 @@ struct MeshEdges {
 MeshEdges build_edges(const TriMesh& mesh);
 
 struct MeshReport {
-  std::size_t input_faces = 0;        // triangles after assimp's triangulation
-  std::size_t degenerate_dropped = 0; // zero-area or repeated-vertex triangles
-  std::size_t welded_vertices = 0;    // duplicate positions joined
+  std::size_t input_faces = 0;         // triangles after assimp's triangulation
+  std::size_t degenerate_dropped = 0;  // zero-area or repeated-vertex triangles
+  std::size_t welded_vertices = 0;     // duplicate positions joined
   std::size_t boundary_edges = 0;
   std::size_t interior_edges = 0;
   std::size_t nonmanifold_edges = 0;

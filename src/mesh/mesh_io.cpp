@@ -98,8 +98,10 @@ void precheck_for_assimp(const std::string& path) {
   if (head.rfind("ply", 0) == 0 && head.find("end_header") == std::string::npos)
     throw InputError(path, "header", "a PLY header without end_header (truncated file?)");
   const auto size = static_cast<std::uint64_t>(fs::file_size(path, ec));
-  if (head.rfind("ply", 0) == 0) check_binary_ply_size(path, head, size);
-  else check_binary_stl_size(path, head, size);
+  if (head.rfind("ply", 0) == 0)
+    check_binary_ply_size(path, head, size);
+  else
+    check_binary_stl_size(path, head, size);
 }
 
 namespace {
@@ -109,9 +111,8 @@ TriMesh import_with_assimp(const std::string& path) {
   Assimp::Importer importer;
   // Points and lines are not surfaces: let assimp drop them.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
-                aiProcess_SortByPType);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                     aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (!scene) throw InputError(path, "", fmt::format("cannot read mesh: {}", importer.GetErrorString()));
   TriMesh mesh;
   std::size_t total = 0;
@@ -195,9 +196,11 @@ TriMesh load_mesh(const std::string& path, MeshReport* report) {
   precheck_for_assimp(path);
   const IsolatedResult child = run_isolated([&](const Write& write) { send_mesh(write, path); });
   if (!child.finished)
-    throw InputError(path, "", child.signal ? fmt::format("the mesh reader (assimp) crashed on this file (signal {}): "
-                                                          "it is malformed or truncated", child.signal)
-                                            : "the mesh reader (assimp) failed on this file");
+    throw InputError(path, "",
+                     child.signal ? fmt::format("the mesh reader (assimp) crashed on this file (signal {}): "
+                                                "it is malformed or truncated",
+                                                child.signal)
+                                  : "the mesh reader (assimp) failed on this file");
   Reader in(child.output);
   char tag = 0;
   std::string position, reason;

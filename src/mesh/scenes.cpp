@@ -65,8 +65,10 @@ struct Builder {
             auto a0 = ids[j * (n[u] + 1) + i], a1 = ids[j * (n[u] + 1) + i + 1];
             auto b0 = ids[(j + 1) * (n[u] + 1) + i], b1 = ids[(j + 1) * (n[u] + 1) + i + 1];
             // e_u x e_v = +e_a: counter-clockwise for the +a side.
-            if (side) quad(a0, a1, b1, b0);
-            else quad(a0, b0, b1, a1);
+            if (side)
+              quad(a0, a1, b1, b0);
+            else
+              quad(a0, b0, b1, a1);
           }
       }
     }
@@ -133,8 +135,8 @@ struct Builder {
   // Icosphere: subdivided icosahedron, exactly shared midpoints (watertight).
   void icosphere(const Vec3& centre, double radius, int levels) {
     const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<Vec3> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
     for (auto& p : v) p.normalize();
     std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                          {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
@@ -318,7 +320,8 @@ const std::vector<Entry>& entries() {
   static const std::vector<Entry> e = {
       {{"knot", "(2,3) torus-knot tube, ~25k triangles", "sphere:300"}, knot},
       {{"terrain", "fractal heightfield 100x100 (\"mountains\"), ~33k triangles", "hemisphere:400"}, terrain},
-      {{"city", "blocks of buildings on a 200x200 ground plane, ~14k triangles (detail 2: ~56k)", "hemisphere:400"}, city},
+      {{"city", "blocks of buildings on a 200x200 ground plane, ~14k triangles (detail 2: ~56k)", "hemisphere:400"},
+       city},
       {{"turbine", "wind turbine: tower, nacelle, hub, three blades, ~13k triangles", "sphere:300"}, turbine},
       {{"cube", "cube [-1,1]^3 with 16x16 cells a side, 3072 triangles", "sphere:300"}, cube},
       {{"sphere", "unit icosphere, 5120 triangles", "sphere:300"}, sphere},

@@ -11,8 +11,8 @@
 namespace vp {
 
 struct SceneParams {
-  double detail = 1.0;       // resolution multiplier: triangle count grows ~ detail^2
-  std::uint64_t seed = 1;    // for the scenes with random parts (terrain, city)
+  double detail = 1.0;     // resolution multiplier: triangle count grows ~ detail^2
+  std::uint64_t seed = 1;  // for the scenes with random parts (terrain, city)
 };
 
 struct SceneInfo {

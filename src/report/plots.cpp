@@ -45,7 +45,8 @@ void fig7(const Table& t, Output& out, std::vector<Plot>& plots) {
   out.emit("plots/fig7.dat", dat);
   plots.push_back({"fig7-views-vs-rcc.png",
                    "set xlabel 'relative coverage criterion (rcc)'\nset ylabel 'mean views used'\nset key left top\n"
-                   "set title 'Views versus RCC (Kaba Fig. 7)'\nplot " + cmds + "\n"});
+                   "set title 'Views versus RCC (Kaba Fig. 7)'\nplot " +
+                       cmds + "\n"});
 }
 
 // Views per instance per solver, at each rcc: clustered bars of the best answer.
@@ -64,12 +65,14 @@ void views_bars(const Table& t, Output& out, std::vector<Plot>& plots) {
     }
     const std::string name = fmt::format("views-rcc{}", rcc_text(rcc));
     out.emit("plots/" + name + ".dat", dat);
-    plots.push_back({name + ".png",
-                     fmt::format("set style data histograms\nset style histogram clustered gap 1\nset style fill solid "
-                                 "0.8 border -1\nset yrange [0:*]\nset key outside right\nset ylabel 'views used (best)'\nset xtics "
-                                 "rotate by -30\nset title 'Views per instance, rcc = {}'\nplot for [c=2:{}] '{}.dat' "
-                                 "using c:xtic(1) title columnheader(c)\n",
-                                 rcc_text(rcc), t.labels.items.size() + 1, name)});
+    plots.push_back(
+        {name + ".png",
+         fmt::format(
+             "set style data histograms\nset style histogram clustered gap 1\nset style fill solid "
+             "0.8 border -1\nset yrange [0:*]\nset key outside right\nset ylabel 'views used (best)'\nset xtics "
+             "rotate by -30\nset title 'Views per instance, rcc = {}'\nplot for [c=2:{}] '{}.dat' "
+             "using c:xtic(1) title columnheader(c)\n",
+             rcc_text(rcc), t.labels.items.size() + 1, name)});
   }
 }
 
@@ -104,7 +107,8 @@ Curves curves(const Table& t, const std::string& i, double rcc, const fs::path& 
       const std::string block = curve(*sol);
       if (block.empty()) continue;
       c.dat += "# " + l + "\n" + block + "\n\n";
-      c.cmds += fmt::format("{}'{}.dat' index {} with {} title {}", c.count ? ", " : "", name, c.count, style, gp_quote(l));
+      c.cmds +=
+          fmt::format("{}'{}.dat' index {} with {} title {}", c.count ? ", " : "", name, c.count, style, gp_quote(l));
       ++c.count;
       break;
     }
@@ -152,8 +156,8 @@ void per_instance_curves(const Table& t, const fs::path& results_dir, Output& ou
         const Curves c = curves(t, i, rcc, results_dir, name, k.style, k.curve);
         if (!c.count) continue;
         out.emit("plots/" + name + ".dat", c.dat);
-        plots.push_back({name + ".png", fmt::format(fmt::runtime(k.axes_and_title), i, rcc_text(rcc)) + "plot " +
-                                            c.cmds + "\n"});
+        plots.push_back(
+            {name + ".png", fmt::format(fmt::runtime(k.axes_and_title), i, rcc_text(rcc)) + "plot " + c.cmds + "\n"});
       }
 }
 

@@ -21,12 +21,24 @@ std::array<std::uint8_t, 3> view_colour(std::size_t k) {
   double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(h)) {
-    case 0: r = 1, g = x; break;
-    case 1: r = x, g = 1; break;
-    case 2: g = 1, b = x; break;
-    case 3: g = x, b = 1; break;
-    case 4: r = x, b = 1; break;
-    default: r = 1, b = x; break;
+    case 0:
+      r = 1, g = x;
+      break;
+    case 1:
+      r = x, g = 1;
+      break;
+    case 2:
+      g = 1, b = x;
+      break;
+    case 3:
+      g = x, b = 1;
+      break;
+    case 4:
+      r = x, b = 1;
+      break;
+    default:
+      r = 1, b = x;
+      break;
   }
   auto c = [](double v) { return static_cast<std::uint8_t>(std::lround(40 + 215 * v)); };
   return {c(r), c(g), c(b)};
@@ -37,14 +49,17 @@ std::vector<std::array<std::uint8_t, 3>> face_colours(const Instance& inst, cons
   std::vector<int> count(inst.num_faces(), 0);
   for (std::size_t k = 0; k < sol.selected.size(); ++k) {
     ViewId v = sol.selected[k];
-    if (v.index() >= inst.num_views()) throw InputError("", "", fmt::format("solution names unknown view {}", v.value()));
+    if (v.index() >= inst.num_views())
+      throw InputError("", "", fmt::format("solution names unknown view {}", v.value()));
     for (FaceId f : inst.faces_of(v))
       if (count[f.index()]++ == 0 && !overlap) col[f.index()] = view_colour(k);
   }
   if (overlap) {
     for (std::size_t i = 0; i < inst.num_faces(); ++i) {
-      if (count[i] == 1) col[i] = {60, 190, 60};
-      else if (count[i] > 1) col[i] = {210, 50, 50};
+      if (count[i] == 1)
+        col[i] = {60, 190, 60};
+      else if (count[i] > 1)
+        col[i] = {210, 50, 50};
     }
   }
   return col;
@@ -74,7 +89,8 @@ void put(Image& img, int x, int y, const std::array<std::uint8_t, 3>& c) {
 }  // namespace
 
 Image render_coverage(const Instance& inst, const Solution& sol, const RenderOptions& opt) {
-  if (!inst.has_mesh()) throw InputError("", "", "the instance carries no mesh to render (extract it with vpbench extract)");
+  if (!inst.has_mesh())
+    throw InputError("", "", "the instance carries no mesh to render (extract it with vpbench extract)");
   if (opt.width < 1 || opt.height < 1 || opt.width > 16384 || opt.height > 16384)
     throw InputError("", "", "image size must be in [1, 16384]");
   const auto colours = face_colours(inst, sol, opt.overlap);
@@ -83,7 +99,8 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
   CameraFrame f = camera_frame(eye);
   const double t = std::tan(0.5 * opt.fov_deg * std::numbers::pi / 180);
   const double aspect = static_cast<double>(opt.width) / opt.height;
-  Image img{opt.width, opt.height, std::vector<std::uint8_t>(3 * static_cast<std::size_t>(opt.width) * opt.height, 255)};
+  Image img{opt.width, opt.height,
+            std::vector<std::uint8_t>(3 * static_cast<std::size_t>(opt.width) * opt.height, 255)};
   std::vector<Ray> rays;
   rays.reserve(static_cast<std::size_t>(opt.width) * opt.height);
   for (int y = 0; y < opt.height; ++y)
@@ -98,10 +115,12 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
       const Hit& h = hits[static_cast<std::size_t>(y) * opt.width + x];
       if (h.face < 0) continue;
       // Headlight shading keeps the shape readable; colours stay recognisable.
-      double shade = 0.55 + 0.45 * std::abs(scene.faces().normal[h.face].dot(rays[static_cast<std::size_t>(y) * opt.width + x].direction));
+      double shade = 0.55 + 0.45 * std::abs(scene.faces().normal[h.face].dot(
+                                       rays[static_cast<std::size_t>(y) * opt.width + x].direction));
       auto c = colours[h.face];
-      put(img, x, y, {static_cast<std::uint8_t>(c[0] * shade), static_cast<std::uint8_t>(c[1] * shade),
-                      static_cast<std::uint8_t>(c[2] * shade)});
+      put(img, x, y,
+          {static_cast<std::uint8_t>(c[0] * shade), static_cast<std::uint8_t>(c[1] * shade),
+           static_cast<std::uint8_t>(c[2] * shade)});
     }
   auto project = [&](const Vec3& p, int& px, int& py) {
     Vec3 d = p - eye.position;
@@ -138,7 +157,9 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
       int px, py;
       if (!project(v.position, px, py)) continue;
       for (int dy = -3; dy <= 3; ++dy)
-        for (int dx = -3; dx <= 3; ++dx) put(img, px + dx, py + dy, (std::abs(dx) == 3 || std::abs(dy) == 3) ? std::array<std::uint8_t, 3>{0, 0, 0} : c);
+        for (int dx = -3; dx <= 3; ++dx)
+          put(img, px + dx, py + dy,
+              (std::abs(dx) == 3 || std::abs(dy) == 3) ? std::array<std::uint8_t, 3>{0, 0, 0} : c);
       // The viewing direction as a line of 15 % of the scene radius.
       for (int s = 0; s <= 60; ++s) {
         int qx, qy;
@@ -151,10 +172,13 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
 
 void write_png(const Image& img, const std::string& path) {
   std::string bytes;
-  auto sink = [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size); };
+  auto sink = [](void* ctx, void* data, int size) {
+    static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size);
+  };
   if (!stbi_write_png_to_func(sink, &bytes, img.width, img.height, 3, img.rgb.data(), img.width * 3))
     throw std::runtime_error("PNG encoding failed");
-  write_file_atomic(path, [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+  write_file_atomic(path,
+                    [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
 
 void write_coverage_ply(const Instance& inst, const Solution& sol, const std::string& path, bool overlap) {
@@ -190,7 +214,8 @@ void write_coverage_ply(const Instance& inst, const Solution& sol, const std::st
     fmt::print(out, "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n");
     for (const auto& p : verts) fmt::print(out, "{} {} {}\n", p.x(), p.y(), p.z());
     for (std::size_t i = 0; i < tris.size(); ++i)
-      fmt::print(out, "3 {} {} {} {} {} {}\n", tris[i][0], tris[i][1], tris[i][2], tri_col[i][0], tri_col[i][1], tri_col[i][2]);
+      fmt::print(out, "3 {} {} {} {} {} {}\n", tris[i][0], tris[i][1], tris[i][2], tri_col[i][0], tri_col[i][1],
+                 tri_col[i][2]);
   });
 }
 

@@ -19,9 +19,9 @@ namespace vp {
 
 struct RenderOptions {
   int width = 800, height = 600;
-  std::optional<View> eye;     // automatic when empty: above one side of the bounding box
+  std::optional<View> eye;  // automatic when empty: above one side of the bounding box
   double fov_deg = 45;
-  bool overlap = false;        // Kaba Fig. 2: green = seen by one chosen view, red = by several
+  bool overlap = false;  // Kaba Fig. 2: green = seen by one chosen view, red = by several
   bool draw_cameras = true;
   std::vector<std::vector<Vec3>> paths;  // tours to draw as polylines, one colour per robot
 };

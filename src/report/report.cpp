@@ -27,7 +27,6 @@ namespace vp {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-
 namespace report {
 
 const Cell* Table::cell(const std::string& instance, const std::string& label, double rcc) const {
@@ -154,7 +153,8 @@ std::map<std::string, double> read_optima(const std::string& path) {
         if (f[k] == "best_known" || f[k] == "optimum") cb = static_cast<int>(k);
       }
       if (ci < 0 || cb < 0)
-        throw InputError(path, fmt::format("line {}", lineno), "the header needs columns \"instance\" and \"best_known\"");
+        throw InputError(path, fmt::format("line {}", lineno),
+                         "the header needs columns \"instance\" and \"best_known\"");
       continue;
     }
     if (static_cast<int>(f.size()) <= std::max(ci, cb))
@@ -168,12 +168,12 @@ std::map<std::string, double> read_optima(const std::string& path) {
   return out;
 }
 
-
 // "Gap to the reference values": per suite instance and rcc, each solver's best
 // cover against the reference's certified lower bound (the optimum where it
 // is proven). A record whose instance fingerprint differs from the
 // reference's gets no gap, and a warning naming the instance.
-std::string reference_section(const std::vector<json>& recs, const std::string& path, std::vector<std::string>& warnings) {
+std::string reference_section(const std::vector<json>& recs, const std::string& path,
+                              std::vector<std::string>& warnings) {
   const Reference ref = read_reference(path);
   std::map<std::pair<std::string, double>, std::map<std::string, double>> best;  // (instance, rcc) -> label -> best
   std::set<std::string> labels, warned;
@@ -195,10 +195,11 @@ std::string reference_section(const std::vector<json>& recs, const std::string& 
     auto [it, fresh] = best[{inst, rcc}].try_emplace(label, r["objective"].get<double>());
     if (!fresh) it->second = std::min(it->second, r["objective"].get<double>());
   }
-  std::string md = fmt::format("## Gap to the reference values (from {}), in %\n\n"
-                               "Gap = (best cover - lower bound) / lower bound; **bold** bounds are proven optima.\n\n"
-                               "| instance | rcc | best known | lower bound |",
-                               path);
+  std::string md = fmt::format(
+      "## Gap to the reference values (from {}), in %\n\n"
+      "Gap = (best cover - lower bound) / lower bound; **bold** bounds are proven optima.\n\n"
+      "| instance | rcc | best known | lower bound |",
+      path);
   for (const auto& l : labels) md += " " + l + " |";
   md += "\n|---|---:|---:|---:|";
   for (std::size_t k = 0; k < labels.size(); ++k) md += "---:|";
@@ -214,7 +215,8 @@ std::string reference_section(const std::vector<json>& recs, const std::string& 
         md += " - |";
         continue;
       }
-      md += fmt::format(" {} ({:.1f}) |", num(it->second), 100.0 * (it->second - *row->lower_bound) / *row->lower_bound);
+      md +=
+          fmt::format(" {} ({:.1f}) |", num(it->second), 100.0 * (it->second - *row->lower_bound) / *row->lower_bound);
     }
     md += "\n";
   }
@@ -254,7 +256,8 @@ std::string views_cell(const Cell& c) {
 std::string table1_csv_row(const Table& t, double rcc, const std::string& i, const std::string& l, const Cell& c) {
   const double best = best_of(c);
   return fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", rcc, csv_field(i), csv_field(l), t.solver_of.at(l),
-                     std::max(c.records.size(), c.objective.size()), c.objective.size(), std::isnan(best) ? "" : num(best),
+                     std::max(c.records.size(), c.objective.size()), c.objective.size(),
+                     std::isnan(best) ? "" : num(best),
                      c.objective.empty() ? "" : fmt::format("{:.4f}", mean(c.objective)),
                      c.time_s.empty() ? "" : fmt::format("{:.4f}", mean(c.time_s)),
                      c.time_to_best.empty() ? "" : fmt::format("{:.4f}", mean(c.time_to_best)), c.failures.size());
@@ -264,10 +267,14 @@ std::string optimum_row(const Table& t, double rcc) {
   std::string md = "| **optimum or best bound** |";
   for (const auto& i : t.instances.items) {
     const Ref* rf = t.ref(i, rcc);
-    if (!rf) md += " |";
-    else if (rf->optimal) md += fmt::format(" **{}** (proved) |", num(rf->best));
-    else if (std::isfinite(rf->bound)) md += fmt::format(" ≥ {} |", num(rf->bound));
-    else md += " no bound |";
+    if (!rf)
+      md += " |";
+    else if (rf->optimal)
+      md += fmt::format(" **{}** (proved) |", num(rf->best));
+    else if (std::isfinite(rf->bound))
+      md += fmt::format(" ≥ {} |", num(rf->bound));
+    else
+      md += " no bound |";
   }
   return md + "\n\n";
 }
@@ -328,13 +335,16 @@ std::string views_section(const Table& t, double rcc, std::string& csv) {
 std::string tours_section(const std::vector<json>& recs) {
   if (std::none_of(recs.begin(), recs.end(), [](const json& r) { return r.contains("tour") && r["tour"].is_object(); }))
     return "";
-  std::string md = "## Tours: total length / longest robot tour, distance to 90 % coverage, coverage within the travel budget\n\n"
-                   "| instance | rcc | solver | views | total length | max length | to 90 % | final coverage | within budget |\n"
-                   "|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
+  std::string md =
+      "## Tours: total length / longest robot tour, distance to 90 % coverage, coverage within the travel budget\n\n"
+      "| instance | rcc | solver | views | total length | max length | to 90 % | final coverage | within budget |\n"
+      "|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : recs) {
     if (!r.contains("tour") || !r["tour"].is_object()) continue;
     const json& t = r["tour"];
-    auto f = [&](const char* k) { return t.contains(k) && t[k].is_number() ? fmt::format("{:.2f}", t[k].get<double>()) : std::string("-"); };
+    auto f = [&](const char* k) {
+      return t.contains(k) && t[k].is_number() ? fmt::format("{:.2f}", t[k].get<double>()) : std::string("-");
+    };
     if (t.value("status", "") != "OK") {
       md += fmt::format("| {} | {} | {} | tour {} | | | | | |\n", r["instance"].get<std::string>(), rcc_text(r["rcc"]),
                         r["label"].get<std::string>(), t.value("status", "?"));
@@ -351,7 +361,8 @@ std::string tours_section(const std::vector<json>& recs) {
 // OR-Library: gaps to the best-known values; also written as orlib-gaps.csv.
 std::string orlib_section(const Table& t, const std::string& optima_path, Output& out) {
   const auto optima = read_optima(optima_path);
-  std::string md = fmt::format("## Gap to the best-known value (from {}), in %\n\n| instance | best known |", optima_path);
+  std::string md =
+      fmt::format("## Gap to the best-known value (from {}), in %\n\n| instance | best known |", optima_path);
   for (const auto& l : t.labels.items) md += " " + l + " |";
   md += "\n|---|---:|";
   for (std::size_t k = 0; k < t.labels.items.size(); ++k) md += "---:|";
@@ -386,17 +397,19 @@ std::string failures_section(const std::vector<json>& recs) {
   std::string fails;
   for (const auto& r : recs)
     if (!answered(r.value("status", "")))
-      fails += fmt::format("| {} | {} | {} | {} | {} | {} |\n", r.value("instance", ""), r.value("label", ""),
-                           rcc_text(r.value("rcc", 1.0)), r.value("seed", 0), r.value("status", ""),
-                           r.value("message", ""));
+      fails +=
+          fmt::format("| {} | {} | {} | {} | {} | {} |\n", r.value("instance", ""), r.value("label", ""),
+                      rcc_text(r.value("rcc", 1.0)), r.value("seed", 0), r.value("status", ""), r.value("message", ""));
   return fails.empty() ? "No failed run.\n"
                        : "## Runs without a valid answer\n\n| instance | solver | rcc | seed | status | message |\n"
-                         "|---|---|---:|---:|---|---|\n" + fails;
+                         "|---|---|---:|---:|---|---|\n" +
+                             fails;
 }
 
 std::string runs_csv(const std::vector<json>& recs) {
-  std::string csv = "run_id,instance,label,solver,rcc,seed,status,objective,lower_bound,coverage,time_s,"
-                    "time_to_best_s,memory_peak_mb,host,commit\n";
+  std::string csv =
+      "run_id,instance,label,solver,rcc,seed,status,objective,lower_bound,coverage,time_s,"
+      "time_to_best_s,memory_peak_mb,host,commit\n";
   for (const auto& r : recs) {
     auto v = [&](const char* k) -> std::string {
       if (!r.contains(k) || r[k].is_null()) return "";
@@ -415,7 +428,8 @@ std::string runs_csv(const std::vector<json>& recs) {
 ReportSummary write_report(const ReportOptions& opt) {
   std::vector<json> recs = load_results(opt.results);
   if (recs.empty()) throw InputError(opt.results, "", "holds no records");
-  const fs::path results_dir = fs::is_directory(opt.results) ? fs::path(opt.results) : fs::path(opt.results).parent_path();
+  const fs::path results_dir =
+      fs::is_directory(opt.results) ? fs::path(opt.results) : fs::path(opt.results).parent_path();
   fs::create_directories(opt.output_dir);
   ReportSummary sum;
   Output out{opt.output_dir, sum};
@@ -424,9 +438,10 @@ ReportSummary write_report(const ReportOptions& opt) {
   std::string md = fmt::format("# vpbench report: campaign '{}'\n\n{} records from `{}` (vpbench {}).\n\n",
                                t.records.front().value("campaign", "?"), t.records.size(), opt.results,
                                t.records.front().value("commit", "?"));
-  md += "Cells give the views used (objective) as *best / mean* over seeds; a single number when one run "
-        "(deterministic solvers run once). Every answer was re-checked by the independent verifier; failed runs show "
-        "their status.\n\n";
+  md +=
+      "Cells give the views used (objective) as *best / mean* over seeds; a single number when one run "
+      "(deterministic solvers run once). Every answer was re-checked by the independent verifier; failed runs show "
+      "their status.\n\n";
   std::string table1 = "rcc,instance,label,solver,runs,answered,best,mean,mean_time_s,mean_time_to_best_s,failures\n";
   for (double rcc : t.rccs) md += views_section(t, rcc, table1);
   md += tours_section(t.records);

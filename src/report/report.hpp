@@ -12,10 +12,10 @@
 namespace vp {
 
 struct ReportOptions {
-  std::string results;       // result folder (or a .jsonl file)
+  std::string results;  // result folder (or a .jsonl file)
   std::string output_dir;
-  std::string optima;        // TSV with columns instance and best_known (OR-Library OPTIMA.tsv)
-  std::string reference;     // REFERENCE.tsv of an instance suite (campaign/reference.hpp)
+  std::string optima;     // TSV with columns instance and best_known (OR-Library OPTIMA.tsv)
+  std::string reference;  // REFERENCE.tsv of an instance suite (campaign/reference.hpp)
   bool plots = true;
   bool quiet = false;
 };

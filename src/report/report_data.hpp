@@ -42,7 +42,7 @@ struct Table {
   Ordered instances, labels;
   std::set<double> rccs;
   std::map<std::tuple<std::string, std::string, double>, Cell> cells;  // (instance, label, rcc)
-  std::map<std::string, std::string> solver_of;                         // label -> solver
+  std::map<std::string, std::string> solver_of;                        // label -> solver
   std::map<std::pair<std::string, double>, Ref> refs;
 
   const Cell* cell(const std::string& instance, const std::string& label, double rcc) const;
@@ -58,12 +58,12 @@ struct Output {
   void emit(const std::string& name, const std::string& content);
 };
 
-std::string num(double x);                       // "7", or "7.25"
-double mean(const std::vector<double>& v);       // NaN when empty
-double best_of(const Cell& c);                   // NaN when no answer
+std::string num(double x);                  // "7", or "7.25"
+double mean(const std::vector<double>& v);  // NaN when empty
+double best_of(const Cell& c);              // NaN when no answer
 std::string csv_field(const std::string& s);
 std::string rcc_text(double r);
-std::string gp_quote(const std::string& s);      // a gnuplot string
+std::string gp_quote(const std::string& s);  // a gnuplot string
 
 // The plots (PNG through gnuplot, with their .dat and .gp kept) and the
 // Markdown section that shows them.

@@ -16,11 +16,16 @@ static constexpr const char* kFormat = "vpbench-solution/1";
 
 std::string to_string(SolveStatus s) {
   switch (s) {
-    case SolveStatus::Optimal: return "optimal";
-    case SolveStatus::Feasible: return "feasible";
-    case SolveStatus::Infeasible: return "infeasible";
-    case SolveStatus::TimeLimit: return "time_limit";
-    case SolveStatus::Error: return "error";
+    case SolveStatus::Optimal:
+      return "optimal";
+    case SolveStatus::Feasible:
+      return "feasible";
+    case SolveStatus::Infeasible:
+      return "infeasible";
+    case SolveStatus::TimeLimit:
+      return "time_limit";
+    case SolveStatus::Error:
+      return "error";
   }
   return "error";
 }
@@ -59,7 +64,8 @@ nlohmann::json to_json(const Solution& s) {
   j["time_s"] = s.time_s;
   auto tr = nlohmann::json::array();
   for (const auto& p : s.trace)
-    tr.push_back({num_or_null(p.time_s), num_or_null(p.objective), p.bound ? num_or_null(*p.bound) : nlohmann::json(nullptr)});
+    tr.push_back(
+        {num_or_null(p.time_s), num_or_null(p.objective), p.bound ? num_or_null(*p.bound) : nlohmann::json(nullptr)});
   j["trace"] = tr;
   for (const auto& [k, v] : s.extra.items()) j[k] = v;
   return j;
@@ -88,7 +94,8 @@ static BoundCertificate certificate_from_json(const nlohmann::json& c, const Bad
       bad(field, fmt::format("multiplier {} is not [face, value]", k));
     const auto f = e[0].get<std::int64_t>();
     const double u = e[1].get<double>();
-    if (f < 0 || f > std::numeric_limits<std::int32_t>::max()) bad(field, fmt::format("multiplier {}: face {} is not a valid id", k, f));
+    if (f < 0 || f > std::numeric_limits<std::int32_t>::max())
+      bad(field, fmt::format("multiplier {}: face {} is not a valid id", k, f));
     if (!std::isfinite(u) || u < 0) bad(field, fmt::format("multiplier {}: value {} is not finite and >= 0", k, u));
     cert.multipliers.emplace_back(FaceId(static_cast<std::int32_t>(f)), u);
   }
@@ -96,15 +103,16 @@ static BoundCertificate certificate_from_json(const nlohmann::json& c, const Bad
 }
 
 Solution solution_from_json(const nlohmann::json& j, const std::string& src) {
-  auto bad = [&](const std::string& field, const std::string& why) { throw InputError(src, "field \"" + field + "\"", why); };
+  auto bad = [&](const std::string& field, const std::string& why) {
+    throw InputError(src, "field \"" + field + "\"", why);
+  };
   if (!j.is_object()) throw InputError(src, "", "a solution must be a JSON object");
   auto need = [&](const char* k) -> const nlohmann::json& {
     if (!j.contains(k)) bad(k, "missing");
     return j[k];
   };
   const auto& fmt_ = need("format");
-  if (!fmt_.is_string() || fmt_.get<std::string>() != kFormat)
-    bad("format", fmt::format("expected \"{}\"", kFormat));
+  if (!fmt_.is_string() || fmt_.get<std::string>() != kFormat) bad("format", fmt::format("expected \"{}\"", kFormat));
   Solution s;
   auto str = [&](const char* k) {
     const auto& v = need(k);
@@ -136,7 +144,8 @@ Solution solution_from_json(const nlohmann::json& j, const std::string& src) {
   for (std::size_t i = 0; i < sel.size(); ++i) {
     if (!sel[i].is_number_integer()) bad("selected", fmt::format("entry {} is not an integer", i));
     auto v = sel[i].get<std::int64_t>();
-    if (v < 0 || v > std::numeric_limits<std::int32_t>::max()) bad("selected", fmt::format("entry {} ({}) is not a valid view id", i, v));
+    if (v < 0 || v > std::numeric_limits<std::int32_t>::max())
+      bad("selected", fmt::format("entry {} ({}) is not a valid view id", i, v));
     s.selected.push_back(ViewId(static_cast<std::int32_t>(v)));
   }
   s.objective = num("objective");
@@ -153,9 +162,12 @@ Solution solution_from_json(const nlohmann::json& j, const std::string& src) {
     if (!j["bound_proof"].is_string()) bad("bound_proof", "must be a string");
     s.bound_proof = j["bound_proof"].get<std::string>();
   }
-  static const char* known[] = {"format", "instance", "instance_fingerprint", "solver", "params", "seed", "status",
-                                "selected", "objective", "coverage", "rcc", "lower_bound", "time_s", "trace",
-                                "bound_certificate", "bound_proof"};
+  static const char* known[] = {"format",     "instance", "instance_fingerprint",
+                                "solver",     "params",   "seed",
+                                "status",     "selected", "objective",
+                                "coverage",   "rcc",      "lower_bound",
+                                "time_s",     "trace",    "bound_certificate",
+                                "bound_proof"};
   for (const auto& [k, v] : j.items())
     if (std::find(std::begin(known), std::end(known), k) == std::end(known)) s.extra[k] = v;
   if (j.contains("trace") && j["trace"].is_array())

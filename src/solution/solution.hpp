@@ -18,8 +18,8 @@ SolveStatus parse_solve_status(const std::string& s);
 
 struct TracePoint {
   double time_s;
-  double objective;                  // best feasible so far (NaN when none)
-  std::optional<double> bound;       // best lower bound so far
+  double objective;             // best feasible so far (NaN when none)
+  std::optional<double> bound;  // best lower bound so far
 };
 
 // What proves a lower bound that can be checked without the solver: Lagrangian
@@ -36,15 +36,15 @@ struct BoundCertificate {
 };
 
 struct Solution {
-  std::string instance;              // instance name or path
+  std::string instance;  // instance name or path
   std::string instance_fingerprint;
   std::string solver;
   nlohmann::json params = nlohmann::json::object();
   std::uint64_t seed = 0;
   SolveStatus status = SolveStatus::Error;
-  std::vector<ViewId> selected;      // in selection order
-  double objective = 0;              // sum of costs of `selected`
-  double coverage = 0;               // covered fraction of the coverable weight
+  std::vector<ViewId> selected;  // in selection order
+  double objective = 0;          // sum of costs of `selected`
+  double coverage = 0;           // covered fraction of the coverable weight
   double rcc = 1.0;
   std::optional<double> lower_bound;
   std::optional<BoundCertificate> certificate;  // proves lower_bound up to its value (rounded up)

@@ -70,7 +70,8 @@ void check_bound(const Instance& inst, const Solution& sol, double objective, Ve
   }
   if (!sol.lower_bound) return;
   const double lb = *sol.lower_bound;
-  if (lb > objective * (1 + 1e-9) + 1e-9) problem(fmt::format("lower bound {} exceeds the objective {}", lb, objective));
+  if (lb > objective * (1 + 1e-9) + 1e-9)
+    problem(fmt::format("lower bound {} exceeds the objective {}", lb, objective));
   if (v.certified_bound && lb <= *v.certified_bound + 1e-9 * std::max(1.0, std::abs(*v.certified_bound))) {
     v.bound_note = fmt::format("certified by the Lagrangian multipliers (L(u) proves {})", *v.certified_bound);
   } else if (!sol.bound_proof.empty()) {
@@ -110,8 +111,8 @@ Verdict verify(const Instance& inst, const Solution& sol) {
   for (std::size_t i = 0; i < inst.num_faces(); ++i)
     if (covered[i]) v.covered_weight += inst.face_weight[i];
   v.coverage = inst.coverable_weight() > 0 ? v.covered_weight / inst.coverable_weight() : 1.0;
-  bool feasible_status = sol.status == SolveStatus::Optimal || sol.status == SolveStatus::Feasible ||
-                         sol.status == SolveStatus::TimeLimit;
+  bool feasible_status =
+      sol.status == SolveStatus::Optimal || sol.status == SolveStatus::Feasible || sol.status == SolveStatus::TimeLimit;
   if (feasible_status && !sol.selected.empty()) {
     if (!meets_target(v.covered_weight, inst.coverable_weight(), sol.rcc))
       problem(fmt::format("coverage {:.9f} misses the target rcc {}", v.coverage, sol.rcc));
@@ -120,8 +121,7 @@ Verdict verify(const Instance& inst, const Solution& sol) {
     if (std::abs(v.coverage - sol.coverage) > 1e-6)
       problem(fmt::format("coverage {} recorded, {} recomputed", sol.coverage, v.coverage));
     check_bound(inst, sol, v.objective, v);
-    if (sol.status == SolveStatus::Optimal &&
-        !(sol.lower_bound && *sol.lower_bound >= v.objective * (1 - 1e-9) - 1e-9))
+    if (sol.status == SolveStatus::Optimal && !(sol.lower_bound && *sol.lower_bound >= v.objective * (1 - 1e-9) - 1e-9))
       problem(fmt::format("status optimal, but the lower bound ({}) does not reach the objective {}",
                           sol.lower_bound ? fmt::format("{}", *sol.lower_bound) : "none", v.objective));
   } else if (feasible_status) {

@@ -12,8 +12,8 @@ namespace vp {
 
 struct Verdict {
   bool ok = false;
-  double objective = 0;       // recomputed sum of costs
-  double coverage = 0;        // recomputed covered fraction of the coverable weight
+  double objective = 0;  // recomputed sum of costs
+  double coverage = 0;   // recomputed covered fraction of the coverable weight
   double covered_weight = 0;
   std::optional<double> certified_bound;  // what the bound certificate proves (rounded up for integral costs)
   std::string bound_note;                 // how the lower bound is proven (empty without a bound)

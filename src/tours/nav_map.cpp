@@ -15,7 +15,8 @@ void NavMap::init(const Aabb& area, double floor, double height, const NavMapOpt
   y0_ = area.lo.y();
   nx_ = std::max(1, static_cast<int>(std::ceil(ext.x() / cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(ext.y() / cell_)));
-  if (static_cast<double>(nx_) * ny_ > 1e8) throw std::invalid_argument("navigation map: more than 1e8 cells; use a larger cell");
+  if (static_cast<double>(nx_) * ny_ > 1e8)
+    throw std::invalid_argument("navigation map: more than 1e8 cells; use a larger cell");
   raw_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), 0);
   band_lo_ = floor_ + (opt.step >= 0 ? opt.step : 0.01 * height);
   band_hi_ = floor_ + (opt.height_limit >= 0 ? opt.height_limit : height + 1);
@@ -69,7 +70,8 @@ NavMap::NavMap(const TriMesh& mesh, const Aabb& area, const NavMapOptions& opt) 
   dilate(opt.robot_radius);
 }
 
-NavMap::NavMap(const std::vector<Vec3>& points, double floor, double height, const Aabb& area, const NavMapOptions& opt) {
+NavMap::NavMap(const std::vector<Vec3>& points, double floor, double height, const Aabb& area,
+               const NavMapOptions& opt) {
   init(area, floor, height, opt);
   for (const auto& p : points) mark(p);
   dilate(opt.robot_radius);

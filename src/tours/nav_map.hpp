@@ -14,10 +14,10 @@
 namespace vp {
 
 struct NavMapOptions {
-  double cell = 0;          // metres a cell; 0 = bounding-box diagonal / 256
-  double step = -1;         // obstacles start this far above the floor; <0 = 1 % of the scene height
-  double height_limit = -1; // ... and end at this height above the floor; <0 = the whole scene height
-  double robot_radius = 0;  // dilation
+  double cell = 0;           // metres a cell; 0 = bounding-box diagonal / 256
+  double step = -1;          // obstacles start this far above the floor; <0 = 1 % of the scene height
+  double height_limit = -1;  // ... and end at this height above the floor; <0 = the whole scene height
+  double robot_radius = 0;   // dilation
 };
 
 class NavMap {
@@ -27,7 +27,7 @@ class NavMap {
   // From a point cloud (z = elevation): points in the band mark cells. The floor
   // is given (e.g. a low percentile of the elevations).
   NavMap(const std::vector<Vec3>& points, double floor, double height, const Aabb& area, const NavMapOptions& opt);
-  bool free(double x, double y) const;          // outside the map = not free
+  bool free(double x, double y) const;  // outside the map = not free
   bool occupied_cell(int ix, int iy) const { return dilated_[index(ix, iy)] != 0; }
   bool obstacle_cell(int ix, int iy) const { return raw_[index(ix, iy)] != 0; }
   int nx() const { return nx_; }
@@ -43,7 +43,9 @@ class NavMap {
   void mark(const Vec3& p);
   void dilate(double radius);
   double band_lo_ = 0, band_hi_ = 0;
-  std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix); }
+  std::size_t index(int ix, int iy) const {
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix);
+  }
   int nx_ = 0, ny_ = 0;
   double cell_ = 1, x0_ = 0, y0_ = 0, floor_ = 0;
   std::vector<std::uint8_t> raw_, dilated_;

@@ -147,7 +147,8 @@ Ordering order_views(const DistanceMatrix& d, const OrderOptions& opt) {
     std::size_t b = n;
     for (std::size_t k = K; k >= 1; --k) {
       std::size_t a = cut[k][b];
-      out.tours[k - 1].assign(giant.begin() + static_cast<std::ptrdiff_t>(a), giant.begin() + static_cast<std::ptrdiff_t>(b));
+      out.tours[k - 1].assign(giant.begin() + static_cast<std::ptrdiff_t>(a),
+                              giant.begin() + static_cast<std::ptrdiff_t>(b));
       b = a;
     }
   }

@@ -18,14 +18,14 @@ using DistanceMatrix = std::vector<std::vector<double>>;
 enum class TourObjective { MinMax, Sum };
 
 struct OrderOptions {
-  bool closed = false;            // return to the start
+  bool closed = false;  // return to the start
   int robots = 1;
   TourObjective objective = TourObjective::MinMax;
 };
 
 struct Ordering {
   std::vector<std::vector<std::size_t>> tours;  // per robot: node ids (>= 1) in visit order
-  std::vector<double> lengths;                   // per robot, from the start (and back when closed)
+  std::vector<double> lengths;                  // per robot, from the start (and back when closed)
 };
 
 double route_length(const DistanceMatrix& d, const std::vector<std::size_t>& route, bool closed);

@@ -43,8 +43,8 @@ struct PathPlanner::Impl {
   std::shared_ptr<const NavMap> nav;
   ob::StateSpacePtr space;
   ob::SpaceInformationPtr si;
-  std::shared_ptr<og::PRM> roadmap;   // prm / prmstar
-  ob::PlannerPtr tree;                // rrtconnect / rrtstar
+  std::shared_ptr<og::PRM> roadmap;  // prm / prmstar
+  ob::PlannerPtr tree;               // rrtconnect / rrtstar
   // The roadmap as a graph (refreshed after each growth).
   std::vector<const ob::State*> vertices;
   std::vector<std::vector<std::pair<std::size_t, double>>> adj;
@@ -158,7 +158,8 @@ struct PathPlanner::Impl {
     }
     if (best_v < 0) return {};
     std::vector<const ob::State*> chain{b};
-    for (std::ptrdiff_t v = best_v; v >= 0; v = prev[static_cast<std::size_t>(v)]) chain.push_back(vertices[static_cast<std::size_t>(v)]);
+    for (std::ptrdiff_t v = best_v; v >= 0; v = prev[static_cast<std::size_t>(v)])
+      chain.push_back(vertices[static_cast<std::size_t>(v)]);
     chain.push_back(a);
     std::reverse(chain.begin(), chain.end());
     return chain;

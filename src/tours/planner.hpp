@@ -34,22 +34,22 @@ std::string to_string(TourSpace s);
 
 struct PlannerSettings {
   TourSpace space = TourSpace::Aerial;
-  std::string planner = "prmstar";   // prmstar, prm, rrtconnect, rrtstar
-  double safety_radius = 0;          // aerial clearance / ground robot radius (scene units)
-  Aabb bounds;                       // the space's bounds (z ignored for ground)
-  std::size_t roadmap_samples = 1500;// per growth round of a roadmap planner
-  int growth_rounds = 4;             // before a pair is declared unconnected
+  std::string planner = "prmstar";     // prmstar, prm, rrtconnect, rrtstar
+  double safety_radius = 0;            // aerial clearance / ground robot radius (scene units)
+  Aabb bounds;                         // the space's bounds (z ignored for ground)
+  std::size_t roadmap_samples = 1500;  // per growth round of a roadmap planner
+  int growth_rounds = 4;               // before a pair is declared unconnected
   std::size_t tree_iterations = 20000;
-  double query_time = 2.0;           // seconds: a cap per query (tree planners, simplification)
+  double query_time = 2.0;  // seconds: a cap per query (tree planners, simplification)
   std::uint32_t seed = 1;
-  NavMapOptions nav;                 // ground only
+  NavMapOptions nav;  // ground only
 };
 
 struct PlannedPath {
   bool found = false;
   bool straight = false;
   double length = 0;
-  std::vector<Vec3> states;          // from start to goal (ground: z = the view's height)
+  std::vector<Vec3> states;  // from start to goal (ground: z = the view's height)
 };
 
 class PathPlanner {

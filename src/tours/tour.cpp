@@ -43,7 +43,8 @@ std::vector<ViewId> distinct_views(const Instance& inst, const Solution& sol, co
   std::vector<ViewId> chosen;
   std::set<std::int32_t> seen;
   for (ViewId v : sol.selected) {
-    if (v.index() >= inst.num_views()) throw InputError(solution_path, "", fmt::format("view {} out of range", v.value()));
+    if (v.index() >= inst.num_views())
+      throw InputError(solution_path, "", fmt::format("view {} out of range", v.value()));
     if (seen.insert(v.value()).second) chosen.push_back(v);
   }
   return chosen;
@@ -68,7 +69,8 @@ Vec3 start_point(const Instance& inst, const std::vector<ViewId>& chosen, const 
     const Aabb& box = ps.bounds;
     start = Vec3(box.centre().x(), box.lo.y() + 0.5 * pad, inst.mesh.bounds().lo.z() + 2 * ps.safety_radius);
     if (!planner.valid(start)) {
-      if (chosen.empty()) throw InputError("", "--start", "the automatic start is not free and the solution has no view");
+      if (chosen.empty())
+        throw InputError("", "--start", "the automatic start is not free and the solution has no view");
       start = inst.views[chosen.front().index()].position;
     }
   } else if (s.start.rfind("view:", 0) == 0) {
@@ -81,8 +83,9 @@ Vec3 start_point(const Instance& inst, const std::vector<ViewId>& chosen, const 
     start = parse_point(s.start, "--start");
   }
   if (!planner.valid(start))
-    throw InputError("", "--start", fmt::format("({:.3f}, {:.3f}, {:.3f}) is not a free position (clearance {} needed)",
-                                                start.x(), start.y(), start.z(), ps.safety_radius));
+    throw InputError("", "--start",
+                     fmt::format("({:.3f}, {:.3f}, {:.3f}) is not a free position (clearance {} needed)", start.x(),
+                                 start.y(), start.z(), ps.safety_radius));
   return start;
 }
 
@@ -94,8 +97,13 @@ class LegTable {
   using Clock = std::chrono::steady_clock;
   LegTable(const Instance& inst, PathPlanner& planner, const TourSettings& s, TourPlan& plan, std::size_t chosen,
            Clock::time_point t0)
-      : inst_(inst), planner_(planner), s_(s), plan_(plan),
-        total_(chosen + chosen * (chosen - (chosen == 0 ? 0 : 1)) / 2), t0_(t0), last_print_(t0) {}
+      : inst_(inst),
+        planner_(planner),
+        s_(s),
+        plan_(plan),
+        total_(chosen + chosen * (chosen - (chosen == 0 ? 0 : 1)) / 2),
+        t0_(t0),
+        last_print_(t0) {}
 
   // Legs from the start decide reachability.
   void from_start(const std::vector<ViewId>& chosen, const Vec3& start);
@@ -118,8 +126,9 @@ class LegTable {
     ++done_;
     ++plan_.queries;
     if (elapsed() > s_.total_time)
-      throw InputError("", "--total-time", fmt::format("planning needs more than {} s ({} of {} queries done); raise it",
-                                                       s_.total_time, done_, total_));
+      throw InputError(
+          "", "--total-time",
+          fmt::format("planning needs more than {} s ({} of {} queries done); raise it", s_.total_time, done_, total_));
     if (Clock::now() - last_print_ > std::chrono::seconds(2)) {
       report();
       last_print_ = Clock::now();
@@ -221,8 +230,9 @@ TourPlan plan_tours(const Instance& inst, const Solution& sol, const std::string
   if (!inst.has_geometry() || inst.mesh.num_faces() == 0)
     throw InputError(instance_path, "", "carries no mesh and view poses (tours need an instance from vpbench extract)");
   if (!sol.instance_fingerprint.empty() && sol.instance_fingerprint != inst.fingerprint())
-    throw InputError(solution_path, "", fmt::format("is a solution for instance {}, not for {} ({})",
-                                                    sol.instance_fingerprint, instance_path, inst.fingerprint()));
+    throw InputError(solution_path, "",
+                     fmt::format("is a solution for instance {}, not for {} ({})", sol.instance_fingerprint,
+                                 instance_path, inst.fingerprint()));
   if (s.robots < 1) throw InputError("", "--robots", "must be >= 1");
   const auto t0 = std::chrono::steady_clock::now();
   TourPlan plan;
@@ -269,7 +279,10 @@ json to_json(const TourPlan& t, const json& summary) {
     json views = json::array(), path = json::array();
     for (ViewId v : t.tours[r].views) views.push_back(v.value());
     for (const auto& p : t.tours[r].path) path.push_back(point_json(p));
-    tours.push_back({{"robot", r}, {"views", views}, {"arrival", t.tours[r].arrival}, {"length", t.tours[r].length},
+    tours.push_back({{"robot", r},
+                     {"views", views},
+                     {"arrival", t.tours[r].arrival},
+                     {"length", t.tours[r].length},
                      {"path", path}});
   }
   json unreachable = json::array();
@@ -301,8 +314,12 @@ json to_json(const TourPlan& t, const json& summary) {
           {"max_length", t.max_length},
           {"unreachable", unreachable},
           {"nearest_neighbour_length", t.nn_length},
-          {"planning", {{"queries", t.queries}, {"straight", t.straight}, {"planned", t.planned},
-                        {"via_start", t.via_start}, {"roadmap_vertices", t.roadmap_vertices}}},
+          {"planning",
+           {{"queries", t.queries},
+            {"straight", t.straight},
+            {"planned", t.planned},
+            {"via_start", t.via_start},
+            {"roadmap_vertices", t.roadmap_vertices}}},
           {"planning_s", t.planning_s},
           {"summary", summary}};
 }
@@ -342,8 +359,9 @@ json parse_tour(const std::string& text, const std::string& path) {
 
 Evaluation evaluate_tour(const Instance& inst, const json& tour, const EvalOptions& opt) {
   if (tour["instance_fingerprint"] != inst.fingerprint())
-    throw InputError("", "", fmt::format("the tour belongs to instance {}, not to {}",
-                                         tour["instance_fingerprint"].get<std::string>(), inst.fingerprint()));
+    throw InputError("", "",
+                     fmt::format("the tour belongs to instance {}, not to {}",
+                                 tour["instance_fingerprint"].get<std::string>(), inst.fingerprint()));
   struct Event {
     double distance;
     int robot;

@@ -16,13 +16,13 @@
 namespace vp {
 
 struct TourSettings {
-  PlannerSettings planner;          // space, planner, seed (bounds and radius filled in when 0)
+  PlannerSettings planner;  // space, planner, seed (bounds and radius filled in when 0)
   int robots = 1;
-  bool closed = false;              // return to the start
+  bool closed = false;  // return to the start
   TourObjective objective = TourObjective::MinMax;
-  std::string start = "auto";       // auto | x,y,z | view:ID
-  double padding = 0.1;             // bounding box grown by this fraction of its diagonal
-  double total_time = 600;          // planning seconds in total
+  std::string start = "auto";  // auto | x,y,z | view:ID
+  double padding = 0.1;        // bounding box grown by this fraction of its diagonal
+  double total_time = 600;     // planning seconds in total
   bool verbose = false;
 };
 
@@ -33,9 +33,9 @@ struct TourLeg {
 };
 
 struct RobotTour {
-  std::vector<ViewId> views;        // in visit order
-  std::vector<double> arrival;      // distance travelled when each view is reached
-  double length = 0;                // whole tour (back to the start when closed)
+  std::vector<ViewId> views;    // in visit order
+  std::vector<double> arrival;  // distance travelled when each view is reached
+  double length = 0;            // whole tour (back to the start when closed)
   std::vector<Vec3> path;
 };
 
@@ -48,7 +48,7 @@ struct TourPlan {
   double total_length = 0, max_length = 0;
   std::size_t queries = 0, straight = 0, planned = 0, via_start = 0, roadmap_vertices = 0;
   double planning_s = 0;
-  double nn_length = 0;             // nearest-neighbour order alone (single robot), for comparison
+  double nn_length = 0;  // nearest-neighbour order alone (single robot), for comparison
 };
 
 // Plans the tours of `sol` on `inst` (which must carry its mesh and poses).
@@ -61,23 +61,23 @@ void write_tour(const TourPlan& t, const nlohmann::json& summary, const std::str
 // Evaluation: simulated traversal, K robots advancing in parallel; at each view
 // the faces it sees become covered.
 struct EvalOptions {
-  double speed = 1.0;               // scene units per second
-  double dwell = 0.0;               // seconds at each view
-  double budget = -1;               // travel budget per robot in metres (<0: none)
+  double speed = 1.0;  // scene units per second
+  double dwell = 0.0;  // seconds at each view
+  double budget = -1;  // travel budget per robot in metres (<0: none)
   double metres_per_unit = 1.0;
 };
 
 struct CurvePoint {
-  double distance;                  // per robot (they advance in parallel), scene units
-  double total_distance;            // summed over robots
+  double distance;        // per robot (they advance in parallel), scene units
+  double total_distance;  // summed over robots
   double time_s;
-  int robot;                        // -1 for the start
-  std::int64_t view;                // -1 for the start / a return
-  double coverage;                  // covered fraction of the coverable weight
+  int robot;          // -1 for the start
+  std::int64_t view;  // -1 for the start / a return
+  double coverage;    // covered fraction of the coverable weight
 };
 
 struct Evaluation {
-  std::vector<CurvePoint> curve;    // by distance
+  std::vector<CurvePoint> curve;  // by distance
   nlohmann::json summary;
 };
 

@@ -54,19 +54,18 @@ std::map<std::string, std::string> parse_kv(const std::string& spec, const std::
   return kv;
 }
 
-double get_real(std::map<std::string, std::string>& kv, const std::string& key, double def,
-                const std::string& what) {
+double get_real(std::map<std::string, std::string>& kv, const std::string& key, double def, const std::string& what) {
   auto it = kv.find(key);
   if (it == kv.end()) return def;
   double v;
-  if (!to_double(it->second, v)) throw InputError("", "", fmt::format("{}: {}='{}' is not a number", what, key, it->second));
+  if (!to_double(it->second, v))
+    throw InputError("", "", fmt::format("{}: {}='{}' is not a number", what, key, it->second));
   kv.erase(it);
   return v;
 }
 
 void reject_unknown(const std::map<std::string, std::string>& kv, const std::string& what) {
-  for (const auto& [k, v] : kv)
-    throw InputError("", "", fmt::format("{}: unknown key '{}'", what, k.empty() ? v : k));
+  for (const auto& [k, v] : kv) throw InputError("", "", fmt::format("{}: unknown key '{}'", what, k.empty() ? v : k));
 }
 
 int count_arg(std::map<std::string, std::string>& kv, const std::string& what, int def) {
@@ -129,7 +128,8 @@ void Camera::validate(const std::string& source) const {
   if (!(vfov_deg > 0 && vfov_deg < 180)) bad(fmt::format("vfov {} must be in (0, 180) degrees", vfov_deg));
   if (!(near >= 0)) bad(fmt::format("near {} must be >= 0", near));
   if (!(far > near)) bad(fmt::format("near {} must be less than far {}", near, far));
-  if (!(incidence_deg > 0 && incidence_deg <= 90)) bad(fmt::format("incidence {} must be in (0, 90] degrees", incidence_deg));
+  if (!(incidence_deg > 0 && incidence_deg <= 90))
+    bad(fmt::format("incidence {} must be in (0, 90] degrees", incidence_deg));
   if (width < 1 || height < 1 || width > 16384 || height > 16384) bad("width and height must be in [1, 16384]");
 }
 
@@ -293,13 +293,15 @@ std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh) {
       pitches.clear();
       for (const auto& p : split(it->second, ';')) {
         double d;
-        if (!to_double(p, d) || d <= -90 || d >= 90) throw InputError("", "", what + ": pitch must be degrees in (-90, 90)");
+        if (!to_double(p, d) || d <= -90 || d >= 90)
+          throw InputError("", "", what + ": pitch must be degrees in (-90, 90)");
         pitches.push_back(d);
       }
       kv.erase(it);
     }
     reject_unknown(kv, what);
-    if (!(spacing > 0) || yaw < 1 || yaw > 360) throw InputError("", "", what + ": spacing must be > 0 and yaw in [1, 360]");
+    if (!(spacing > 0) || yaw < 1 || yaw > 360)
+      throw InputError("", "", what + ": spacing must be > 0 and yaw in [1, 360]");
     for (double y = b.lo.y() + spacing / 2; y < b.hi.y(); y += spacing)
       for (double x = b.lo.x() + spacing / 2; x < b.hi.x(); x += spacing)
         for (int k = 0; k < yaw; ++k)
@@ -312,7 +314,8 @@ std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh) {
             views.push_back(v);
           }
   } else {
-    throw InputError("", "", fmt::format("--views: unknown generator '{}' (sphere, hemisphere, normals, grid, file)", kind));
+    throw InputError("", "",
+                     fmt::format("--views: unknown generator '{}' (sphere, hemisphere, normals, grid, file)", kind));
   }
   if (views.empty()) throw InputError("", "", what + ": generated no views");
   return views;

@@ -12,14 +12,14 @@
 namespace vp {
 
 struct ExtractSpec {
-  std::string mesh;            // mesh file, or empty with `scene` set
+  std::string mesh;  // mesh file, or empty with `scene` set
   std::string scene;
   double detail = 1.0;
   std::uint64_t scene_seed = 1;
-  std::string views;           // generator spec; empty = the scene's default, else sphere:300
-  std::string camera;          // parse_camera text; empty = defaults
+  std::string views;   // generator spec; empty = the scene's default, else sphere:300
+  std::string camera;  // parse_camera text; empty = defaults
   ExtractOptions options;
-  std::string name;            // instance name; empty = scene name / mesh file stem
+  std::string name;  // instance name; empty = scene name / mesh file stem
 };
 
 struct BuildReport {
@@ -27,7 +27,7 @@ struct BuildReport {
   ExtractStats extract;
   std::size_t mesh_faces = 0;
   std::size_t candidate_views = 0;
-  std::string views_spec;      // the generator actually used
+  std::string views_spec;  // the generator actually used
 };
 
 // Hash of everything the instance depends on: the spec's settings and the

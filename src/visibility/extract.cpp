@@ -19,8 +19,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Barycentric sample patterns: the centroid first, then points towards the
 // corners and edge midpoints, so any prefix is spread over the triangle.
-constexpr double kBary[7][3] = {{1.0 / 3, 1.0 / 3, 1.0 / 3}, {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6},
-                                {1.0 / 6, 1.0 / 6, 2.0 / 3}, {1.0 / 6, 5.0 / 12, 5.0 / 12}, {5.0 / 12, 1.0 / 6, 5.0 / 12},
+constexpr double kBary[7][3] = {{1.0 / 3, 1.0 / 3, 1.0 / 3},   {2.0 / 3, 1.0 / 6, 1.0 / 6},
+                                {1.0 / 6, 2.0 / 3, 1.0 / 6},   {1.0 / 6, 1.0 / 6, 2.0 / 3},
+                                {1.0 / 6, 5.0 / 12, 5.0 / 12}, {5.0 / 12, 1.0 / 6, 5.0 / 12},
                                 {5.0 / 12, 5.0 / 12, 1.0 / 6}};
 
 struct CameraTest {
@@ -41,11 +42,11 @@ struct CameraTest {
   bool passes(const Vec3& x, const Vec3& n, double& dist) const {
     Vec3 r = x - t;
     dist = r.norm();
-    if (!(dist > near && dist < far)) return false;                      // eq. 3, eq. 2
+    if (!(dist > near && dist < far)) return false;  // eq. 3, eq. 2
     double z = r.dot(frame.forward);
     if (z <= 0) return false;
-    if (std::abs(r.dot(frame.right)) > z * tan_h) return false;          // eq. 1, horizontal
-    if (std::abs(r.dot(frame.up)) > z * tan_v) return false;             // eq. 1, vertical
+    if (std::abs(r.dot(frame.right)) > z * tan_h) return false;  // eq. 1, horizontal
+    if (std::abs(r.dot(frame.up)) > z * tan_v) return false;     // eq. 1, vertical
     // Eq. 4 with the normal facing the camera: angle(n, t - x) < epsilon.
     return -n.dot(r) > cos_inc * dist;
   }
@@ -127,14 +128,16 @@ static void pixels_mode(const RayScene& scene, const View& view, const Camera& c
   std::sort(out.begin(), out.end());
 }
 
-std::vector<std::vector<FaceId>> visible_faces(const RayScene& scene, const std::vector<View>& views,
-                                               const Camera& cam, const ExtractOptions& opt, std::size_t* rays_cast) {
+std::vector<std::vector<FaceId>> visible_faces(const RayScene& scene, const std::vector<View>& views, const Camera& cam,
+                                               const ExtractOptions& opt, std::size_t* rays_cast) {
   std::vector<std::vector<FaceId>> seen(views.size());
   std::vector<std::size_t> rays(views.size(), 0);
   auto body = [&] {
     tbb::parallel_for(std::size_t(0), views.size(), [&](std::size_t v) {
-      if (opt.mode == SamplingMode::Faces) faces_mode(scene, views[v], cam, opt, seen[v], rays[v]);
-      else pixels_mode(scene, views[v], cam, opt, seen[v], rays[v]);
+      if (opt.mode == SamplingMode::Faces)
+        faces_mode(scene, views[v], cam, opt, seen[v], rays[v]);
+      else
+        pixels_mode(scene, views[v], cam, opt, seen[v], rays[v]);
     });
   };
   // Each view writes only its own slot, so the result is the same for any
@@ -157,13 +160,18 @@ std::vector<View> filter_views(const RayScene& scene, const std::vector<View>& v
   std::vector<View> kept;
   std::vector<std::uint8_t> status(views.size(), 0);  // 0 keep, 1 inside, 2 close
   tbb::parallel_for(std::size_t(0), views.size(), [&](std::size_t i) {
-    if (drop_inside && scene.inside(views[i].position)) status[i] = 1;
-    else if (min_clearance > 0 && scene.distance_to_surface(views[i].position, min_clearance) < min_clearance) status[i] = 2;
+    if (drop_inside && scene.inside(views[i].position))
+      status[i] = 1;
+    else if (min_clearance > 0 && scene.distance_to_surface(views[i].position, min_clearance) < min_clearance)
+      status[i] = 2;
   });
   for (std::size_t i = 0; i < views.size(); ++i) {
-    if (status[i] == 0) kept.push_back(views[i]);
-    else if (status[i] == 1) ++stats.dropped_inside;
-    else ++stats.dropped_close;
+    if (status[i] == 0)
+      kept.push_back(views[i]);
+    else if (status[i] == 1)
+      ++stats.dropped_inside;
+    else
+      ++stats.dropped_close;
   }
   return kept;
 }
@@ -181,8 +189,9 @@ Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views_in
   double clearance = opt.min_clearance < 0 ? cam.near : opt.min_clearance;
   std::vector<View> views = filter_views(scene, views_in, clearance, opt.drop_inside, stats);
   if (views.empty())
-    throw InputError("", "", fmt::format("all {} candidate views were dropped ({} inside the solid, {} too close)",
-                                         views_in.size(), stats.dropped_inside, stats.dropped_close));
+    throw InputError("", "",
+                     fmt::format("all {} candidate views were dropped ({} inside the solid, {} too close)",
+                                 views_in.size(), stats.dropped_inside, stats.dropped_close));
   auto seen = visible_faces(scene, views, cam, opt, &stats.rays);
 
   Instance inst;
@@ -204,7 +213,8 @@ Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views_in
     inst.meta.emplace_back("samples", fmt::format("{} min_fraction={}", opt.samples, opt.min_fraction));
   else
     inst.meta.emplace_back("pixels", fmt::format("{}x{} min_hits={}", cam.width, cam.height, opt.min_hits));
-  inst.meta.emplace_back("views_dropped", fmt::format("inside={} too_close={}", stats.dropped_inside, stats.dropped_close));
+  inst.meta.emplace_back("views_dropped",
+                         fmt::format("inside={} too_close={}", stats.dropped_inside, stats.dropped_close));
   inst.finalize("extraction");
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (stats_out) *stats_out = stats;

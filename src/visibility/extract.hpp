@@ -20,26 +20,25 @@ enum class SamplingMode {
 
 struct ExtractOptions {
   SamplingMode mode = SamplingMode::Faces;
-  int samples = 1;              // sample points per face (faces mode): 1 = centroid, up to 7
-  double min_fraction = 0.5;    // of the samples that must be seen (faces mode)
-  int min_hits = 1;             // pixel rays needed (pixels mode)
-  double min_clearance = -1;    // views closer than this to the surface are dropped; <0: camera near
-  int threads = 0;              // 0 = all cores; the output does not depend on it
-  bool drop_inside = true;      // drop views inside a closed mesh's solid
+  int samples = 1;            // sample points per face (faces mode): 1 = centroid, up to 7
+  double min_fraction = 0.5;  // of the samples that must be seen (faces mode)
+  int min_hits = 1;           // pixel rays needed (pixels mode)
+  double min_clearance = -1;  // views closer than this to the surface are dropped; <0: camera near
+  int threads = 0;            // 0 = all cores; the output does not depend on it
+  bool drop_inside = true;    // drop views inside a closed mesh's solid
 };
 
 struct ExtractStats {
   std::size_t views_in = 0;
   std::size_t dropped_inside = 0;
   std::size_t dropped_close = 0;
-  std::size_t rays = 0;          // occlusion (faces) or primary (pixels) rays cast
+  std::size_t rays = 0;  // occlusion (faces) or primary (pixels) rays cast
   double seconds = 0;
 };
 
 // Faces seen by each view (sorted ids), the core of extraction.
-std::vector<std::vector<FaceId>> visible_faces(const RayScene& scene, const std::vector<View>& views,
-                                               const Camera& cam, const ExtractOptions& opt,
-                                               std::size_t* rays_cast = nullptr);
+std::vector<std::vector<FaceId>> visible_faces(const RayScene& scene, const std::vector<View>& views, const Camera& cam,
+                                               const ExtractOptions& opt, std::size_t* rays_cast = nullptr);
 
 // Drops views inside the solid or too close to the surface, counting them.
 std::vector<View> filter_views(const RayScene& scene, const std::vector<View>& views, double min_clearance,
