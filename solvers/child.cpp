@@ -13,7 +13,8 @@
 namespace vp {
 
 ChildResult run_in_child(const Termination& term, double deadline_s,
-                         const std::function<void(const std::function<void(const std::string&)>& send)>& work) {
+                         const std::function<void(const std::function<void(const std::string&)>& send)>& work,
+                         Progress* progress, const std::string& waiting) {
   const Spawned child = spawn_writer(
       [&](const WriteFn& write) { work([&](const std::string& bytes) { write(bytes.data(), bytes.size()); }); });
   const int fd = child.fd;
@@ -21,6 +22,7 @@ ChildResult run_in_child(const Termination& term, double deadline_s,
   ChildResult result;
   bool eof = false;
   while (!eof) {
+    if (progress) progress->heartbeat(waiting);
     double left = deadline_s - term.elapsed();
     if (left <= 0 || (term.stop() && !term.timed_out())) break;  // deadline, or Ctrl-C
     pollfd pfd{fd, POLLIN, 0};

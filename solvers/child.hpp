@@ -17,8 +17,11 @@ struct ChildResult {
 
 // Calls work(send) in a child; `send` streams bytes to the parent, which
 // collects them until the child exits, `deadline_s` (Termination time) passes
-// or an external stop. Partial output survives the child being ended.
+// or an external stop. Partial output survives the child being ended. While
+// it waits, the parent beats `progress`'s heartbeat (every 2 s, saying
+// `waiting`), so that a run is never silent while a library works.
 ChildResult run_in_child(const Termination& term, double deadline_s,
-                         const std::function<void(const std::function<void(const std::string&)>& send)>& work);
+                         const std::function<void(const std::function<void(const std::string&)>& send)>& work,
+                         Progress* progress = nullptr, const std::string& waiting = {});
 
 }  // namespace vp

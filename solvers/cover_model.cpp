@@ -72,13 +72,14 @@ CoverModel build_cover_model(const Instance& inst, double rcc) {
   return m;
 }
 
-std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term) {
+std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term, Progress* progress) {
   // Clp checks its time limit only between iterations, and its first
   // factorisation of a large partial-cover LP can outlast a short run: it
   // runs in a child process ended at the deadline (solvers/child.hpp), which
   // sends the value and then the multipliers by face as doubles.
-  const ChildResult child =
-      run_in_child(term, term.time_limit(), [&](const std::function<void(const std::string&)>& send) {
+  const ChildResult child = run_in_child(
+      term, term.time_limit(),
+      [&](const std::function<void(const std::string&)>& send) {
         const CoverModel model = build_cover_model(inst, rcc);
         OsiClpSolverInterface lp;
         lp.messageHandler()->setLogLevel(0);
@@ -95,7 +96,8 @@ std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Terminat
         for (std::size_t k = 0; k < model.faces.size(); ++k)
           out[1 + model.faces[k]] = std::max(0.0, model.partial ? -price[k] : price[k]);
         send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
-      });
+      },
+      progress, "LP relaxation (Clp)");
   if (!child.finished || child.output.size() != (1 + inst.num_faces()) * sizeof(double)) return std::nullopt;
   std::vector<double> in(1 + inst.num_faces());
   std::memcpy(in.data(), child.output.data(), child.output.size());

@@ -211,7 +211,7 @@ class Exact final : public Solver {
     double lb = 0;
     // At most half the time, so that a short run still has a local search.
     const Termination lp_term(0.5 * term.remaining(), -1, -1, term.external());
-    const std::optional<LpBound> lp = method == "sat" ? lp_bound(p.inst, p.rcc, lp_term) : std::nullopt;
+    const std::optional<LpBound> lp = method == "sat" ? lp_bound(p.inst, p.rcc, lp_term, &progress) : std::nullopt;
     if (lp) {
       r.multipliers = lp->multipliers;
       lb = lagrangian_bound(p.inst, p.rcc, r.multipliers);

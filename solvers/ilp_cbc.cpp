@@ -110,7 +110,7 @@ CbcReport parse_cbc_report(const std::string& output) {
 // CBC on the cover model in a child process, warm-started from s; its
 // report comes back as text (parse_cbc_report).
 std::string run_cbc(const Problem& p, const CoverModel& model_data, const CoverState& s, int threads, int log,
-                    const Termination& term) {
+                    const Termination& term, Progress& progress) {
   const int n = model_data.views;
   const std::vector<int>& faces = model_data.faces;
   const int ny = model_data.partial ? static_cast<int>(faces.size()) : 0;
@@ -158,7 +158,8 @@ std::string run_cbc(const Problem& p, const CoverModel& model_data, const CoverS
                handler.send_incumbent(model);
                send(fmt::format("B {}\nF {} {}\n", model.getBestPossibleObjValue(), model.isProvenOptimal() ? 1 : 0,
                                 model.getNodeCount()));
-             })
+             },
+             &progress, "CBC: branch and cut")
       .output;
 }
 
@@ -169,7 +170,7 @@ SolverResult branch_and_cut(const Problem& p, const CoverState& s, int threads, 
   const Instance& inst = p.inst;
   const CoverModel model_data = build_cover_model(inst, p.rcc);
   const std::vector<int>& faces = model_data.faces;
-  CbcReport rep = parse_cbc_report(run_cbc(p, model_data, s, threads, log, term));
+  CbcReport rep = parse_cbc_report(run_cbc(p, model_data, s, threads, log, term, progress));
   SolverResult r;
   // With positive costs and rcc > 0 the optimum is positive: a bound <= 0
   // means CBC reported none before the deadline (its root LP unfinished on

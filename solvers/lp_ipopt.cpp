@@ -428,9 +428,12 @@ class LpIpopt final : public Solver {
     // factorisation on a large LP cannot be interrupted from a callback.
     const double deadline = term.time_limit() - 2 * round_cost - 0.02;
     const double lp_start = term.elapsed();
-    const ChildResult child = run_in_child(term, deadline, [&](const std::function<void(const std::string&)>& send) {
-      solve_lp_by_rows(p, params, term, deadline, 2 * round_cost + 0.02, send);
-    });
+    const ChildResult child = run_in_child(
+        term, deadline,
+        [&](const std::function<void(const std::string&)>& send) {
+          solve_lp_by_rows(p, params, term, deadline, 2 * round_cost + 0.02, send);
+        },
+        &progress, "LP (Ipopt): row generation");
     const LpFrame frame = LpFrame::last_of(child.output, inst.num_views()).value_or(LpFrame{});
     const double lp_objective = frame.complete ? frame.objective : std::nan("");
     nlohmann::json lp_rounds = nlohmann::json::array(), round_s = nlohmann::json::array();

@@ -41,7 +41,7 @@ struct LpBound {
   double value = 0;
   std::vector<double> multipliers;
 };
-std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term);
+std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term, Progress* progress = nullptr);
 
 // Reduced-cost fixing: the views that no cover of cost <= limit contains.
 // With x_j fixed to 1 the Lagrangian bound of multipliers u becomes

@@ -155,5 +155,18 @@ TEST(Cli, EveryRunOptionIsOneRowOfTheRunTable) {
   EXPECT_EQ(sol["params"]["lambda"], 1.0) << sol["params"].dump();
 }
 
+// A solver whose library works in a child process (CBC, Ipopt, Clp) still
+// reports every 2 s while it waits: no run is silent until its end.
+TEST(Cli, SolversInChildProcessesKeepTheHeartbeat) {
+  auto d = test::temp_dir();
+  ASSERT_EQ(vpbench("extract --scene knot --views sphere:300 -o " + (d / "k.vpi").string(), d).status, 0);
+  const auto r = vpbench("solve " + (d / "k.vpi").string() + " --solver ilp-cbc --rcc 0.99 --time-limit 5 -o " +
+                             (d / "s.json").string(),
+                         d);
+  ASSERT_EQ(r.status, 0) << r.out;
+  if (r.out.find("status optimal") != std::string::npos) GTEST_SKIP() << "CBC proved the optimum before a heartbeat";
+  EXPECT_NE(r.out.find("CBC: branch and cut"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace vp
