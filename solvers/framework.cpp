@@ -251,12 +251,14 @@ static SolverResult solve_components(const Instance& work, const Components& com
         return 1;
       case SolveStatus::TimeLimit:
         return 2;
-      case SolveStatus::Infeasible:
+      case SolveStatus::Interrupted:
         return 3;
-      case SolveStatus::Error:
+      case SolveStatus::Infeasible:
         return 4;
+      case SolveStatus::Error:
+        return 5;
     }
-    return 4;
+    return 5;
   };
   for (int c = 0; c < comps.count; ++c) {
     std::vector<std::int32_t> local(work.num_faces(), -1);
@@ -372,6 +374,11 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   }
   sol.time_s = term.elapsed();
   sol.status = r.status;
+  // A run that Ctrl-C ended before its limits says so: its answer is what it
+  // had, not what the solver would give (status Feasible or TimeLimit).
+  if (opt.stop && opt.stop->load() && !term.timed_out() &&
+      (sol.status == SolveStatus::Feasible || sol.status == SolveStatus::TimeLimit))
+    sol.status = SolveStatus::Interrupted;
   for (ViewId v : r.selected) sol.selected.push_back(red.original_view(v));
   sol.lower_bound = r.lower_bound;
   sol.bound_proof = r.bound_proof;

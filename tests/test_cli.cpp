@@ -168,5 +168,23 @@ TEST(Cli, SolversInChildProcessesKeepTheHeartbeat) {
   EXPECT_NE(r.out.find("CBC: branch and cut"), std::string::npos) << r.out;
 }
 
+// Ctrl-C ends a run with its best cover so far, verified and written, and
+// says so: status "interrupted", not the "feasible" of a completed run.
+TEST(Cli, InterruptedRunSaysSo) {
+  auto d = test::temp_dir();
+  const std::string k = (d / "k.vpi").string(), s = (d / "s.json").string();
+  ASSERT_EQ(vpbench("extract --scene knot --views sphere:100 -o " + k, d).status, 0);
+  const std::string cmd = "sh -c '" + std::string(VPBENCH_BINARY) + " solve " + k +
+                          " --solver local-search --time-limit 120 -q -o " + s +
+                          " & pid=$!; sleep 2; kill -INT $pid; wait $pid'";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << rc;
+  const auto sol = parse_json(test::read_text(d / "s.json"), "s.json");
+  EXPECT_EQ(sol["status"], "interrupted");
+  EXPECT_LT(sol["time_s"].get<double>(), 60.0);
+  const auto v = vpbench("verify " + k + " " + s, d);
+  EXPECT_EQ(v.status, 0) << v.out;
+}
+
 }  // namespace
 }  // namespace vp

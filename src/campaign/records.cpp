@@ -39,8 +39,8 @@ void check_record(const json& j, const std::string& path, std::size_t line) {
   for (const char* k : {"objective", "coverage", "lower_bound", "certified_bound", "time_s", "time_to_best_s", "wall_s",
                         "memory_peak_mb", "time_limit"})
     if (j.contains(k) && !j[k].is_number() && !j[k].is_null()) bad(k, "expected a number or null");
-  static const char* const statuses[] = {"OPTIMAL", "FEASIBLE", "TIME_LIMIT", "INFEASIBLE", "ERROR",
-                                         "CRASH",   "TIMEOUT",  "MEMORY",     "INVALID"};
+  static const char* const statuses[] = {"OPTIMAL", "FEASIBLE", "TIME_LIMIT", "INTERRUPTED", "INFEASIBLE",
+                                         "ERROR",   "CRASH",    "TIMEOUT",    "MEMORY",      "INVALID"};
   if (std::find(std::begin(statuses), std::end(statuses), j["status"].get<std::string>()) == std::end(statuses))
     bad("status", fmt::format("'{}' is not a record status", j["status"].get<std::string>()));
   if (!j["rcc"].is_number()) bad("rcc", "expected a number");

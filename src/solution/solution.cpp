@@ -24,6 +24,8 @@ std::string to_string(SolveStatus s) {
       return "infeasible";
     case SolveStatus::TimeLimit:
       return "time_limit";
+    case SolveStatus::Interrupted:
+      return "interrupted";
     case SolveStatus::Error:
       return "error";
   }
@@ -32,7 +34,7 @@ std::string to_string(SolveStatus s) {
 
 SolveStatus parse_solve_status(const std::string& s) {
   for (auto st : {SolveStatus::Optimal, SolveStatus::Feasible, SolveStatus::Infeasible, SolveStatus::TimeLimit,
-                  SolveStatus::Error})
+                  SolveStatus::Interrupted, SolveStatus::Error})
     if (to_string(st) == s) return st;
   throw InputError("", "", fmt::format("unknown status '{}'", s));
 }

@@ -12,7 +12,9 @@
 namespace vp {
 
 // What the solve established (kept apart from "did the call work", HiGHS-style).
-enum class SolveStatus { Optimal, Feasible, Infeasible, TimeLimit, Error };
+// Interrupted: stopped by Ctrl-C / SIGTERM before its limits, with the best
+// (verified) cover found so far.
+enum class SolveStatus { Optimal, Feasible, Infeasible, TimeLimit, Interrupted, Error };
 std::string to_string(SolveStatus s);
 SolveStatus parse_solve_status(const std::string& s);
 

@@ -111,8 +111,8 @@ Verdict verify(const Instance& inst, const Solution& sol) {
   for (std::size_t i = 0; i < inst.num_faces(); ++i)
     if (covered[i]) v.covered_weight += inst.face_weight[i];
   v.coverage = inst.coverable_weight() > 0 ? v.covered_weight / inst.coverable_weight() : 1.0;
-  bool feasible_status =
-      sol.status == SolveStatus::Optimal || sol.status == SolveStatus::Feasible || sol.status == SolveStatus::TimeLimit;
+  bool feasible_status = sol.status == SolveStatus::Optimal || sol.status == SolveStatus::Feasible ||
+                         sol.status == SolveStatus::TimeLimit || sol.status == SolveStatus::Interrupted;
   if (feasible_status && !sol.selected.empty()) {
     if (!meets_target(v.covered_weight, inst.coverable_weight(), sol.rcc))
       problem(fmt::format("coverage {:.9f} misses the target rcc {}", v.coverage, sol.rcc));
