@@ -174,9 +174,13 @@ TEST(Cli, InterruptedRunSaysSo) {
   auto d = test::temp_dir();
   const std::string k = (d / "k.vpi").string(), s = (d / "s.json").string();
   ASSERT_EQ(vpbench("extract --scene knot --views sphere:100 -o " + k, d).status, 0);
+  // The signal is sent once the run has printed its first line (its handler
+  // is installed by then, also in a slow sanitizer build).
+  const std::string log = (d / "solve.log").string();
   const std::string cmd = "sh -c '" + std::string(VPBENCH_BINARY) + " solve " + k +
-                          " --solver local-search --time-limit 120 -q -o " + s +
-                          " & pid=$!; sleep 2; kill -INT $pid; wait $pid'";
+                          " --solver local-search --time-limit 120 -o " + s + " 2> " + log +
+                          " & pid=$!; i=0; while [ ! -s " + log + " ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i+1)); done;"
+                          " sleep 1; kill -INT $pid; wait $pid'";
   const int rc = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << rc;
   const auto sol = parse_json(test::read_text(d / "s.json"), "s.json");
