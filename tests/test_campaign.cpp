@@ -343,6 +343,54 @@ TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
   EXPECT_NE(read_text(d / "rep" / "report.md").find("| CRASH | terminated by signal 6"), std::string::npos);
 }
 
+// A campaign grows in its folder: added seeds and solvers run, the recorded
+// runs are kept and not run again; what would change a recorded run's
+// meaning (iteration limit, a renamed label) or another campaign is refused.
+TEST(Campaign, CampaignsGrowInTheirFolder) {
+  auto d = temp_dir();
+  const std::string out = (d / "out").string();
+  auto campaign = [&](const std::string& name, const std::string& solvers, const std::string& seeds,
+                      const std::string& extra) {
+    return R"({"format": "vpbench-campaign/1", "name": ")" + name +
+           R"(", "instances": [{"scene": "cube", "views": "sphere:40"}], "solvers": [)" + solvers +
+           R"(], "seeds": )" + seeds + R"(, "time_limit": 5, "iteration_limit": 50)" + extra + "}";
+  };
+  write_text(d / "c1.json", campaign("grow", R"({"solver": "greedy"}, {"solver": "annealing"})", "[1]", ""));
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c1.json").string() + " -o " + out + " -q"), 0);
+  ASSERT_EQ(read_records(out + "/results.jsonl", false).records.size(), 2u);
+  // One seed and one solver more: three new runs, the two recorded kept.
+  write_text(d / "c2.json", campaign("grow", R"({"solver": "greedy"}, {"solver": "annealing"}, {"solver": "local-search"})",
+                                     "[1, 2]", ""));
+  ASSERT_EQ(run_cmd("(" + vpbench() + " compare " + (d / "c2.json").string() + " -o " + out + " 2> " +
+                    (d / "c2.log").string() + ")"),
+            0);
+  EXPECT_NE(read_text(d / "c2.log").find("2 already recorded, 3 to do"), std::string::npos) << read_text(d / "c2.log");
+  const auto recs = read_records(out + "/results.jsonl", false).records;
+  EXPECT_EQ(recs.size(), 5u);
+  std::set<std::string> ids;
+  for (const auto& r : recs) ids.insert(r["run_id"].get<std::string>());
+  EXPECT_EQ(ids.size(), 5u);
+  EXPECT_EQ(run_cmd(vpbench() + " report " + out + " -o " + (d / "rep").string() + " --no-plots -q"), 0);
+  // Refused, exit 2, nothing run: another campaign, another iteration limit, a renamed label.
+  struct Case {
+    std::string text, expect;
+  } refused[] = {
+      {campaign("other", R"({"solver": "greedy"})", "[1]", ""), "holds results of campaign 'grow'"},
+      {R"({"format": "vpbench-campaign/1", "name": "grow", "instances": [{"scene": "cube", "views": "sphere:40"}],
+          "solvers": [{"solver": "greedy"}], "seeds": [1], "time_limit": 5, "iteration_limit": 60})",
+       "iteration_limit"},
+      {campaign("grow", R"({"solver": "greedy", "label": "chvatal"})", "[1]", ""), "now calls it"},
+  };
+  for (const auto& c : refused) {
+    write_text(d / "bad.json", c.text);
+    const std::string log = (d / "bad.log").string();
+    EXPECT_EQ(run_cmd("(" + vpbench() + " compare " + (d / "bad.json").string() + " -o " + out + " 2> " + log + ")"), 2)
+        << c.text;
+    EXPECT_NE(read_text(log).find(c.expect), std::string::npos) << read_text(log);
+  }
+  EXPECT_EQ(read_records(out + "/results.jsonl", false).records.size(), 5u);
+}
+
 TEST(Campaign, SigkillAndResumeLosesAndDuplicatesNothing) {
   auto d = temp_dir();
   fs::remove_all(d / "ref");
@@ -410,6 +458,7 @@ TEST(Campaign, MergeRejectsDuplicatesAndMixedVersions) {
   json a = {{"format", "vpbench-record/1"},
             {"run_id", "aaaa"},
             {"commit", "c1"},
+            {"campaign", "tiny"},
             {"campaign_hash", "h"},
             {"instance", "cube"},
             {"solver", "greedy"},
@@ -439,9 +488,14 @@ TEST(Campaign, MergeRejectsDuplicatesAndMixedVersions) {
     EXPECT_NE(std::string(e.what()).find("mixed"), std::string::npos);
   }
   b["commit"] = "c1";
-  b["campaign_hash"] = "other";
+  b["campaign"] = "another";
   write_text(d / "4.jsonl", b.dump() + "\n");
   EXPECT_THROW(merge_records({(d / "1.jsonl").string(), (d / "4.jsonl").string()}), InputError);
+  // The same campaign grown (its definition's hash changed, its name not) merges.
+  b["campaign"] = a.value("campaign", "");
+  b["campaign_hash"] = "grown";
+  write_text(d / "5.jsonl", b.dump() + "\n");
+  EXPECT_EQ(merge_records({(d / "1.jsonl").string(), (d / "5.jsonl").string()}).size(), 2u);
   // A torn last line (a kill mid-write) is dropped, and cut off with repair.
   write_text(d / "torn.jsonl", a.dump() + "\n" + b.dump().substr(0, 20));
   RecordFile rf = read_records((d / "torn.jsonl").string(), true);

@@ -174,12 +174,14 @@ std::vector<json> merge_records(const std::vector<std::string>& inputs) {
       if (auto it = seen.find(id); it != seen.end())
         throw InputError(f, "", fmt::format("run {} is also in {}: duplicated record", id, it->second));
       seen[id] = f;
-      std::string c = r.value("commit", ""), h = r.value("campaign_hash", "");
+      // One campaign, which may have grown between the shards (its name
+      // is the same, its definition's hash not).
+      std::string c = r.value("commit", ""), h = r.value("campaign", "");
       if (commit.empty())
         commit = c, commit_file = f;
       else if (c != commit)
         throw InputError(f, "", fmt::format("records of vpbench {} mixed with {} from {}", c, commit, commit_file));
-      if (campaign.empty())
+      if (campaign_file.empty())
         campaign = h, campaign_file = f;
       else if (h != campaign)
         throw InputError(f, "",

@@ -43,8 +43,9 @@ std::vector<nlohmann::json> load_results(const std::string& dir_or_file);
 
 // Combines shards into one result set (a folder contributes shards/*.jsonl,
 // or its results.jsonl when it has no shards): duplicated run ids, mixed vpbench
-// versions (commit) or records of different campaigns are InputErrors naming
-// the files. Sorted by sort_records.
+// versions (commit) or records of different campaigns (by name: a campaign
+// that grew keeps its name) are InputErrors naming the files. Sorted by
+// sort_records.
 std::vector<nlohmann::json> merge_records(const std::vector<std::string>& inputs);
 // The canonical order of a result set: instance, label, rcc, seed, run id.
 void sort_records(std::vector<nlohmann::json>& records);

@@ -100,20 +100,42 @@ fs::path create_result_folder(const CompareOptions& opt) {
   return dir;
 }
 
-// The folder belongs to one campaign: results of another one are never mixed in.
+// What every run of a campaign shares but its run id does not hash (the id
+// holds the instance, solver, parameters, rcc, seed, time and memory limits
+// and the tour stage): a folder's records are comparable only if these agree.
+json shared_settings(const Campaign& c) {
+  return {{"iteration_limit", c.iteration_limit}, {"timeout_grace", c.timeout_grace}};
+}
+
+// The folder belongs to one campaign: results of another one are never mixed
+// in. The same campaign may grow (seeds, solvers, rcc values or instances
+// added: new run ids beside the recorded ones) as long as the settings its
+// run ids do not hold are unchanged.
 void claim_folder(const Campaign& c, const CompareOptions& opt, const fs::path& dir) {
   for (const char* sub : {"solutions", "logs", "cache", "tours"}) fs::create_directories(dir / sub);
   const fs::path meta_path = dir / "campaign.json";
+  json meta = {{"format", "vpbench-campaign-folder/1"}, {"campaign", c.name}, {"campaign_hash", c.hash},
+               {"campaign_file", fs::absolute(c.path).string()}, {"created", iso_now()}, {"commit", opt.commit},
+               {"settings", shared_settings(c)}, {"definitions", json::array({c.hash})}};
   if (fs::exists(meta_path)) {
-    json meta = parse_json(read_file(meta_path.string()), meta_path.string());
-    if (meta.value("campaign_hash", "") != c.hash)
+    const json old = parse_json(read_file(meta_path.string()), meta_path.string());
+    if (old.value("campaign_hash", "") == c.hash) return;
+    const bool grows = old.value("campaign", "") == c.name && old.contains("settings");
+    if (!grows)
       throw InputError(opt.output_dir, "",
                        fmt::format("holds results of campaign '{}' ({}), not of '{}' ({}); use another folder",
-                                   meta.value("campaign", "?"), meta.value("campaign_hash", "?"), c.name, c.hash));
-    return;
+                                   old.value("campaign", "?"), old.value("campaign_hash", "?"), c.name, c.hash));
+    const json now = shared_settings(c);
+    for (const auto& [k, v] : now.items())
+      if (old["settings"].value(k, json()) != v)
+        throw InputError(c.path, k,
+                         fmt::format("is {} here but {} for the runs recorded in {}; a campaign may grow in its "
+                                     "folder, not change what its runs were; use another folder",
+                                     v.dump(), old["settings"].value(k, json()).dump(), opt.output_dir));
+    meta["created"] = old.value("created", iso_now());
+    meta["definitions"] = old.value("definitions", json::array({old.value("campaign_hash", "")}));
+    meta["definitions"].push_back(c.hash);
   }
-  json meta = {{"format", "vpbench-campaign-folder/1"},          {"campaign", c.name},   {"campaign_hash", c.hash},
-               {"campaign_file", fs::absolute(c.path).string()}, {"created", iso_now()}, {"commit", opt.commit}};
   write_file_atomic(meta_path.string(), [&](std::ostream& o) { o << meta.dump(2) << '\n'; });
 }
 
@@ -134,15 +156,36 @@ std::string record_path(const fs::path& dir, const Run& r, bool sharded) {
   return sharded ? (dir / "shards" / (r.id + ".jsonl")).string() : (dir / "results.jsonl").string();
 }
 
+// A recorded run must be the campaign's run of that id under the same
+// names: a renamed instance or solver label would otherwise mix two
+// descriptions of one run in the folder.
+void check_recorded(const Campaign& c, const std::map<std::string, const Run*>& by_id, const json& rec,
+                    const std::string& file) {
+  const auto it = by_id.find(rec["run_id"].get<std::string>());
+  if (it == by_id.end()) return;  // a run of an earlier definition: kept, not run again
+  const Run& r = *it->second;
+  const std::string instance = c.instances[r.instance].name, label = c.solvers[r.solver].label;
+  if (rec.value("instance", "") != instance || rec.value("label", "") != label)
+    throw InputError(file, "run " + r.id,
+                     fmt::format("is recorded as instance '{}', solver '{}'; the campaign now calls it '{}', '{}'",
+                                 rec.value("instance", ""), rec.value("label", ""), instance, label));
+}
+
 // Run ids already recorded (a resumed campaign, or a re-run job): skipped.
-std::set<std::string> recorded_ids(const std::vector<Run>& runs, const CompareOptions& opt, const fs::path& dir,
-                                   bool sharded) {
+std::set<std::string> recorded_ids(const Campaign& c, const std::vector<Run>& runs, const CompareOptions& opt,
+                                   const fs::path& dir, bool sharded) {
+  std::map<std::string, const Run*> by_id;
+  for (const auto& r : runs) by_id[r.id] = &r;
   std::set<std::string> done;
   if (sharded) {
     fs::create_directories(dir / "shards");
-    for (const auto& r : runs)
-      for (const auto& rec : read_records(record_path(dir, r, true), true).records)
+    for (const auto& r : runs) {
+      const std::string path = record_path(dir, r, true);
+      for (const auto& rec : read_records(path, true).records) {
+        check_recorded(c, by_id, rec, path);
         done.insert(rec["run_id"].get<std::string>());
+      }
+    }
     return done;
   }
   RecordFile rf = read_records(record_path(dir, Run{}, false), true);
@@ -155,6 +198,7 @@ std::set<std::string> recorded_ids(const std::vector<Run>& runs, const CompareOp
                        fmt::format("holds records of vpbench {}, this is {}; resume with that build or "
                                    "use another folder",
                                    r.value("commit", "?"), opt.commit));
+    check_recorded(c, by_id, r, rf.path);
     done.insert(r["run_id"].get<std::string>());
   }
   return done;
@@ -463,7 +507,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
   const std::vector<Run> runs = selected_runs(c, opt);
   CompareSummary sum;
   sum.total = runs.size();
-  const std::set<std::string> done = recorded_ids(runs, opt, dir, sharded);
+  const std::set<std::string> done = recorded_ids(c, runs, opt, dir, sharded);
   std::vector<Run> pending;
   for (const auto& r : runs)
     if (!done.count(r.id)) pending.push_back(r);
