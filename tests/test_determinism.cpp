@@ -36,9 +36,12 @@ TEST(Determinism, EverySolverWritesByteIdenticalFilesForTheSameSeed) {
   const auto names = solver_names();
   ASSERT_GE(names.size(), 11u);
   for (const auto& s : names) {
-    // CBC gets an instance it proves (its answer under a time limit depends
-    // on where the clock stops it); every other solver an iteration limit.
-    const std::string inst = s == "ilp-cbc" ? shipped("cube-sphere12.vpi") : shipped("knot-small-sphere40.vpi");
+    // CBC gets an instance it proves at once (its answer under a time limit
+    // depends on where the clock stops it; exact's proof at rcc 0.99 is
+    // CBC's too, which on the 40-view knot took 30 s and more on a loaded
+    // machine); every other solver an iteration limit.
+    const bool cbc = s == "ilp-cbc" || s == "exact";
+    const std::string inst = cbc ? shipped("cube-sphere12.vpi") : shipped("knot-small-sphere40.vpi");
     std::vector<std::string> params{""};
     if (s == "ilp-cbc") params = {" --param threads=1", " --param threads=2"};
     for (const auto& p : params) {
