@@ -217,9 +217,10 @@ struct LpFrame {
   // finished (or the child failed, or was ended while it sent its first).
   static std::optional<LpFrame> last_of(const std::string& bytes, std::size_t num_views) {
     constexpr std::size_t kHead = 6;
-    std::vector<double> in(bytes.size() / sizeof(double));
-    std::memcpy(in.data(), bytes.data(), in.size() * sizeof(double));
     std::optional<LpFrame> last;
+    std::vector<double> in(bytes.size() / sizeof(double));
+    if (in.empty()) return last;  // no round finished (memcpy from an empty vector's null data is undefined)
+    std::memcpy(in.data(), bytes.data(), in.size() * sizeof(double));
     for (std::size_t at = 0; at + kHead <= in.size() && in[at] >= kHead;) {
       const auto len = static_cast<std::size_t>(in[at]);
       if (at + len > in.size()) break;  // the child was ended while it sent this frame
