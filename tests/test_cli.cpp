@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "core/json.hpp"
@@ -188,6 +189,47 @@ TEST(Cli, InterruptedRunSaysSo) {
   EXPECT_LT(sol["time_s"].get<double>(), 60.0);
   const auto v = vpbench("verify " + k + " " + s, d);
   EXPECT_EQ(v.status, 0) << v.out;
+}
+
+// `--help` tells the truth and docs/cli.md tells the same: every long option
+// of every verb's help (or its short form) is in the verb's row of the
+// table, apart from the two common ones the page names once.
+TEST(Cli, EveryOptionOfEveryVerbIsDocumented) {
+  auto d = test::temp_dir();
+  const std::string doc = test::read_text(std::filesystem::path(VPBENCH_SOURCE_DIR) / "docs" / "cli.md");
+  std::map<std::string, std::string> rows;  // verb -> its table row(s)
+  {
+    std::istringstream in(doc);
+    const std::regex row_re(R"(^\|\s*`([a-z-]+))");
+    std::smatch m;
+    for (std::string line; std::getline(in, line);)
+      if (std::regex_search(line, m, row_re)) rows[m[1]] += line;
+  }
+  const std::string top = vpbench("--help", d).out;
+  const std::string subs = top.substr(top.find("Subcommands:"));
+  const std::regex verb_re(R"(\n  (\S+)  )"), opt_re(R"(^\s+((?:-[a-zA-Z],)?--[a-z][a-z0-9-]*))");
+  std::vector<std::string> verbs;
+  for (auto it = std::sregex_iterator(subs.begin(), subs.end(), verb_re); it != std::sregex_iterator(); ++it)
+    verbs.push_back((*it)[1]);
+  ASSERT_GE(verbs.size(), 15u);
+  for (const auto& v : verbs) {
+    ASSERT_TRUE(rows.count(v)) << "docs/cli.md has no row for " << v;
+    std::istringstream help(vpbench(v + " --help", d).out);
+    std::smatch m;
+    for (std::string line; std::getline(help, line);) {
+      if (!std::regex_search(line, m, opt_re)) continue;
+      std::vector<std::string> names;
+      std::string all = m[1], name;
+      for (std::istringstream parts(all); std::getline(parts, name, ',');) names.push_back(name);
+      if (names.back() == "--help" || names.back() == "--quiet" || names.back() == "--format") continue;
+      bool found = false;
+      for (const auto& n : names) {
+        const std::regex word("`?" + n + "(?![a-z-])");
+        found = found || std::regex_search(rows[v], word);
+      }
+      EXPECT_TRUE(found) << v << " " << names.back() << " is in --help but not in docs/cli.md";
+    }
+  }
 }
 
 }  // namespace
