@@ -41,6 +41,7 @@ struct Capabilities {
   bool anytime = false;     // improves with time; honours the time limit mid-run
   bool stochastic = false;  // the seed matters
   bool reduces = false;     // solved on the exactly reduced instance (solvers/reduce.hpp)
+  bool learns = false;      // trains (RL agents): a learning curve, model files (--load-model / --save-model)
 };
 
 struct SolverInfo {

@@ -154,6 +154,16 @@ TEST(Cli, EveryRunOptionIsOneRowOfTheRunTable) {
   EXPECT_EQ(sol["rcc"], 0.97);
   EXPECT_EQ(sol["seed"], 42);
   EXPECT_EQ(sol["params"]["lambda"], 1.0) << sol["params"].dump();
+  // The RL options of the table belong to solvers that learn (capability
+  // `learns`); for any other solver they are bad input, not ignored.
+  for (const char* flag : {"--save-model", "--load-model", "--learning-log"}) {
+    const auto bad = vpbench("solve " + (d / "c.vpi").string() + " --solver greedy " + flag + " " +
+                                 (d / "m.json").string() + " -o " + (d / "t.json").string(),
+                             d);
+    EXPECT_EQ(bad.status, 2) << flag << "\n" << bad.out;
+    EXPECT_NE(bad.out.find(flag), std::string::npos) << bad.out;
+    EXPECT_FALSE(std::filesystem::exists(d / "t.json"));
+  }
 }
 
 // A solver whose library works in a child process (CBC, Ipopt, Clp) still

@@ -498,7 +498,7 @@ SolverInfo rl_info(AgentKind k) {
           "eligibility traces); answer = the greedy policy's plan, plus best_during_training",
           cite,
           ps,
-          {.anytime = true, .stochastic = true}};
+          {.anytime = true, .stochastic = true, .learns = true}};
 }
 
 }  // namespace

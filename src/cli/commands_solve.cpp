@@ -36,6 +36,7 @@ std::string caps_text(const Capabilities& c) {
   add(c.anytime, "anytime");
   add(c.stochastic, "stochastic");
   add(c.reduces, "exact reductions");
+  add(c.learns, "learns (model files, learning curve)");
   return s.empty() ? "constructive" : s;
 }
 // Fault injection for the campaign isolation tests (docs/reliability.md):
@@ -76,7 +77,8 @@ int solvers(bool json) {
                        {"lower_bound", e.info.caps.lower_bound},
                        {"anytime", e.info.caps.anytime},
                        {"stochastic", e.info.caps.stochastic},
-                       {"reduces", e.info.caps.reduces}}}});
+                       {"reduces", e.info.caps.reduces},
+                       {"learns", e.info.caps.learns}}}});
     }
     fmt::print("{}\n", arr.dump(2));
     return kExitOk;
@@ -96,7 +98,12 @@ int solvers(bool json) {
 }
 
 int solve(const SolveArgs& a) {
-  if (!a.learning_log.empty() && a.run.solver.rfind("rl-", 0) != 0)
+  const bool learns = find_solver(a.run.solver).info.caps.learns;
+  for (const auto& [flag, value] : {std::pair<const char*, const std::string*>{"--load-model", &a.run.load_model},
+                                    {"--save-model", &a.run.save_model}})
+    if (!value->empty() && !learns)
+      throw InputError("", flag, "solver " + a.run.solver + " does not learn (RL agents only)");
+  if (!a.learning_log.empty() && !learns)
     throw InputError("", "--learning-log", "solver " + a.run.solver + " has no learning curve (RL agents only)");
   for (const std::string* out : {&a.output, &a.run.save_model, &a.learning_log})
     if (!out->empty()) check_output_path(*out);
