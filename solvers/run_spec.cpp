@@ -23,32 +23,31 @@ const std::vector<RunField>& run_fields() {
 
 namespace {
 
-struct FlagWriter {
-  const RunField& f;
-  const RunSpec& spec;
-  std::vector<std::string>& out;
-  const RunSpec defaults{};
+using Argv = std::vector<std::string>;
 
-  void operator()(std::string RunSpec::*m) const {
-    if (spec.*m != defaults.*m || (f.always && !(spec.*m).empty())) out.insert(out.end(), {f.flag, spec.*m});
-  }
-  void operator()(std::vector<std::string> RunSpec::*m) const {
-    for (const auto& v : spec.*m) out.insert(out.end(), {f.flag, v});
-  }
-  void operator()(bool RunSpec::*m) const {
-    if (spec.*m != defaults.*m) out.push_back(f.flag);  // a flag states the non-default value
-  }
-  template <class T>
-  void operator()(T RunSpec::*m) const {
-    if (spec.*m != defaults.*m || f.always) out.insert(out.end(), {f.flag, fmt::format("{}", spec.*m)});
-  }
-};
+// One field's flags, by its type: a value that differs from its default (or
+// an `always` one), each value of a list, a flag for a non-default bool.
+void append_flags(const RunField& f, const std::string& v, const std::string& def, Argv& out) {
+  if (v != def || (f.always && !v.empty())) out.insert(out.end(), {f.flag, v});
+}
+void append_flags(const RunField& f, const Argv& v, const Argv&, Argv& out) {
+  for (const auto& x : v) out.insert(out.end(), {f.flag, x});
+}
+void append_flags(const RunField& f, bool v, bool def, Argv& out) {
+  if (v != def) out.push_back(f.flag);
+}
+template <class Number>
+void append_flags(const RunField& f, Number v, Number def, Argv& out) {
+  if (v != def || f.always) out.insert(out.end(), {f.flag, fmt::format("{}", v)});
+}
 
 }  // namespace
 
 std::vector<std::string> to_argv(const RunSpec& spec) {
-  std::vector<std::string> out;
-  for (const auto& f : run_fields()) std::visit(FlagWriter{f, spec, out}, f.member);
+  const RunSpec defaults{};
+  Argv out;
+  for (const auto& f : run_fields())
+    std::visit([&](auto member) { append_flags(f, spec.*member, defaults.*member, out); }, f.member);
   return out;
 }
 

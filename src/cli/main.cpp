@@ -97,44 +97,30 @@ struct Verb {
   std::function<int()> run;
 };
 
-}  // namespace
-
-namespace {
-
-// Registers one row of the run-option table with CLI11, by the member's type.
-struct RegisterRunField {
-  CLI::App* c;
-  vp::RunSpec& spec;
-  const vp::RunField& f;
-  CLI::Option* operator()(bool vp::RunSpec::*m) const {
-    if (!f.negated) return c->add_flag(f.flag, spec.*m, f.help);
-    bool* target = &(spec.*m);
-    return c->add_flag_callback(
-        f.flag, [target] { *target = false; }, f.help);
-  }
-  CLI::Option* operator()(std::uint64_t vp::RunSpec::*m) const {
-    return c->add_option(f.flag, spec.*m, f.help)->check(seed_check())->capture_default_str();
-  }
-  CLI::Option* operator()(std::vector<std::string> vp::RunSpec::*m) const {
-    return c->add_option(f.flag, spec.*m, f.help);
-  }
-  template <class T>
-  CLI::Option* operator()(T vp::RunSpec::*m) const {
-    return c->add_option(f.flag, spec.*m, f.help)->capture_default_str();
-  }
-};
+// One row of the run-option table registered with CLI11, by the field's type.
+CLI::Option* add_run_option(CLI::App* c, const vp::RunField& f, bool& v) {
+  if (!f.negated) return c->add_flag(f.flag, v, f.help);
+  return c->add_flag_callback(
+      f.flag, [&v] { v = false; }, f.help);
+}
+CLI::Option* add_run_option(CLI::App* c, const vp::RunField& f, std::uint64_t& v) {
+  return c->add_option(f.flag, v, f.help)->check(seed_check())->capture_default_str();
+}
+CLI::Option* add_run_option(CLI::App* c, const vp::RunField& f, std::vector<std::string>& v) {
+  return c->add_option(f.flag, v, f.help);
+}
+template <class Value>
+CLI::Option* add_run_option(CLI::App* c, const vp::RunField& f, Value& v) {
+  return c->add_option(f.flag, v, f.help)->capture_default_str();
+}
 
 // The options of one run, from the one table of them (solvers/run_spec.hpp).
 void add_run_options(CLI::App* c, vp::RunSpec& spec) {
   for (const auto& f : vp::run_fields()) {
-    CLI::Option* o = std::visit(RegisterRunField{c, spec, f}, f.member);
+    CLI::Option* o = std::visit([&](auto member) { return add_run_option(c, f, spec.*member); }, f.member);
     if (f.required) o->required();
   }
 }
-
-}  // namespace
-
-namespace {
 
 // vpbench demo
 std::vector<Verb> add_demo(CLI::App& app) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
@@ -50,11 +51,18 @@ std::vector<ViewId> distinct_views(const Instance& inst, const Solution& sol, co
   return chosen;
 }
 
-// The planner's box: the mesh, the chosen views and an explicit start, padded.
-Aabb planning_box(const Instance& inst, const std::vector<ViewId>& chosen, const TourSettings& s, double* pad) {
+// The start given as x,y,z (not "auto" or "view:ID").
+std::optional<Vec3> given_start(const TourSettings& s) {
+  if (s.start == "auto" || s.start.rfind("view:", 0) == 0) return std::nullopt;
+  return parse_point(s.start, "--start");
+}
+
+// The planner's box: the mesh, the chosen views and a given start, padded.
+Aabb planning_box(const Instance& inst, const std::vector<ViewId>& chosen, const TourSettings& s,
+                  const std::optional<Vec3>& given, double* pad) {
   Aabb box = inst.mesh.bounds();
   for (ViewId v : chosen) box.extend(inst.views[v.index()].position);
-  if (s.start != "auto" && s.start.rfind("view:", 0) != 0) box.extend(parse_point(s.start, "--start"));
+  if (given) box.extend(*given);
   *pad = s.padding * box.diagonal();
   box.lo -= Vec3::Constant(*pad);
   box.hi += Vec3::Constant(*pad);
@@ -63,9 +71,11 @@ Aabb planning_box(const Instance& inst, const std::vector<ViewId>& chosen, const
 
 // The start: given, a chosen view, or a take-off point outside the scene.
 Vec3 start_point(const Instance& inst, const std::vector<ViewId>& chosen, const TourSettings& s,
-                 const PathPlanner& planner, const PlannerSettings& ps, double pad) {
+                 const std::optional<Vec3>& given, const PathPlanner& planner, const PlannerSettings& ps, double pad) {
   Vec3 start = Vec3::Zero();
-  if (s.start == "auto") {
+  if (given) {
+    start = *given;
+  } else if (s.start == "auto") {
     const Aabb& box = ps.bounds;
     start = Vec3(box.centre().x(), box.lo.y() + 0.5 * pad, inst.mesh.bounds().lo.z() + 2 * ps.safety_radius);
     if (!planner.valid(start)) {
@@ -79,8 +89,6 @@ Vec3 start_point(const Instance& inst, const std::vector<ViewId>& chosen, const 
     if (end == s.start.c_str() + 5 || *end || id < 0 || static_cast<std::size_t>(id) >= inst.num_views())
       throw InputError("", "--start", "\"" + s.start + "\" is not view:ID with a valid view id");
     start = inst.views[static_cast<std::size_t>(id)].position;
-  } else {
-    start = parse_point(s.start, "--start");
   }
   if (!planner.valid(start))
     throw InputError("", "--start",
@@ -247,10 +255,11 @@ TourPlan plan_tours(const Instance& inst, const Solution& sol, const std::string
   PlannerSettings ps = s.planner;
   if (ps.safety_radius <= 0) ps.safety_radius = 0.01 * inst.mesh.bounds().diagonal();
   double pad = 0;
-  ps.bounds = planning_box(inst, chosen, s, &pad);
+  const std::optional<Vec3> given = given_start(s);
+  ps.bounds = planning_box(inst, chosen, s, given, &pad);
   PathPlanner planner(scene, ps);
   plan.settings.planner = ps;
-  plan.start = start_point(inst, chosen, s, planner, ps, pad);
+  plan.start = start_point(inst, chosen, s, given, planner, ps, pad);
 
   LegTable t(inst, planner, s, plan, chosen.size(), t0);
   t.from_start(chosen, plan.start);
