@@ -521,7 +521,7 @@ double BoundaryCover::score(ViewId v, double lambda) {
 ViewId BoundaryCover::nbv(double lambda) {
   if (stale_) refresh();
   const std::size_t n = inst_.num_views();
-  const bool restrict = lambda != 0 && !order_.empty();
+  const bool restrict = (lambda != 0 || overlap_at_zero_) && !order_.empty();
   // Where some gains are bounds (after select_lazy), lazy evaluation
   // (Minoux's accelerated greedy): area gains only shrink as coverage grows,
   // so each view's last exact gain bounds its score from above. Candidates

@@ -68,11 +68,14 @@ class BoundaryCover {
   double score(ViewId v, double lambda);
 
   // Kaba Alg. 1: the view maximising the score among those overlapping the
-  // covered submesh (all views while nothing is covered). lambda = 0 drops the
-  // overlap restriction, so that NBV(0) is exactly Chvatal's greedy step.
+  // covered submesh (all views while nothing is covered). By default lambda = 0
+  // drops the overlap restriction, so that NBV(0) is exactly Chvatal's greedy
+  // step (the paper's "Purely Greedy"); set_overlap_at_zero(true) keeps it
+  // for lambda = 0 too, as Alg. 1 is written (the solvers' nbv0=paper).
   // Fallback when no overlapping view adds area: all views. Ties: lowest id.
   // Returns ViewId(-1) when no view adds area.
   ViewId nbv(double lambda);
+  void set_overlap_at_zero(bool on) { overlap_at_zero_ = on; }
 
   // L(X) and the boundary change of v recomputed from scratch, edge by edge
   // from the definition (tests compare them with the maintained values).
@@ -145,8 +148,9 @@ class BoundaryCover {
     }
   };
   std::vector<std::uint64_t, NoInit<std::uint64_t>> view_bits_;  // views x words_
-  std::size_t words_ = 0;  // of a face bitset (covered_bits_, a row of view_bits_)
-  bool use_bits_ = true;   // else exact gains and overlaps from the face lists
+  std::size_t words_ = 0;         // of a face bitset (covered_bits_, a row of view_bits_)
+  bool use_bits_ = true;          // else exact gains and overlaps from the face lists
+  bool overlap_at_zero_ = false;  // nbv(0) restricted to overlapping views (Alg. 1 as written)
 
   std::vector<char> selected_, covered_;  // covered_: 0, 1, or 2 while a selection is applied
   std::vector<std::uint64_t> covered_bits_;

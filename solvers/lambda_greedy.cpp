@@ -6,14 +6,32 @@
 
 #include "solvers/boundary.hpp"
 #include "solvers/coverage.hpp"
+#include "core/error.hpp"
 #include "solvers/solvers.hpp"
 
 namespace vp {
+
+ParamSpec nbv0_param() {
+  return {"nbv0",
+          ParamType::String,
+          "greedy",
+          0,
+          0,
+          "greedy: NBV(0) is Chvatal's greedy step over all views (the paper's Purely Greedy); paper: Alg. 1 as "
+          "written, NBV(0) too only among views overlapping the covered submesh"};
+}
+
+bool nbv0_is_paper(const ParamSet& params) {
+  const std::string v = params.get_string("nbv0");
+  if (v != "greedy" && v != "paper") throw InputError("", "", "--param nbv0=" + v + ": expected greedy or paper");
+  return v == "paper";
+}
 
 namespace {
 SolverResult run_sequence(const Problem& p, const ParamSet& params, Progress& progress,
                           const std::function<double(std::size_t)>& lambda_at, const std::string& name) {
   BoundaryCover bc(p.inst);
+  bc.set_overlap_at_zero(nbv0_is_paper(params));
   while (!bc.meets(p.required)) {
     ViewId v = bc.nbv(lambda_at(bc.order().size()));
     if (v.value() < 0) break;
@@ -59,7 +77,8 @@ SolverEntry lambda_greedy_entry() {
                   "lambda = 0 is Chvatal's greedy",
                   "Kaba, Uzunbas & Lim 2017, eq. 3-4 and Alg. 1",
                   {{"lambda", ParamType::Real, "1", 0, 10, "boundary-length exponent of eq. 3"},
-                   {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views after construction"}},
+                   {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views after construction"},
+                   nbv0_param()},
                   {}};
   return {info, [] { return std::make_unique<LambdaGreedy>(); }};
 }
@@ -70,7 +89,8 @@ SolverEntry alternating_lambda_entry() {
                   "given value and 0",
                   "Kaba, Uzunbas & Lim 2017, §6",
                   {{"lambda", ParamType::Real, "1", 0, 10, "the non-zero lambda of the alternation"},
-                   {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views after construction"}},
+                   {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views after construction"},
+                   nbv0_param()},
                   {}};
   return {info, [] { return std::make_unique<AlternatingLambda>(); }};
 }

@@ -22,6 +22,13 @@ SolverEntry rl_sarsa_entry();
 SolverEntry rl_watkins_q_entry();
 SolverEntry rl_td_entry();
 
+// The parameter nbv0=greedy|paper of the solvers built on NBV(lambda) (Kaba
+// Alg. 1): whether NBV(0) is Chvatal's greedy step or keeps Alg. 1's
+// restriction to views overlapping the covered submesh; and its reading
+// (true = paper), InputError on another value.
+ParamSpec nbv0_param();
+bool nbv0_is_paper(const ParamSet& params);
+
 // Greedy completion of a partial state `s` until `required` weight is covered
 // (no pruning); returns the selection order.
 std::vector<ViewId> greedy_order(const Instance& inst, double required, CoverState& s);
@@ -41,7 +48,8 @@ struct LpBound {
   double value = 0;
   std::vector<double> multipliers;
 };
-std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term, Progress* progress = nullptr);
+std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term,
+                                Progress* progress = nullptr);
 
 // Reduced-cost fixing: the views that no cover of cost <= limit contains.
 // With x_j fixed to 1 the Lagrangian bound of multipliers u becomes

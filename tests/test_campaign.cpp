@@ -98,6 +98,20 @@ TEST(Campaign, ExpandsSweepsAndSeeds) {
   EXPECT_EQ(s.solvers[1].label, "lambda-greedy[lambda=0]");
   EXPECT_EQ(s.solvers[3].params, (std::vector<std::string>{"lambda=2"}));
   EXPECT_EQ(expand_runs(s).size(), 3u * 5u * 3u);
+
+  // A solver entry's own time limit applies to its runs only: their ids
+  // change, the other runs' do not.
+  std::string own = tiny_campaign();
+  own.replace(own.find(R"({"solver": "annealing"})"), 23, R"({"solver": "annealing", "time_limit": 5})");
+  write_text(d / "own.json", own);
+  Campaign o = read_campaign((d / "own.json").string());
+  const auto own_runs = expand_runs(o);
+  ASSERT_EQ(own_runs.size(), runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const bool annealing = o.solvers[own_runs[k].solver].solver == "annealing";
+    EXPECT_EQ(time_limit_of(o, own_runs[k]), annealing ? 5.0 : 0.3);
+    EXPECT_EQ(own_runs[k].id == runs[k].id, !annealing) << k;
+  }
 }
 
 TEST(Campaign, BadFilesGiveClearErrors) {
@@ -300,8 +314,15 @@ TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
   ASSERT_EQ(run_cmd("VPBENCH_FAULT=crash:greedy " + vpbench() + " compare " + (d / "c.json").string() + " -o " +
                     (d / "out").string()),
             0);
-  ASSERT_EQ(run_cmd("VPBENCH_FAULT=hang:lambda-greedy " + vpbench() + " compare " + (d / "c.json").string() + " -o " +
-                    (d / "out2").string()),
+  // The hanging solver's own time limit (0.3 s) is what kills it, not the
+  // campaign's (60 s; greedy answers at once, annealing has its own 0.3 s).
+  std::string hang = tiny_campaign(", \"timeout_grace\": " + std::to_string(grace));
+  hang.replace(hang.find(R"("time_limit": 0.3)"), 17, R"("time_limit": 60)");
+  hang.replace(hang.find(R"("params": {"lambda": 1}})"), 24, R"("params": {"lambda": 1}, "time_limit": 0.3})");
+  hang.replace(hang.find(R"({"solver": "annealing"})"), 23, R"({"solver": "annealing", "time_limit": 0.3})");
+  write_text(d / "hang.json", hang);
+  ASSERT_EQ(run_cmd("VPBENCH_FAULT=hang:lambda-greedy " + vpbench() + " compare " + (d / "hang.json").string() +
+                    " -o " + (d / "out2").string()),
             0);
   std::map<std::string, json> rec;  // the whole record, printed when a check fails
   for (const auto& r : read_records((d / "out" / "results.jsonl").string(), false).records)
@@ -314,6 +335,7 @@ TEST(Campaign, CrashHangAndMemoryAreRecordedNotFatal) {
   for (const auto& r : recs2) {
     if (r["solver"] == "lambda-greedy") {
       EXPECT_EQ(r["status"], "TIMEOUT") << r.dump();
+      EXPECT_EQ(r["time_limit"], 0.3) << r.dump();
       EXPECT_LT(r["wall_s"].get<double>(), 0.3 * 1.1 + grace + 2 * test::time_scale()) << r.dump();
     } else {
       EXPECT_NE(r["status"], "TIMEOUT") << r.dump();
@@ -352,15 +374,16 @@ TEST(Campaign, CampaignsGrowInTheirFolder) {
   auto campaign = [&](const std::string& name, const std::string& solvers, const std::string& seeds,
                       const std::string& extra) {
     return R"({"format": "vpbench-campaign/1", "name": ")" + name +
-           R"(", "instances": [{"scene": "cube", "views": "sphere:40"}], "solvers": [)" + solvers +
-           R"(], "seeds": )" + seeds + R"(, "time_limit": 5, "iteration_limit": 50)" + extra + "}";
+           R"(", "instances": [{"scene": "cube", "views": "sphere:40"}], "solvers": [)" + solvers + R"(], "seeds": )" +
+           seeds + R"(, "time_limit": 5, "iteration_limit": 50)" + extra + "}";
   };
   write_text(d / "c1.json", campaign("grow", R"({"solver": "greedy"}, {"solver": "annealing"})", "[1]", ""));
   ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c1.json").string() + " -o " + out + " -q"), 0);
   ASSERT_EQ(read_records(out + "/results.jsonl", false).records.size(), 2u);
   // One seed and one solver more: three new runs, the two recorded kept.
-  write_text(d / "c2.json", campaign("grow", R"({"solver": "greedy"}, {"solver": "annealing"}, {"solver": "local-search"})",
-                                     "[1, 2]", ""));
+  write_text(
+      d / "c2.json",
+      campaign("grow", R"({"solver": "greedy"}, {"solver": "annealing"}, {"solver": "local-search"})", "[1, 2]", ""));
   ASSERT_EQ(run_cmd("(" + vpbench() + " compare " + (d / "c2.json").string() + " -o " + out + " 2> " +
                     (d / "c2.log").string() + ")"),
             0);

@@ -167,6 +167,40 @@ TEST(RlAgents, BestDuringTrainingNeverWorseThanGreedyOnTheKnot) {
   }
 }
 
+// The fidelity switches: demo_episode (episode 0 follows greedy) and
+// train_rcc (train at one rcc, plan at another).
+TEST(RlAgents, DemonstrationAndTrainingTargetAreParameters) {
+  Instance inst = shipped("knot-small-sphere40.vpi");
+  Solution unpruned = run(inst, "lambda-greedy", {"lambda=0", "prune=false"});
+  for (const char* agent : {"rl-sarsa", "rl-td"}) {
+    // One episode, one learning-curve point per episode: with the
+    // demonstration, episode 0 takes greedy's views.
+    Solution demo = run(inst, agent, {"episodes=1"});
+    ASSERT_EQ(demo.extra["learning_curve"]["points"].size(), 1u) << agent;
+    EXPECT_EQ(demo.extra["learning_curve"]["points"][0][1].get<double>(), static_cast<double>(unpruned.selected.size()))
+        << agent;
+    // Without it, episode 0 starts from a random view like the others: over
+    // a few seeds some answer differs from the demonstration's.
+    bool other_answer = false;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      Solution s = run(inst, agent, {"episodes=1", "demo_episode=false"}, 1.0, seed);
+      ASSERT_TRUE(verify(inst, s).ok) << agent;
+      other_answer |= s.extra["best_during_training"] != demo.extra["best_during_training"];
+    }
+    EXPECT_TRUE(other_answer) << agent;
+    // train_rcc equal to the run's rcc is the default; trained at 1.0, the
+    // plan is made and verified at 0.9.
+    Solution same = run(inst, agent, {"episodes=200", "train_rcc=0.9"}, 0.9);
+    Solution dflt = run(inst, agent, {"episodes=200"}, 0.9);
+    EXPECT_EQ(same.selected, dflt.selected) << agent;
+    EXPECT_EQ(same.extra["learning_curve"], dflt.extra["learning_curve"]) << agent;
+    Solution cross = run(inst, agent, {"episodes=200", "train_rcc=1"}, 0.9);
+    EXPECT_TRUE(verify(inst, cross).ok) << agent;
+    EXPECT_EQ(cross.params["train_rcc"], 1.0) << agent;
+    EXPECT_NE(cross.extra["learning_curve"], dflt.extra["learning_curve"]) << agent;
+  }
+}
+
 TEST(RlAgents, SameSeedSameWeightsAndPlanAndSaveLoadReplans) {
   Instance inst = shipped("knot-small-sphere40.vpi");
   auto dir = test::temp_dir();

@@ -319,6 +319,43 @@ TEST(LambdaGreedy, LambdaZeroEqualsGreedy) {
   }
 }
 
+// nbv0=paper: Alg. 1 as written, NBV(0) only among the views that see a
+// covered face, falling back to all views when none of those adds area.
+TEST(LambdaGreedy, NbvZeroAsPublishedPicksOnlyOverlappingViews) {
+  Instance inst = knot_instance();
+  Solution g = run(inst, "lambda-greedy", 1.0, 10, {"lambda=0", "prune=false", "nbv0=paper"});
+  ASSERT_TRUE(verify(inst, g).ok);
+  std::vector<char> covered(inst.num_faces(), 0), chosen(inst.num_views(), 0);
+  auto sees_covered = [&](ViewId v) {
+    for (FaceId f : inst.faces_of(v))
+      if (covered[f.index()]) return true;
+    return false;
+  };
+  auto adds_area = [&](ViewId v) {
+    for (FaceId f : inst.faces_of(v))
+      if (!covered[f.index()]) return true;
+    return false;
+  };
+  int fallbacks = 0;
+  for (std::size_t k = 0; k < g.selected.size(); ++k) {
+    const ViewId v = g.selected[k];
+    if (k > 0 && !sees_covered(v)) {
+      ++fallbacks;
+      for (std::size_t j = 0; j < inst.num_views(); ++j) {
+        const ViewId u(static_cast<std::int32_t>(j));
+        EXPECT_FALSE(!chosen[j] && sees_covered(u) && adds_area(u)) << "step " << k << ": view " << j;
+      }
+    }
+    chosen[v.index()] = 1;
+    for (FaceId f : inst.faces_of(v)) covered[f.index()] = 1;
+  }
+  EXPECT_EQ(fallbacks, 0);
+  // The default stays Chvatal's greedy; a value other than greedy or paper is refused.
+  EXPECT_EQ(run(inst, "lambda-greedy", 1.0, 10, {"lambda=0", "nbv0=greedy"}).selected,
+            run(inst, "greedy", 1.0).selected);
+  EXPECT_THROW(run(inst, "lambda-greedy", 1.0, 10, {"nbv0=published"}), InputError);
+}
+
 TEST(LambdaGreedy, LambdaOnePicksTheCompactView) {
   // A strip of 4 unit squares (8 triangles) in a row. After the first view
   // covers square 0, two candidates add the same area: one covers squares

@@ -10,9 +10,12 @@
 // Reward -1 per step, no discount; an episode starts from a random single view
 // and ends when the rcc target holds. As in Alg. 2-3 the terminal state itself
 // is trained towards r = -1, so a state's value estimates -(views still to add + 1).
-// Episode 0 is a demonstration: it starts at greedy's first view and takes the
-// smallest lambda (0 = greedy) at every step, and is learned from like any other
+// Not in the paper, and a parameter (demo_episode, default on): episode 0 is a
+// demonstration that starts at greedy's first view and takes the smallest
+// lambda (0 = greedy) at every step, and is learned from like any other
 // episode; so the best answer met during training is never worse than greedy.
+// With train_rcc the agent trains at another coverage target than it plans
+// at (Kaba Fig. 7 (ii)-(iii)).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -27,6 +30,7 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/json.hpp"
+#include "solution/verify.hpp"
 #include "solvers/coverage.hpp"
 #include "solvers/rl/environment.hpp"
 #include "solvers/rl/network.hpp"
@@ -379,7 +383,11 @@ class RlSolver final : public Solver {
     cfg.alpha = params.get_real("alpha");
     cfg.trace = params.get_real("trace");
     cfg.seed = p.seed;
-    rl::ViewPlanningEnv env(inst, lambdas, p.required, p.seed);
+    const double train_rcc = params.get_real("train_rcc");
+    rl::ViewPlanningEnv env(
+        inst, lambdas, train_rcc > 0 ? train_rcc * inst.coverable_weight() * (1.0 - kCoverageTolerance) : p.required,
+        p.seed);
+    env.set_overlap_at_zero(nbv0_is_paper(params));
     rl::Agent agent(kind_, env, cfg);
     if (!p.load_model.empty())
       agent.load(parse_json(read_file(p.load_model), p.load_model), p.load_model, inst.fingerprint(), lambdas);
@@ -391,6 +399,7 @@ class RlSolver final : public Solver {
     TrainingBest best(p, params.get_bool("prune"));
     LearningCurve curve(params.get_int("episodes"));
     const std::int64_t done = train(p, params, term, progress, env, agent, starts, best, curve);
+    env.set_required(p.required);
 
     // Planning (§5.1): act greedily on the learned values from the initial
     // view the network values highest; it gets what is left, and at least
@@ -449,7 +458,7 @@ class RlSolver final : public Solver {
       if (term.remaining() < 2 * slowest_episode + plan_reserve) break;
       const double episode_start = term.elapsed();
       std::mt19937_64 rng(episode_seed(p.seed, e));
-      const bool demo = e == 0;
+      const bool demo = e == 0 && params.get_bool("demo_episode");
       const std::int32_t start = demo ? greedy_first : starts[rng() % starts.size()];
       const double eps = kind_ == AgentKind::WatkinsQ ? (e < explore ? epsilon : 0.0) : epsilon;
       const std::size_t views = agent.episode(start, eps, rng, demo ? smallest : -1);
@@ -489,6 +498,12 @@ SolverInfo rl_info(AgentKind k) {
       {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views from the answers"},
       {"value_analysis", ParamType::Bool, "false", 0, 1,
        "record estimated vs actual returns from every initial view (Fig. 8)"},
+      {"demo_episode", ParamType::Bool, "true", 0, 1,
+       "episode 0 follows greedy (lambda 0 from greedy's first view) and is learned from; not in the paper "
+       "(false = the paper's training)"},
+      {"train_rcc", ParamType::Real, "0", 0, 1,
+       "train at this rcc, plan at the run's (0 = the run's rcc, as in §6; Fig. 7 (ii)-(iii))"},
+      nbv0_param(),
   };
   const char* cite = k == AgentKind::WatkinsQ ? "Kaba et al. 2017, Alg. 2 (Watkins-Q)"
                      : k == AgentKind::Td     ? "Kaba et al. 2017, Alg. 3 (TD)"

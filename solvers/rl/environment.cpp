@@ -16,6 +16,17 @@ ViewPlanningEnv::ViewPlanningEnv(const Instance& inst, std::vector<double> lambd
   synced_ = SIZE_MAX;
 }
 
+void ViewPlanningEnv::set_overlap_at_zero(bool on) {
+  bc_.set_overlap_at_zero(on);
+  cache_.clear();
+  synced_ = SIZE_MAX;
+}
+
+void ViewPlanningEnv::set_required(double required) {
+  required_ = required;
+  for (auto& [key, e] : cache_) e.terminal = -1;
+}
+
 void ViewPlanningEnv::reset(std::int32_t start) {
   state_.assign(1, start);
   key_ = zobrist_[start];

@@ -43,6 +43,12 @@ class ViewPlanningEnv final : public Environment {
   std::int32_t peek(int action) override;
   void step(int action) override;
 
+  // Alg. 1 as written for NBV(0) too (BoundaryCover::set_overlap_at_zero).
+  void set_overlap_at_zero(bool on);
+  // Another coverage target (train at one rcc, plan at another): the
+  // memoised transitions stay, the terminal flags are forgotten.
+  void set_required(double required);
+
   std::size_t cache_size() const { return cache_.size(); }
   std::size_t misses() const { return misses_; }
   double nbv_seconds() const { return nbv_seconds_; }

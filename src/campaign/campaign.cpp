@@ -416,7 +416,7 @@ void parse_solvers(const Ctx& c, const json& j, std::size_t max_runs, Campaign& 
   for (std::size_t i = 0; i < j["solvers"].size(); ++i) {
     const json& e = j["solvers"][i];
     const std::string w = fmt::format("solvers[{}]", i);
-    check_keys(c, e, w, {"solver", "label", "params", "improve"});
+    check_keys(c, e, w, {"solver", "label", "params", "improve", "time_limit"});
     if (!e.contains("solver")) c.fail(w, "missing \"solver\"");
     const std::string name = text(c, e["solver"], w + ".solver");
     const SolverEntry* entry = nullptr;
@@ -427,6 +427,8 @@ void parse_solvers(const Ctx& c, const json& j, std::size_t max_runs, Campaign& 
     }
     if (e.contains("improve") && !e["improve"].is_boolean()) c.fail(w + ".improve", "expected true or false");
     const bool improve = e.contains("improve") && e["improve"].get<bool>();
+    std::optional<double> limit;
+    if (e.contains("time_limit")) limit = number(c, e["time_limit"], w + ".time_limit", 1e-3, 1e7);
     std::vector<bool> swept;
     for (const auto& pt : param_points(c, e, w, max_runs, swept)) {
       try {
@@ -438,6 +440,7 @@ void parse_solvers(const Ctx& c, const json& j, std::size_t max_runs, Campaign& 
       cs.solver = name;
       cs.params = pt;
       cs.improve = improve;
+      cs.time_limit = limit;
       cs.stochastic = entry->info.caps.stochastic;
       std::string suffix;
       for (std::size_t k = 0; k < pt.size(); ++k)
@@ -491,6 +494,10 @@ Campaign parse_campaign(const std::string& text_in, const std::string& path, std
   return camp;
 }
 
+double time_limit_of(const Campaign& c, const Run& r) { return c.solvers[r.solver].time_limit.value_or(c.time_limit); }
+
+double kill_after_s(const Campaign& c, const Run& r) { return time_limit_of(c, r) * 1.1 + c.timeout_grace; }
+
 std::vector<Run> expand_runs(const Campaign& c) {
   std::vector<Run> runs;
   for (std::size_t i = 0; i < c.instances.size(); ++i) {
@@ -507,7 +514,7 @@ std::vector<Run> expand_runs(const Campaign& c) {
           h.u64(c.solvers[s].improve ? 1 : 0);
           h.f64(r);
           h.u64(run.seed);
-          h.f64(c.time_limit);
+          h.f64(c.solvers[s].time_limit.value_or(c.time_limit));
           h.f64(c.memory_limit_mb.value_or(0));
           h.str(c.tour.is_null() ? "" : c.tour.dump());
           run.id = h.hex();

@@ -39,7 +39,8 @@ struct CampaignSolver {
   std::string solver;
   std::vector<std::string> params;  // key=value, one point of the sweep
   bool improve = false;
-  bool stochastic = false;  // from the registry: several seeds only when true
+  bool stochastic = false;           // from the registry: several seeds only when true
+  std::optional<double> time_limit;  // this entry's runs only, instead of the campaign's
 };
 
 struct Campaign {
@@ -80,6 +81,11 @@ std::string safe_name(const std::string& raw);
 inline constexpr std::size_t kDefaultMaxRuns = 100'000;
 Campaign read_campaign(const std::string& path, std::size_t max_runs = kDefaultMaxRuns);
 Campaign parse_campaign(const std::string& text, const std::string& path, std::size_t max_runs = kDefaultMaxRuns);
+
+// The time limit of a run: its solver entry's, else the campaign's.
+double time_limit_of(const Campaign& c, const Run& r);
+// The wall time after which a run is killed: time_limit * 1.1 + timeout_grace.
+double kill_after_s(const Campaign& c, const Run& r);
 
 // Every run, in the order instances x solvers x rcc x seeds. Deterministic
 // solvers (not "stochastic" in the registry) run with the first seed only.

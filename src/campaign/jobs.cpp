@@ -37,7 +37,9 @@ void write_job_lines(const CompareOptions& opt, const JobPaths& p, const std::ve
 
 void write_slurm_array(const Campaign& c, const CompareOptions& opt, const JobPaths& p,
                        const std::vector<Run>& pending) {
-  const double minutes = std::ceil((c.time_limit * 1.1 + c.timeout_grace + 120) / 60.0);
+  double longest = 0;
+  for (const auto& r : pending) longest = std::max(longest, kill_after_s(c, r));
+  const double minutes = std::ceil((longest + 120) / 60.0);
   write_file_atomic(opt.emit_slurm, [&](std::ostream& o) {
     o << "#!/bin/bash\n# vpbench campaign " << quote(c.name) << ": " << pending.size()
       << " runs as a Slurm job array. Submit with: sbatch " << quote(opt.emit_slurm) << "\n"

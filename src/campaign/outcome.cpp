@@ -42,7 +42,7 @@ json new_record(const Campaign& c, const Run& r, const RecordContext& ctx, const
               {"improve", cs.improve},
               {"rcc", r.rcc},
               {"seed", r.seed},
-              {"time_limit", c.time_limit},
+              {"time_limit", time_limit_of(c, r)},
               {"status", "ERROR"},
               {"objective", nullptr},
               {"views", nullptr},
@@ -84,9 +84,10 @@ bool classify_exit(json& rec, const Campaign& c, const RunExit& e, const std::st
                    const std::string& solution) {
   if (!e.killed.empty()) {
     rec["status"] = e.killed;
-    rec["message"] = e.killed == "TIMEOUT"
-                         ? fmt::format("killed after {:.1f} s (limit {} s + grace)", e.wall_s, c.time_limit)
-                         : fmt::format("killed at {:.0f} MB resident (limit {} MB)", e.peak_mb, *c.memory_limit_mb);
+    rec["message"] =
+        e.killed == "TIMEOUT"
+            ? fmt::format("killed after {:.1f} s (limit {} s + grace)", e.wall_s, rec["time_limit"].get<double>())
+            : fmt::format("killed at {:.0f} MB resident (limit {} MB)", e.peak_mb, *c.memory_limit_mb);
     return false;
   }
   if (c.memory_limit_mb && e.peak_mb > *c.memory_limit_mb) {

@@ -114,9 +114,14 @@ json shared_settings(const Campaign& c) {
 void claim_folder(const Campaign& c, const CompareOptions& opt, const fs::path& dir) {
   for (const char* sub : {"solutions", "logs", "cache", "tours"}) fs::create_directories(dir / sub);
   const fs::path meta_path = dir / "campaign.json";
-  json meta = {{"format", "vpbench-campaign-folder/1"}, {"campaign", c.name}, {"campaign_hash", c.hash},
-               {"campaign_file", fs::absolute(c.path).string()}, {"created", iso_now()}, {"commit", opt.commit},
-               {"settings", shared_settings(c)}, {"definitions", json::array({c.hash})}};
+  json meta = {{"format", "vpbench-campaign-folder/1"},
+               {"campaign", c.name},
+               {"campaign_hash", c.hash},
+               {"campaign_file", fs::absolute(c.path).string()},
+               {"created", iso_now()},
+               {"commit", opt.commit},
+               {"settings", shared_settings(c)},
+               {"definitions", json::array({c.hash})}};
   if (fs::exists(meta_path)) {
     const json old = parse_json(read_file(meta_path.string()), meta_path.string());
     if (old.value("campaign_hash", "") == c.hash) return;
@@ -258,7 +263,7 @@ RunSpec run_spec(const Campaign& c, const Run& r) {
   return RunSpec{.solver = cs.solver,
                  .params = cs.params,
                  .rcc = r.rcc,
-                 .time_limit = c.time_limit,
+                 .time_limit = time_limit_of(c, r),
                  .iteration_limit = c.iteration_limit > 0 ? c.iteration_limit : -1,
                  .seed = r.seed,
                  .improve = cs.improve};
@@ -421,7 +426,7 @@ void Scheduler::start(const Run& r, CompareSummary& sum) {
   a.pid = spawn_command(Command{solve_argv(c_, r, opt_, a.solution), a.log, false, ""});
   a.start = Clock::now();
   a.next_poll = a.start;
-  a.deadline_s = c_.time_limit * 1.1 + c_.timeout_grace;
+  a.deadline_s = kill_after_s(c_, r);
   active_.push_back(std::move(a));
 }
 
