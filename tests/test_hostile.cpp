@@ -3,10 +3,12 @@
 // naming the file (and the position where there is one), leave no output
 // behind, and write nothing outside the output folder.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <fstream>
 #include <thread>
 
@@ -98,6 +100,33 @@ TEST(Hostile, GzipBombStopsAtTheMemoryLimit) {
   const auto [rc, err] = run_capture("--memory-limit 100 info " + bomb.string());
   EXPECT_EQ(rc, 2) << err;
   EXPECT_NE(err.find("MB"), std::string::npos) << err;
+}
+
+// A tour is read as one path per robot: its errors name the tour file and
+// the place, arrivals that go back are refused, and a tour of another
+// instance too.
+TEST(Hostile, TourErrorsNameTheTourFile) {
+  const std::string inst = std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi";
+  const std::string tour = bad("tour-decreasing-arrival.json");
+  {
+    const auto [rc, err] = run_capture("evaluate " + tour + " --instance " + inst);
+    EXPECT_EQ(rc, 2) << err;
+    EXPECT_NE(err.find(tour + ":tours[0].arrival[2]"), std::string::npos) << err;
+    EXPECT_NE(err.find("never decrease"), std::string::npos) << err;
+  }
+  {
+    // The same tour with its arrivals in order, evaluated on another instance.
+    nlohmann::json t = nlohmann::json::parse(test::read_text(tour));
+    auto& arrival = t["tours"][0]["arrival"];
+    std::sort(arrival.begin(), arrival.end());
+    const fs::path ok = test::temp_dir() / "tour-in-order.json";
+    test::write_text(ok, t.dump());
+    EXPECT_EQ(run_capture("evaluate " + ok.string() + " --instance " + inst).first, 0);
+    const auto [rc, err] = run_capture("evaluate " + ok.string() + " --instance " + std::string(VPBENCH_SOURCE_DIR) +
+                                       "/instances/knot-small-sphere40.vpi");
+    EXPECT_EQ(rc, 2) << err;
+    EXPECT_NE(err.find(ok.string() + ":instance_fingerprint"), std::string::npos) << err;
+  }
 }
 
 TEST(Hostile, UnwritableOutputIsRefusedBeforeAnyWork) {

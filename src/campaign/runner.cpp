@@ -374,7 +374,7 @@ json Scheduler::tour_stage(const Active& a) {
     eo.metres_per_unit = c_.tour.value("metres_per_unit", 1.0);
     eo.speed = c_.tour.value("speed", 1.0);
     eo.dwell = c_.tour.value("dwell", 0.0);
-    json s = evaluate_tour(instance(a.run.instance), t, eo).summary;
+    json s = evaluate_tour(instance(a.run.instance), t, eo, out).summary;
     s["status"] = "OK";
     s["file"] = fs::relative(out, dir_).string();
     s["planning_s"] = e.seconds;

@@ -62,7 +62,7 @@ int evaluate(const EvaluateArgs& a) {
   Instance inst = read_instance(inst_path);
   if (a.speed <= 0) throw InputError("", "--speed", "must be > 0");
   if (a.metres_per_unit <= 0) throw InputError("", "--metres-per-unit", "must be > 0");
-  Evaluation ev = evaluate_tour(inst, t, EvalOptions{a.speed, a.dwell, a.budget, a.metres_per_unit});
+  Evaluation ev = evaluate_tour(inst, t, EvalOptions{a.speed, a.dwell, a.budget, a.metres_per_unit}, a.tour);
   fmt::print("{}\n", ev.summary.dump(2));
   if (a.output_dir.empty()) return kExitOk;
   fs::create_directories(a.output_dir);

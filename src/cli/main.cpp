@@ -385,7 +385,7 @@ std::vector<Verb> add_explore(CLI::App& app) {
       ->required();
   explore_c->add_flag("--no-plot", a->no_plot, "Sweeps: no PNG");
   auto* tune_c = app.add_subcommand("tune-utility",
-                                    "Tune A, B, C of the utility (eq. 9) with NLopt BOBYQA on one robot "
+                                    "Tune A, B, C of the utility (eq. 9) with NLopt Sbplx on one robot "
                                     "(the paper's tuning phase)");
   add_explore_options(tune_c);
   tune_c->add_option("--max-evals", a->max_evals, "Exploration runs NLopt may spend")->capture_default_str();

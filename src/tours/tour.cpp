@@ -362,13 +362,26 @@ json parse_tour(const std::string& text, const std::string& path) {
     for (std::size_t k = 0; k < t["views"].size(); ++k)
       if (!t["views"][k].is_number_integer() || !distance(t["arrival"][k]))
         throw InputError(path, fmt::format("{}.views[{}]", w, k), "expected a view id and its arrival distance");
+    // A robot reaches its views in order along one path: arrival distances
+    // never decrease and none lies beyond the tour's length.
+    const double length = t["length"].get<double>();
+    for (std::size_t k = 0; k < t["arrival"].size(); ++k) {
+      const double at = t["arrival"][k].get<double>();
+      if (k > 0 && at < t["arrival"][k - 1].get<double>())
+        throw InputError(path, fmt::format("{}.arrival[{}]", w, k),
+                         fmt::format("{} is before the previous view's arrival {} (arrivals never decrease)", at,
+                                     t["arrival"][k - 1].get<double>()));
+      if (at > length * (1 + 1e-9) + 1e-9)
+        throw InputError(path, fmt::format("{}.arrival[{}]", w, k),
+                         fmt::format("{} is beyond the tour's length {}", at, length));
+    }
   }
   return j;
 }
 
-Evaluation evaluate_tour(const Instance& inst, const json& tour, const EvalOptions& opt) {
+Evaluation evaluate_tour(const Instance& inst, const json& tour, const EvalOptions& opt, const std::string& tour_file) {
   if (tour["instance_fingerprint"] != inst.fingerprint())
-    throw InputError("", "",
+    throw InputError(tour_file, "instance_fingerprint",
                      fmt::format("the tour belongs to instance {}, not to {}",
                                  tour["instance_fingerprint"].get<std::string>(), inst.fingerprint()));
   struct Event {
@@ -387,7 +400,8 @@ Evaluation evaluate_tour(const Instance& inst, const json& tour, const EvalOptio
     for (std::size_t k = 0; k < t["views"].size(); ++k) {
       auto v = t["views"][k].get<std::int64_t>();
       if (v < 0 || static_cast<std::size_t>(v) >= inst.num_views())
-        throw InputError("", fmt::format("tours[{}].views[{}]", r, k), fmt::format("view {} out of range", v));
+        throw InputError(tour_file, fmt::format("tours[{}].views[{}]", r, k),
+                         fmt::format("view {} out of range (the instance has {} views)", v, inst.num_views()));
       ev.push_back({t["arrival"][k].get<double>(), static_cast<int>(r), k, v});
     }
     // The end of the tour (a return to the start, or the last view).

@@ -82,7 +82,9 @@ struct Evaluation {
 };
 
 // `tour` is a parsed vpbench-tour/1 file.
-Evaluation evaluate_tour(const Instance& inst, const nlohmann::json& tour, const EvalOptions& opt);
+// tour_file names the tour in errors ("" when it is not a file).
+Evaluation evaluate_tour(const Instance& inst, const nlohmann::json& tour, const EvalOptions& opt,
+                         const std::string& tour_file = "");
 nlohmann::json read_tour(const std::string& path);
 nlohmann::json parse_tour(const std::string& text, const std::string& path);  // read_tour's checks, from text
 
