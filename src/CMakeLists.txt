@@ -6,7 +6,7 @@ add_library(vpcore STATIC
   mesh/mesh.cpp mesh/mesh_io.cpp mesh/scenes.cpp
   views/views.cpp
   visibility/ray_scene.cpp visibility/extract.cpp visibility/build.cpp
-  instance/instance.cpp instance/formats.cpp
+  instance/instance.cpp instance/formats.cpp instance/binary.cpp
   solution/solution.cpp solution/verify.cpp
   report/render.cpp
 )

@@ -48,6 +48,44 @@ TEST(NativeFormat, ExactRoundTrip) {
   EXPECT_EQ(b.meta_value("source"), "scene:knot detail=0.4");
 }
 
+// The binary format holds the same instance bit for bit, plain and gzip,
+// posed (extracted) and unposed (OR-Library-like, no adjacency): the same
+// fingerprint, the same text when written back.
+TEST(BinaryFormat, RoundTripIsBitIdenticalPlainAndGzip) {
+  auto dir = test::temp_dir();
+  Instance posed = small_extracted();
+  Instance unposed = parse_orlib_scp("3 4\n1 2 1 3\n2 1 2\n1 3\n3 1 3 4\n", "tiny.scp");
+  unposed.name = "tiny";
+  for (const Instance* a : {&posed, &unposed}) {
+    for (const char* name : {"k.vpb", "k.vpb.gz"}) {
+      const auto path = (dir / name).string();
+      write_vpb(*a, path);
+      Instance b = read_instance(path);
+      EXPECT_EQ(b.fingerprint(), a->fingerprint()) << name;
+      EXPECT_EQ(vpi_text(b), vpi_text(*a)) << name;
+    }
+  }
+  // Smaller than the text: gaps as varints, one incidence direction.
+  EXPECT_LT(vpb_bytes(posed).size() * 2, vpi_text(posed).size());
+}
+
+TEST(BinaryFormat, BadBytesNameFileAndByte) {
+  Instance a = small_extracted();
+  const std::string bytes = vpb_bytes(a);
+  // Every prefix is an error naming the file and a byte, never a crash.
+  for (std::size_t cut = 0; cut + 1 < bytes.size(); cut += std::max<std::size_t>(1, bytes.size() / 300)) {
+    const std::string err = error_of([&] { parse_vpb(bytes.substr(0, cut), "t.vpb"); });
+    EXPECT_NE(err.find("t.vpb:"), std::string::npos) << "cut at " << cut << ": " << err;
+  }
+  std::string bad = bytes;
+  bad[0] = 'x';
+  EXPECT_NE(error_of([&] { parse_vpb(bad, "t.vpb"); }).find("not a vpbench binary instance"), std::string::npos);
+  bad = bytes;
+  bad[9] ^= 0x55;  // a fingerprint byte (after the magic and the one-byte version)
+  EXPECT_NE(error_of([&] { parse_vpb(bad, "t.vpb"); }).find("corrupt"), std::string::npos);
+  EXPECT_NE(error_of([&] { parse_vpb(bytes + "x", "t.vpb"); }).find("after the last section"), std::string::npos);
+}
+
 TEST(OrlibFormat, RoundTripPlainAndGzip) {
   auto dir = test::temp_dir();
   test::write_text(dir / "tiny.txt", " 3 4\n 1 2 3 1\n 2 1 2\n 2 2 3\n 2 3 4\n");

@@ -201,9 +201,12 @@ int info(const InfoArgs& a) {
 namespace {
 // The format an output name implies ("" when its extension implies none).
 std::string format_of_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
+  std::filesystem::path p(path);
+  std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".gz") return format_of_extension(p.stem().string()) == "vpb" ? "vpb" : "";
   if (ext == ".vpi") return "vpi";
+  if (ext == ".vpb") return "vpb";
   if (ext == ".scp") return "orlib";
   if (ext == ".mps") return "mps";
   if (ext == ".lp") return "lp";
@@ -215,7 +218,8 @@ int convert(const ConvertArgs& a) {
   const std::string implied = format_of_extension(a.output);
   const std::string to = a.to.empty() ? implied : a.to;
   if (to.empty())
-    throw InputError(a.output, "", "no format given: use --to vpi|orlib|mps|lp or a .vpi .scp .mps .lp name");
+    throw InputError(a.output, "",
+                     "no format given: use --to vpi|vpb|orlib|mps|lp or a .vpi .vpb .vpb.gz .scp .mps .lp name");
   if (!implied.empty() && implied != to)
     throw InputError(a.output, "", fmt::format("the extension says {}, --to says {}", implied, to));
   if (a.rcc_given && to != "mps" && to != "lp")
@@ -224,6 +228,8 @@ int convert(const ConvertArgs& a) {
   Instance inst = read_instance(a.input, parse_instance_format(a.from));
   if (to == "vpi") {
     write_vpi(inst, a.output);
+  } else if (to == "vpb") {
+    write_vpb(inst, a.output);
   } else if (to == "orlib") {
     for (const auto& w : write_orlib_scp(inst, a.output)) fmt::print(stderr, "convert: warning: {}\n", w);
   } else {

@@ -190,7 +190,7 @@ std::vector<Verb> add_info(CLI::App& app) {
   auto a = std::make_shared<vp::cli::InfoArgs>();
   auto* info_c = app.add_subcommand("info", "Describe an instance: views, faces, nonzeros, areas, per-view statistics");
   info_c->add_option("instance", a->instance, "Instance file (.vpi, OR-Library scp/rail, .gz)")->required();
-  info_c->add_option("--format", a->format, "auto, vpi, orlib, rail")->capture_default_str();
+  info_c->add_option("--format", a->format, "auto, vpi, vpb, orlib, rail")->capture_default_str();
   info_c->add_flag("--json", a->json, "Print JSON instead of text");
   info_c->add_flag("--reductions", a->reductions,
                    "Also apply the exact reductions (merged, dominated rows and columns; reduced-cost fixing against "
@@ -212,11 +212,13 @@ std::vector<Verb> add_convert(CLI::App& app) {
                                     "integer program as MPS or CPLEX-LP (any MIP solver reads them)");
   conv_c->add_option("input", a->input, "Input instance")->required();
   conv_c->add_option("output", a->output, "Output file")->required();
-  conv_c->add_option("--to", a->to, "vpi, orlib, mps or lp (default: from the output's extension .vpi .scp .mps .lp)")
-      ->check(CLI::IsMember({"vpi", "orlib", "mps", "lp"}));
+  conv_c
+      ->add_option("--to", a->to,
+                   "vpi, vpb, orlib, mps or lp (default: from the output's extension .vpi .vpb .vpb.gz .scp .mps .lp)")
+      ->check(CLI::IsMember({"vpi", "vpb", "orlib", "mps", "lp"}));
   conv_c->add_option("--rcc", a->rcc, "mps/lp: coverage target in (0, 1]; below 1 the partial-cover model")
       ->capture_default_str();
-  conv_c->add_option("--from", a->from, "auto, vpi, orlib, rail")->capture_default_str();
+  conv_c->add_option("--from", a->from, "auto, vpi, vpb, orlib, rail")->capture_default_str();
 
   return {{conv_c, [a, conv_c] {
              a->rcc_given = conv_c->count("--rcc") > 0;
@@ -240,7 +242,7 @@ std::vector<Verb> add_solve(CLI::App& app) {
       app.add_subcommand("solve", "Solve an instance with one solver; the answer is verified before it is written");
   solve_c->add_option("instance", a->instance, "Instance file")->required();
   add_run_options(solve_c, a->run);
-  solve_c->add_option("--format", a->format, "auto, vpi, orlib, rail")->capture_default_str();
+  solve_c->add_option("--format", a->format, "auto, vpi, vpb, orlib, rail")->capture_default_str();
   solve_c->add_flag("--reproducible", a->reproducible,
                     "Write times as 0 (time_s, trace, timing): same seed and --iteration-limit -> byte-identical file");
   solve_c->add_option("--learning-log", a->learning_log,
@@ -258,7 +260,7 @@ std::vector<Verb> add_verify(CLI::App& app) {
   auto* verify_c = app.add_subcommand("verify", "Recompute coverage and cost of a solution; exit 0 only if it holds");
   verify_c->add_option("instance", a->instance, "Instance file")->required();
   verify_c->add_option("solution", a->solution, "Solution file")->required();
-  verify_c->add_option("--format", a->format, "auto, vpi, orlib, rail")->capture_default_str();
+  verify_c->add_option("--format", a->format, "auto, vpi, vpb, orlib, rail")->capture_default_str();
   verify_c->add_flag("-q,--quiet", a->quiet, "Only the exit status");
 
   return {{verify_c, [a] { return vp::cli::verify(*a); }}};
@@ -323,7 +325,7 @@ std::vector<Verb> add_tour(CLI::App& app) {
                      "Ground: obstacles up to this height above the floor (default all)");
   tour_c->add_option("--step", a->step, "Ground: obstacles start this far above the floor (default 1 % of the height)");
   tour_c->add_option("--seed", a->seed, "Seed of OMPL's random numbers")->check(seed_check())->capture_default_str();
-  tour_c->add_option("--format", a->format, "auto, vpi")->capture_default_str();
+  tour_c->add_option("--format", a->format, "auto, vpi, vpb")->capture_default_str();
   tour_c->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
 
   return {{tour_c, [a] { return vp::cli::tour(*a); }}};

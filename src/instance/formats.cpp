@@ -40,9 +40,10 @@ void check_plausible(TextReader& r, std::size_t text_size, std::int64_t items, c
 InstanceFormat parse_instance_format(const std::string& s) {
   if (s == "auto") return InstanceFormat::Auto;
   if (s == "vpi") return InstanceFormat::Vpi;
+  if (s == "vpb") return InstanceFormat::Vpb;
   if (s == "orlib" || s == "scp") return InstanceFormat::OrlibScp;
   if (s == "rail") return InstanceFormat::OrlibRail;
-  throw InputError("", "", fmt::format("unknown instance format '{}' (auto, vpi, orlib, rail)", s));
+  throw InputError("", "", fmt::format("unknown instance format '{}' (auto, vpi, vpb, orlib, rail)", s));
 }
 
 Instance read_instance(const std::string& path, InstanceFormat format) {
@@ -51,6 +52,8 @@ Instance read_instance(const std::string& path, InstanceFormat format) {
     std::string base = std::filesystem::path(path).filename().string();
     if (text.rfind(kMagic, 0) == 0)
       format = InstanceFormat::Vpi;
+    else if (text.starts_with(kBinaryMagic))
+      format = InstanceFormat::Vpb;
     else if (base.rfind("rail", 0) == 0)
       format = InstanceFormat::OrlibRail;
     else
@@ -61,6 +64,9 @@ Instance read_instance(const std::string& path, InstanceFormat format) {
     case InstanceFormat::Vpi:
       inst = parse_vpi(text, path);
       break;
+    case InstanceFormat::Vpb:
+      inst = parse_vpb(text, path);
+      break;
     case InstanceFormat::OrlibRail:
       inst = parse_orlib_rail(text, path);
       break;
@@ -70,7 +76,7 @@ Instance read_instance(const std::string& path, InstanceFormat format) {
   }
   if (inst.name.empty()) {
     std::string stem = std::filesystem::path(path).filename().string();
-    for (const char* ext : {".gz", ".txt", ".vpi", ".scp"})
+    for (const char* ext : {".gz", ".txt", ".vpi", ".vpb", ".scp"})
       if (stem.size() > std::strlen(ext) && stem.ends_with(ext)) stem.resize(stem.size() - std::strlen(ext));
     inst.name = stem;
   }
