@@ -1,6 +1,6 @@
 # libFuzzer targets (clang only): configured by tests/fuzz/run.sh with
 # -DVPBENCH_FUZZ=ON, which also instruments vpcore and vpsolvers.
-set(VPBENCH_FUZZ_TARGETS vpi orlib_scp orlib_rail solution view_csv view_json rl_model campaign bal records tour)
+set(VPBENCH_FUZZ_TARGETS vpi orlib_scp orlib_rail solution view_csv view_json rl_model campaign bal records tour vpb)
 set(id 1)
 foreach(name ${VPBENCH_FUZZ_TARGETS})
   add_executable(fuzz_${name} fuzz_targets.cpp)

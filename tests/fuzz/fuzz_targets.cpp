@@ -69,6 +69,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     vp::EvalOptions opt;
     opt.budget = 2;
     (void)vp::evaluate_tour(tiny_instance(), t, opt);
+#elif VPBENCH_FUZZ_TARGET == 12
+    vp::Instance inst = vp::parse_vpb(text, "fuzz.vpb");
+    (void)vp::vpb_bytes(inst);
 #else
 #error "unknown VPBENCH_FUZZ_TARGET"
 #endif

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 SECONDS_EACH=${1:-60}; shift || true
-TARGETS=("$@"); ((${#TARGETS[@]})) || TARGETS=(vpi orlib_scp orlib_rail solution view_csv view_json rl_model campaign bal records tour)
+TARGETS=("$@"); ((${#TARGETS[@]})) || TARGETS=(vpi orlib_scp orlib_rail solution view_csv view_json rl_model campaign bal records tour vpb)
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVPBENCH_FUZZ=ON \
   -DVPBENCH_BUILD_BENCH=OFF > /dev/null
 cmake --build build-fuzz -j"$(nproc)" --target $(printf 'fuzz_%s ' "${TARGETS[@]}")
