@@ -22,7 +22,7 @@ CoverModel build_cover_model(const Instance& inst, double rcc) {
   CoverModel m;
   m.views = static_cast<int>(inst.num_views());
   m.partial = rcc < 1.0;
-  m.required = rcc * inst.coverable_weight() * (1.0 - kCoverageTolerance);
+  m.required = required_weight(inst.coverable_weight(), rcc);
   for (std::size_t i = 0; i < inst.num_faces(); ++i)
     if (inst.coverable(FaceId(static_cast<std::int32_t>(i)))) m.faces.push_back(static_cast<int>(i));
   const int ny = m.partial ? static_cast<int>(m.faces.size()) : 0;

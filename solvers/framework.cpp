@@ -275,8 +275,7 @@ static SolverResult solve_components(const Instance& work, const Components& com
     const double share =
         term.remaining() * static_cast<double>(nnz[c]) / static_cast<double>(std::max<std::size_t>(nnz_left, 1));
     nnz_left -= nnz[c];
-    Problem q{sub,          p.rcc,       p.rcc * sub.coverable_weight() * (1.0 - kCoverageTolerance), p.seed, false,
-              p.load_model, p.save_model};
+    Problem q{sub, p.rcc, required_weight(sub.coverable_weight(), p.rcc), p.seed, false, p.load_model, p.save_model};
     SolverResult r;
     if (term.stop()) {
       // Out of time: the remaining components get pruned greedy.
@@ -338,7 +337,7 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   const Instance& work = red.reduced ? *red.reduced : inst;
 
   Problem p{work, opt.rcc, 0, opt.seed, opt.verbose, opt.load_model, opt.save_model};
-  p.required = opt.rcc * work.coverable_weight() * (1.0 - kCoverageTolerance);
+  p.required = required_weight(work.coverable_weight(), opt.rcc);
   Progress progress(term, opt.verbose);
   if (opt.verbose && red.reduced)
     say(fmt::format("reduce: {} views x {} faces -> {} x {} ({})\n", inst.num_views(), inst.num_coverable(),
@@ -392,7 +391,7 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
     CoverState cs(inst);
     for (ViewId v : sol.selected) cs.select(v);
     const double before = cs.cost();
-    const double required = opt.rcc * inst.coverable_weight() * (1.0 - kCoverageTolerance);
+    const double required = required_weight(inst.coverable_weight(), opt.rcc);
     if (cs.covered() >= required) {
       Termination t2(opt.improve_time, -1, -1, opt.stop);
       remove_redundant(cs, required);

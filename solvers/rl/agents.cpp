@@ -384,9 +384,8 @@ class RlSolver final : public Solver {
     cfg.trace = params.get_real("trace");
     cfg.seed = p.seed;
     const double train_rcc = params.get_real("train_rcc");
-    rl::ViewPlanningEnv env(
-        inst, lambdas, train_rcc > 0 ? train_rcc * inst.coverable_weight() * (1.0 - kCoverageTolerance) : p.required,
-        p.seed);
+    rl::ViewPlanningEnv env(inst, lambdas,
+                            train_rcc > 0 ? required_weight(inst.coverable_weight(), train_rcc) : p.required, p.seed);
     env.set_overlap_at_zero(nbv0_is_paper(params));
     rl::Agent agent(kind_, env, cfg);
     if (!p.load_model.empty())

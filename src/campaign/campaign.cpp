@@ -514,7 +514,7 @@ std::vector<Run> expand_runs(const Campaign& c) {
           h.u64(c.solvers[s].improve ? 1 : 0);
           h.f64(r);
           h.u64(run.seed);
-          h.f64(c.solvers[s].time_limit.value_or(c.time_limit));
+          h.f64(time_limit_of(c, run));
           h.f64(c.memory_limit_mb.value_or(0));
           h.str(c.tour.is_null() ? "" : c.tour.dump());
           run.id = h.hex();

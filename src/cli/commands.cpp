@@ -93,7 +93,7 @@ nlohmann::json reduction_report(const Instance& inst, double rcc) {
                       {"complete", st.complete},
                       {"seconds", st.seconds}};
   const Instance& work = *red.reduced;
-  const double required = rcc * work.coverable_weight() * (1.0 - kCoverageTolerance);
+  const double required = required_weight(work.coverable_weight(), rcc);
   CoverState s(work);
   greedy_order(work, required, s);
   remove_redundant(s, required);

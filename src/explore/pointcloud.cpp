@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <unordered_map>
@@ -150,15 +151,13 @@ void keep_points(PointCloud& pc, Keep keep) {
   pc.observers.resize(w);
 }
 
-struct CellKey {
-  std::int64_t x, y, z;
-  bool operator==(const CellKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct CellHash {
-  std::size_t operator()(const CellKey& k) const {
-    return static_cast<std::size_t>(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
-  }
-};
+// A voxel's integer coordinates (std::array supplies the equality the maps
+// need) and its spatial hash, passed to the maps as a function pointer.
+using CellKey = std::array<std::int64_t, 3>;
+std::size_t cell_hash(const CellKey& k) {
+  return static_cast<std::size_t>(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+}
+using CellHash = decltype(&cell_hash);
 CellKey cell_of(const Vec3& p, double size) {
   return {static_cast<std::int64_t>(std::floor(p.x() / size)), static_cast<std::int64_t>(std::floor(p.y() / size)),
           static_cast<std::int64_t>(std::floor(p.z() / size))};
@@ -235,7 +234,7 @@ PrepareReport prepare_cloud(PointCloud& pc, const PrepareOptions& opt) {
   }
   // Sparse filter: points in voxels holding fewer than the threshold go.
   if (opt.min_points_per_voxel > 1) {
-    std::unordered_map<CellKey, int, CellHash> count;
+    std::unordered_map<CellKey, int, CellHash> count(0, &cell_hash);
     for (const auto& p : pc.points) count[cell_of(p, opt.voxel)]++;
     std::size_t before = pc.points.size();
     keep_points(pc, [&](std::size_t i) { return count[cell_of(pc.points[i], opt.voxel)] >= opt.min_points_per_voxel; });
@@ -246,7 +245,7 @@ PrepareReport prepare_cloud(PointCloud& pc, const PrepareOptions& opt) {
   rep.kept = pc.points.size();
   if (opt.estimate_normals) {
     const double r = opt.normal_radius > 0 ? opt.normal_radius : 0.5 * opt.voxel;
-    std::unordered_map<CellKey, std::vector<std::size_t>, CellHash> grid;
+    std::unordered_map<CellKey, std::vector<std::size_t>, CellHash> grid(0, &cell_hash);
     for (std::size_t i = 0; i < pc.points.size(); ++i) grid[cell_of(pc.points[i], r)].push_back(i);
     Vec3 centroid = Vec3::Zero();
     for (const auto& p : pc.points) centroid += p;
@@ -259,7 +258,7 @@ PrepareReport prepare_cloud(PointCloud& pc, const PrepareOptions& opt) {
       for (std::int64_t dx = -1; dx <= 1; ++dx)
         for (std::int64_t dy = -1; dy <= 1; ++dy)
           for (std::int64_t dz = -1; dz <= 1; ++dz) {
-            auto it = grid.find({c.x + dx, c.y + dy, c.z + dz});
+            auto it = grid.find(CellKey{c[0] + dx, c[1] + dy, c[2] + dz});
             if (it == grid.end()) continue;
             for (std::size_t j : it->second)
               if ((pc.points[j] - p).squaredNorm() <= r * r) nb.push_back(pc.points[j]);

@@ -15,7 +15,6 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
-#include "core/memory.hpp"
 #include "instance/formats.hpp"
 
 namespace vp {
@@ -209,10 +208,8 @@ Counts read_header(ByteReader& r, Instance& inst, std::uint64_t& fingerprint) {
       static_cast<double>(r.remaining()))
     r.fail(fmt::format("the counts ({} views, {} faces, {} edges, {} vertices) need more bytes than the {} left",
                        c.views, c.faces, c.edges, c.vertices, r.remaining()));
-  admit_memory(12.0 * static_cast<double>(c.nnz) + 64.0 * static_cast<double>(c.faces) +
-                   24.0 * static_cast<double>(c.edges + c.vertices) + 96.0 * static_cast<double>(c.views),
-               fmt::format("an instance of {} views, {} faces and {} nonzeros", c.views, c.faces, c.nnz), r.source(),
-               "header");
+  admit_instance_memory(static_cast<double>(c.views), static_cast<double>(c.faces), static_cast<double>(c.nnz),
+                        static_cast<double>(c.edges), static_cast<double>(c.vertices), r.source(), "header");
   return c;
 }
 

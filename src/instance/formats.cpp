@@ -83,6 +83,15 @@ Instance read_instance(const std::string& path, InstanceFormat format) {
   return inst;
 }
 
+void admit_instance_memory(double views, double faces, double nnz, double edges, double vertices,
+                           const std::string& file, const std::string& position) {
+  // Both CSR directions and their 16-bit copies (4 + 4 + 2 + 2 bytes a
+  // nonzero), per face weight, triangle, geometry and adjacency (~64 bytes),
+  // per edge ~24, per vertex 24, per view ~96.
+  admit_memory(12.0 * nnz + 64.0 * faces + 24.0 * (edges + vertices) + 96.0 * views,
+               fmt::format("an instance of {} views, {} faces and {} nonzeros", views, faces, nnz), file, position);
+}
+
 // ---------------------------------------------------------------- native ----
 
 std::string vpi_text(const Instance& inst) {
@@ -171,13 +180,7 @@ VpiCounts read_vpi_header(TextReader& r, std::size_t text_size, Instance& inst) 
   c.vertices = r.integer("vertex count", 0, kMaxCount);
   check_plausible(r, text_size, c.views + c.faces + c.edges + c.vertices, "item");
   check_plausible(r, text_size, c.nnz, "nonzero");
-  // Both CSR directions and their 16-bit copies (4 + 4 + 2 + 2 bytes a
-  // nonzero), per face weight, triangle, geometry and adjacency (~64 bytes),
-  // per edge ~24, per vertex 24, per view ~96.
-  admit_memory(12.0 * static_cast<double>(c.nnz) + 64.0 * static_cast<double>(c.faces) +
-                   24.0 * static_cast<double>(c.edges + c.vertices) + 96.0 * static_cast<double>(c.views),
-               fmt::format("an instance of {} views, {} faces and {} nonzeros", c.views, c.faces, c.nnz), r.file(),
-               fmt::format("line {}", r.line()));
+  admit_instance_memory(c.views, c.faces, c.nnz, c.edges, c.vertices, r.file(), fmt::format("line {}", r.line()));
   return c;
 }
 

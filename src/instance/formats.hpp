@@ -27,6 +27,12 @@ Instance parse_vpi(const std::string& text, const std::string& source);
 Instance parse_orlib_scp(const std::string& text, const std::string& source);
 Instance parse_orlib_rail(const std::string& text, const std::string& source);
 
+// Refuses (InputError, core/memory.hpp) an instance of these counts whose
+// loaded size would exceed the memory limit; both readers call it before
+// allocating.
+void admit_instance_memory(double views, double faces, double nnz, double edges, double vertices,
+                           const std::string& file, const std::string& position);
+
 void write_vpi(const Instance& inst, const std::string& path);
 std::string vpi_text(const Instance& inst);
 // The binary format: the same content bit for bit (the same fingerprint),

@@ -8,9 +8,9 @@
 
 namespace vp {
 
-bool meets_target(double covered, double coverable, double rcc) {
-  return covered >= rcc * coverable * (1.0 - kCoverageTolerance);
-}
+double required_weight(double coverable, double rcc) { return rcc * coverable * (1.0 - kCoverageTolerance); }
+
+bool meets_target(double covered, double coverable, double rcc) { return covered >= required_weight(coverable, rcc); }
 
 double lagrangian_bound(const Instance& inst, double rcc, const std::vector<double>& u) {
   double bound = 0;
@@ -21,7 +21,7 @@ double lagrangian_bound(const Instance& inst, double rcc, const std::vector<doub
   }
   // min { u^T y : a^T y >= R, 0 <= y <= 1 }: the fractional knapsack, faces
   // taken by u_i / a_i ascending (weightless faces never help: y_i = 0).
-  const double required = rcc * inst.coverable_weight() * (1.0 - kCoverageTolerance);
+  const double required = required_weight(inst.coverable_weight(), rcc);
   std::vector<std::int32_t> order;
   for (std::size_t i = 0; i < inst.num_faces(); ++i)
     if (inst.coverable(FaceId(static_cast<std::int32_t>(i))) && inst.face_weight[i] > 0)

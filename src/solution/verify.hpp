@@ -24,7 +24,9 @@ struct Verdict {
 // differ in the last bits (docs/formats.md).
 inline constexpr double kCoverageTolerance = 1e-9;
 
-// The target is met when covered >= rcc * coverable * (1 - tolerance).
+// The weight a cover must reach: rcc * coverable * (1 - tolerance); the
+// target is met when the covered weight is at least that.
+double required_weight(double coverable_weight, double rcc);
 bool meets_target(double covered_weight, double coverable_weight, double rcc);
 
 // The bound L(u) that multipliers u >= 0 (one per face) prove for target rcc
