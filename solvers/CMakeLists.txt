@@ -1,7 +1,7 @@
 # vpsolvers: solver framework and solver families. Depends on vpcore's instance,
 # solution and verification only (never on mesh/visibility/Embree).
 add_library(vpsolvers STATIC
-  framework.cpp run_spec.cpp registry.cpp bounds.cpp cover_model.cpp exact.cpp coverage.cpp quantize.cpp reduce.cpp boundary.cpp thread_sums.cpp
+  framework.cpp run_spec.cpp registry.cpp bounds.cpp cover_model.cpp exact.cpp partial_bnb.cpp coverage.cpp quantize.cpp reduce.cpp boundary.cpp thread_sums.cpp
   child.cpp components.cpp greedy.cpp lambda_greedy.cpp ilp_cbc.cpp lp_ipopt.cpp lagrangian.cpp local_search.cpp annealing.cpp
   rl/network.cpp rl/environment.cpp rl/agents.cpp
 )

@@ -2,12 +2,12 @@
 // and a lower bound, both verified (anytime: a run ended by its time limit
 // returns what it has). On the reduced instance (solvers/reduce.hpp: merged and
 // dominated rows, dominated columns, independent components), in three steps:
-//  1. Pruned greedy for a first cover, and (method sat) a certified lower
+//  1. Pruned greedy for a first cover, and (methods sat, bnb) a certified lower
 //     bound: the LP relaxation by Clp's dual simplex, whose row duals are the
 //     multipliers of the bound certificate (solution.hpp) that `vpbench
 //     verify` re-evaluates; CBC (method cbc) computes the same LP at its root
 //     and certifies its bound with those duals.
-//  2. (method sat, and partial cover) A better cover by row-weighting local
+//  2. (methods sat, bnb, and partial cover) A better cover by row-weighting local
 //     search (RWLS, Gao, Weise & Li 2015) for a share of the time, or until it
 //     meets the LP bound.
 //     Reduced-cost fixing: a view whose Lagrangian bound with x_j = 1
@@ -31,10 +31,15 @@
 //       clause set: the rows are replaced by clauses learnt from the covers
 //       that miss the target (uncovered_groups below), a complete but slowly
 //       converging refinement.
+//     - bnb (every cost equal): the same linear search, each "at most k
+//       views?" decided by a depth-first branch and bound on the views
+//       (solvers/partial_bnb.hpp) whose bound at every node is the
+//       Lagrangian bound of the root LP's duals, with reduced-cost fixing:
+//       the coverage knapsack is checked exactly, so this is the method for
+//       partial cover (auto takes it there).
 //     - cbc: CBC's branch and cut (ilp-cbc) from the best cover; for weighted
-//       costs, where a cardinality does not express the objective, and by
-//       default for partial cover (rcc < 1). There the proof is CBC's, with
-//       the LP bound as the certificate: partial cover is the weaker case.
+//       costs, where a cardinality does not express the objective. There the
+//       proof is CBC's, with the LP bound as the certificate.
 #include <cadical.hpp>
 #include <fmt/format.h>
 
@@ -48,6 +53,7 @@
 #include "solution/verify.hpp"
 #include "solvers/cover_model.hpp"
 #include "solvers/coverage.hpp"
+#include "solvers/partial_bnb.hpp"
 #include "solvers/solvers.hpp"
 
 namespace vp {
@@ -211,7 +217,7 @@ class Exact final : public Solver {
     double lb = 0;
     // At most half the time, so that a short run still has a local search.
     const Termination lp_term(0.5 * term.remaining(), -1, -1, term.external());
-    const std::optional<LpBound> lp = method == "sat" ? lp_bound(p.inst, p.rcc, lp_term, &progress) : std::nullopt;
+    const std::optional<LpBound> lp = method != "cbc" ? lp_bound(p.inst, p.rcc, lp_term, &progress) : std::nullopt;
     if (lp) {
       r.multipliers = lp->multipliers;
       lb = lagrangian_bound(p.inst, p.rcc, r.multipliers);
@@ -223,23 +229,24 @@ class Exact final : public Solver {
     // question to refute; at partial cover RWLS finds better covers than
     // CBC's heuristics. At full cover with weighted costs CBC's own
     // heuristics suffice (OR-Library: proofs in a fraction of a second).
-    if ((method == "sat" || p.rcc < 1.0) && best.cost() > lb + 1e-9)
+    if ((method != "cbc" || p.rcc < 1.0) && best.cost() > lb + 1e-9)
       local_search(p, params.get_real("warm_share"), lb, term, progress, best);
     if (method == "cbc") return with_cbc(p, params, term, progress, best, std::move(r));
+    if (method == "bnb") return with_bnb(p, term, progress, best, lb, std::move(r));
     return with_sat(p, term, progress, best, lb, std::move(r));
   }
 
  private:
   static std::string choose_method(const Problem& p, const std::string& method) {
     const bool sat_applies = equal_costs(p.inst);
-    // At partial cover the SAT search refines its clauses slowly (no bound
-    // above the LP's on knot sphere:100 at rcc 0.99 in the time CBC had), so
-    // auto takes CBC there (docs/performance.md, "exact").
-    if (method == "auto") return sat_applies && p.rcc >= 1.0 ? "sat" : "cbc";
-    if (method == "sat" && !sat_applies)
-      throw InputError("", "", "--param method=sat needs equal view costs (use cbc or auto)");
-    if (method != "sat" && method != "cbc")
-      throw InputError("", "", fmt::format("--param method={}: expected auto, sat or cbc", method));
+    // At partial cover the SAT search refines its clauses slowly and CBC's
+    // LP-based tree is weaker than the branch and bound (docs/performance.md,
+    // "Exact solver"), so auto takes bnb there.
+    if (method == "auto") return !sat_applies ? "cbc" : p.rcc >= 1.0 ? "sat" : "bnb";
+    if ((method == "sat" || method == "bnb") && !sat_applies)
+      throw InputError("", "", fmt::format("--param method={} needs equal view costs (use cbc or auto)", method));
+    if (method != "sat" && method != "cbc" && method != "bnb")
+      throw InputError("", "", fmt::format("--param method={}: expected auto, sat, bnb or cbc", method));
     return method;
   }
 
@@ -271,6 +278,46 @@ class Exact final : public Solver {
     if (cbc.lower_bound)
       cbc.bound_proof = proof_beyond(p.inst, p.rcc, cbc.multipliers, *cbc.lower_bound, "branch-and-cut (CBC)");
     return cbc;
+  }
+
+  // Linear search from below as in with_sat, each "at most k views?"
+  // answered by the branch and bound of solvers/partial_bnb.hpp.
+  static SolverResult with_bnb(const Problem& p, const Termination& term, Progress& progress, const CoverState& best,
+                               double lb, SolverResult r) {
+    const double unit = p.inst.view_cost.empty() ? 1.0 : p.inst.view_cost[0];
+    const int upper = static_cast<int>(std::llround(best.cost() / unit));
+    int k = std::max(1, static_cast<int>(std::ceil(lb / unit - 1e-9)));
+    std::vector<ViewId> answer = best.order();
+    bool proven = k >= upper;
+    std::int64_t nodes = 0;
+    while (!proven && k < upper && !term.stop()) {
+      const auto excluded = excluded_by_reduced_cost(p.inst, p.rcc, r.multipliers, k * unit);
+      const BnbAnswer a = partial_cover_bnb(p, k, excluded, r.multipliers, term, progress);
+      nodes += a.nodes;
+      if (a.kind == BnbAnswer::Kind::None) {
+        ++k;
+        progress.bound(k * unit, fmt::format("branch and bound: no cover of {} views ({} nodes, {} excluded by "
+                                             "reduced cost)",
+                                             k - 1, a.nodes, excluded.size()));
+        r.bound_proof = "branch and bound";
+        proven = k >= upper;
+      } else if (a.kind == BnbAnswer::Kind::Cover) {
+        answer = greedy_ordering(p.inst, a.cover);
+        progress.improved(static_cast<double>(answer.size()) * unit, fmt::format("branch and bound: {} views", k));
+        proven = true;
+      } else {
+        break;
+      }
+    }
+    r.extra["bnb_nodes"] = nodes;
+    const double cost = static_cast<double>(answer.size()) * unit;
+    r.selected = answer;
+    if (proven || !r.bound_proof.empty() || !r.multipliers.empty())
+      r.lower_bound = proven ? cost : std::min(cost, k * unit);
+    if (proven && r.bound_proof.empty())
+      r.bound_proof = proof_beyond(p.inst, p.rcc, r.multipliers, cost, "branch and bound");
+    r.status = proven ? SolveStatus::Optimal : term.timed_out() ? SolveStatus::TimeLimit : SolveStatus::Feasible;
+    return r;
   }
 
   static SolverResult with_sat(const Problem& p, const Termination& term, Progress& progress, const CoverState& best,
@@ -343,14 +390,16 @@ class Exact final : public Solver {
 SolverEntry exact_entry() {
   SolverInfo info{"exact",
                   "proves the optimum or returns its best cover with a certified bound: local-search upper bound, LP "
-                  "lower bound (Clp, dual certificate), then a SAT linear search on the view count (CaDiCaL, unit "
-                  "costs at full cover) or CBC branch and cut (weighted costs, partial cover)",
-                  "Sinz 2005 (sequential counter); Biere et al. 2020 (CaDiCaL); Gao, Weise & Li 2015 (RWLS); "
-                  "COIN-OR Clp/CBC",
+                  "lower bound (Clp, dual certificate), then a linear search on the view count, each count refuted by "
+                  "SAT (CaDiCaL; unit costs, full cover) or a Lagrangian branch and bound (unit costs, partial "
+                  "cover), or CBC branch and cut (weighted costs)",
+                  "Sinz 2005 (sequential counter); Biere et al. 2020 (CaDiCaL); Beasley 1987 (Lagrangian tree "
+                  "search); Gao, Weise & Li 2015 (RWLS); COIN-OR Clp/CBC",
                   {{"method", ParamType::String, "auto", 0, 0,
-                    "auto (sat at rcc 1 with equal costs, else cbc), sat (equal costs), or cbc"},
+                    "auto (equal costs: sat at rcc 1, bnb below; else cbc), sat, bnb (both equal costs), or cbc"},
                    {"warm_share", ParamType::Real, "0.05", 0, 0.9,
-                    "method sat and partial cover: share of the time for the local-search cover before the proof"},
+                    "methods sat and bnb, and partial cover: share of the time for the local-search cover before the "
+                    "proof"},
                    {"threads", ParamType::Int, "1", 1, 64, "CBC threads (method cbc)"}},
                   {.proves_optimality = true, .lower_bound = true, .anytime = true, .reduces = true}};
   return {info, [] { return std::make_unique<Exact>(); }};

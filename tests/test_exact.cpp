@@ -13,7 +13,9 @@
 #include "core/error.hpp"
 #include "instance/formats.hpp"
 #include "solution/verify.hpp"
+#include "solvers/coverage.hpp"
 #include "solvers/model_export.hpp"
+#include "solvers/partial_bnb.hpp"
 #include "solvers/reduce.hpp"
 #include "solvers/solvers.hpp"
 #include "random_instances.hpp"
@@ -122,16 +124,19 @@ TEST(Exact, OrLibraryOptimaThroughTheMpsModelAndExact) {
 }
 
 // On random instances at full and partial cover, unit and weighted costs,
-// exact's optimum equals enumeration's, with both methods where they apply.
+// exact's optimum equals enumeration's, with every method where it applies.
 TEST(Exact, EqualsEnumerationOnRandomInstances) {
   std::mt19937 rng(71);
   for (int trial = 0; trial < 24; ++trial) {
     const bool unit = trial % 2 == 0;
     const Instance inst = random_instance(rng, 8 + trial % 9, 30, unit);
-    for (double rcc : {1.0, 0.8}) {
+    for (double rcc : {1.0, 0.8, 0.95}) {
       const double opt = brute_force(inst, rcc);
       std::vector<std::string> methods = {"method=auto", "method=cbc"};
-      if (unit) methods.push_back("method=sat");
+      if (unit) {
+        methods.push_back("method=sat");
+        methods.push_back("method=bnb");
+      }
       for (const auto& m : methods) {
         const Solution s = run_exact(inst, rcc, 30, {m, "warm_share=0"});
         EXPECT_EQ(s.status, SolveStatus::Optimal)
@@ -140,6 +145,53 @@ TEST(Exact, EqualsEnumerationOnRandomInstances) {
         const Verdict v = verify(inst, s);
         EXPECT_TRUE(v.ok) << "trial " << trial << " " << m << ": " << (v.problems.empty() ? "" : v.problems[0]);
       }
+    }
+  }
+}
+
+// The branch and bound's answer to "a cover of at most k views?" at every k
+// and several covers, with and without LP multipliers, equals enumeration's;
+// a cover it returns meets the target within k views. Faces seen by up to
+// six views, so that the bounds and both kinds of branch are exercised.
+TEST(PartialBnb, AnswersEqualEnumeration) {
+  std::mt19937 rng(29);
+  for (int trial = 0; trial < 16; ++trial) {
+    const int n = 10 + trial % 7;
+    Instance inst = random_instance(rng, n, 40, true);
+    std::vector<std::vector<FaceId>> sets(n);
+    for (int j = 0; j < n; ++j)
+      for (FaceId f : inst.faces_of(ViewId(j))) sets[j].push_back(f);
+    for (int i = 0; i < 40; ++i)
+      for (int extra = static_cast<int>(rng() % 4); extra > 0; --extra) sets[rng() % n].push_back(FaceId(i));
+    Instance dense;
+    for (auto& set : sets) {
+      std::sort(set.begin(), set.end());
+      set.erase(std::unique(set.begin(), set.end()), set.end());
+      dense.view_cost.push_back(1.0);
+      dense.set_faces.insert(dense.set_faces.end(), set.begin(), set.end());
+      dense.set_offsets.push_back(static_cast<std::int64_t>(dense.set_faces.size()));
+    }
+    dense.face_weight = inst.face_weight;
+    dense.finalize("dense random");
+    for (double rcc : {0.6, 0.85, 0.97, 1.0}) {
+      const double opt = brute_force(dense, rcc);
+      const Problem p{dense, rcc, required_weight(dense.coverable_weight(), rcc)};
+      const Termination term(60);
+      Progress progress(term, false);
+      const auto lp = lp_bound(dense, rcc, term);
+      ASSERT_TRUE(lp);
+      for (const std::vector<double>& u : {std::vector<double>{}, lp->multipliers})
+        for (int k = 1; k <= n; ++k) {
+          const BnbAnswer a = partial_cover_bnb(p, k, {}, u, term, progress);
+          ASSERT_NE(a.kind, BnbAnswer::Kind::Stopped);
+          EXPECT_EQ(a.kind == BnbAnswer::Kind::Cover, opt <= k)
+              << "trial " << trial << " rcc " << rcc << " k " << k << " optimum " << opt << " duals " << !u.empty();
+          if (a.kind != BnbAnswer::Kind::Cover) continue;
+          EXPECT_LE(a.cover.size(), static_cast<std::size_t>(k));
+          CoverState st(dense);
+          for (ViewId v : a.cover) st.select(v);
+          EXPECT_GE(st.covered(), p.required) << "trial " << trial << " rcc " << rcc << " k " << k;
+        }
     }
   }
 }

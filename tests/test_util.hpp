@@ -11,13 +11,34 @@
 
 namespace vp::test {
 
+inline std::filesystem::path temp_dir_of(const ::testing::TestInfo& test) {
+  std::string name = test.name();  // "Name/3" for a parameterised test: one folder, not two
+  for (char& c : name)
+    if (c == '/') c = '_';
+  return std::filesystem::temp_directory_path() /
+         ("vpbench-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" + name);
+}
+
+// The current test's scratch folder, created on first use.
 inline std::filesystem::path temp_dir() {
-  auto base = std::filesystem::temp_directory_path() /
-              ("vpbench-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  auto base = temp_dir_of(*::testing::UnitTest::GetInstance()->current_test_info());
   std::filesystem::create_directories(base);
   return base;
 }
+
+// A passed test's scratch folder is removed when it ends; a failed test's
+// stays, for its files to be read.
+class RemoveScratchOfPassedTests final : public ::testing::EmptyTestEventListener {
+  void OnTestEnd(const ::testing::TestInfo& test) override {
+    if (!test.result()->Passed()) return;
+    std::error_code ec;
+    std::filesystem::remove_all(temp_dir_of(test), ec);
+  }
+};
+inline const bool kScratchCleanupRegistered = [] {
+  ::testing::UnitTest::GetInstance()->listeners().Append(new RemoveScratchOfPassedTests);
+  return true;
+}();
 
 inline void write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
