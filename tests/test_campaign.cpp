@@ -463,13 +463,22 @@ TEST(Campaign, EmittedJobsThroughParallelMergeToTheDirectRun) {
   std::string script = read_text(slurm);
   EXPECT_NE(script.find("#SBATCH --array=0-44"), std::string::npos);
   EXPECT_NE(script.find("${RUNS[$SLURM_ARRAY_TASK_ID]}"), std::string::npos);
+  // Five jobs done, then the campaign emitted again: only the 40 pending
+  // runs (their records are shards, not results.jsonl).
+  ASSERT_EQ(run_cmd("head -n 5 " + jobs + " | sh"), 0);
+  const std::string pending = (d / "pending.txt").string();
+  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "jobs").string() +
+                    " --emit-jobs " + pending + " -q"),
+            0);
+  lines = read_text(pending);
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 40);
   // GNU parallel is the engine when installed (README set-up installs it);
   // otherwise the same lines run one by one through sh.
   bool have_parallel = std::system("command -v parallel >/dev/null 2>&1") == 0;
   if (have_parallel)
-    ASSERT_EQ(run_cmd("parallel --will-cite -j2 --joblog " + (d / "joblog").string() + " < " + jobs), 0);
+    ASSERT_EQ(run_cmd("parallel --will-cite -j2 --joblog " + (d / "joblog").string() + " < " + pending), 0);
   else
-    ASSERT_EQ(run_cmd("sh " + jobs), 0);
+    ASSERT_EQ(run_cmd("sh " + pending), 0);
   std::string merged = (d / "merged.jsonl").string();
   ASSERT_EQ(run_cmd(vpbench() + " merge " + (d / "jobs").string() + " -o " + merged), 0);
   EXPECT_EQ(by_run(read_records(merged, false).records), ref);

@@ -512,7 +512,11 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
   const std::vector<Run> runs = selected_runs(c, opt);
   CompareSummary sum;
   sum.total = runs.size();
-  const std::set<std::string> done = recorded_ids(c, runs, opt, dir, sharded);
+  std::set<std::string> done = recorded_ids(c, runs, opt, dir, sharded);
+  const bool emitting = !opt.emit_jobs.empty() || !opt.emit_slurm.empty();
+  // Emitted jobs record into shards: a campaign emitted again leaves out
+  // the runs whose jobs already ran.
+  if (emitting && !sharded) done.merge(recorded_ids(c, runs, opt, dir, true));
   std::vector<Run> pending;
   for (const auto& r : runs)
     if (!done.count(r.id)) pending.push_back(r);
@@ -523,7 +527,7 @@ CompareSummary run_campaign(const Campaign& c, const CompareOptions& opt) {
                sum.skipped, pending.size());
   }
   auto failed = prepare_instances(c, pending, opt);
-  if (!opt.emit_jobs.empty() || !opt.emit_slurm.empty()) {
+  if (emitting) {
     emit_jobs(c, opt, pending);
     return sum;
   }
