@@ -6,6 +6,7 @@
 #include "instance/formats.hpp"
 #include "mesh/scenes.hpp"
 #include "test_util.hpp"
+#include "views/views.hpp"
 #include "visibility/extract.hpp"
 
 namespace vp {
@@ -211,6 +212,41 @@ TEST(Camera, InvalidCamerasAreRejected) {
   Camera p = parse_camera("hfov=50,far=12");
   EXPECT_DOUBLE_EQ(p.hfov_deg, 50);
   EXPECT_DOUBLE_EQ(p.far, 12);
+}
+
+// A scene modelled with y up (most OBJ exports) needs hemisphere views above
+// it in y: with up=y it is as coverable as the z-up original with the
+// default generator, and the poses are the original's turned by the same
+// rotation; with the default (z) up the hemisphere looks at its side.
+TEST(Views, UpAxisTurnsTheGeneratorsWithTheScene) {
+  const TriMesh z_up = make_scene("city", {0.5, 1});
+  TriMesh y_up = z_up;
+  const Eigen::Matrix3d turn = up_rotation("y", "test");
+  for (auto& p : y_up.vertices) p = turn * p;
+  Camera cam;
+  resolve_camera_limits(cam, z_up.bounds());
+  auto coverable = [&](const TriMesh& mesh, const std::string& spec) {
+    const Instance inst = extract_instance(mesh, generate_views(spec, mesh), cam, {});
+    return inst.coverable_weight() / inst.total_weight();
+  };
+  const double original = coverable(z_up, "hemisphere:60");
+  const double turned = coverable(y_up, "hemisphere:60,up=y");
+  const double sideways = coverable(y_up, "hemisphere:60");
+  EXPECT_NEAR(turned, original, 1e-6);
+  EXPECT_LT(sideways, original - 0.05) << "sideways " << sideways << " original " << original;
+  const auto a = generate_views("grid:spacing=2,yaw=4", z_up), b = generate_views("grid:spacing=2,yaw=4,up=y", y_up);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_LT((turn * a[i].position - b[i].position).norm(), 1e-9) << "grid view " << i;
+    EXPECT_LT((turn * a[i].direction - b[i].direction).norm(), 1e-12) << "grid view " << i;
+    EXPECT_LT((turn * a[i].up - b[i].up).norm(), 1e-12) << "grid view " << i;
+  }
+  EXPECT_EQ(with_up_axis("hemisphere:60", "y"), "hemisphere:60,up=y");
+  EXPECT_EQ(with_up_axis("grid", "-x"), "grid:up=-x");
+  EXPECT_EQ(up_axis_of("hemisphere:60,up=y"), "y");
+  EXPECT_THROW(with_up_axis("file:views.csv", "y"), InputError);
+  EXPECT_THROW(with_up_axis("hemisphere:60,up=x", "y"), InputError);
+  EXPECT_THROW(generate_views("sphere:10,up=w", z_up), InputError);
 }
 
 }  // namespace

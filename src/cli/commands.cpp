@@ -43,6 +43,7 @@ int extract(const ExtractArgs& a) {
                          .detail = a.detail,
                          .scene_seed = a.scene_seed,
                          .views = a.views,
+                         .up = a.up,
                          .camera = a.camera,
                          .options = {.mode = parse_sampling_mode(a.sampling),
                                      .samples = a.samples,
@@ -253,6 +254,7 @@ int render(const RenderArgs& a) {
   opt.height = a.height;
   opt.overlap = a.overlap;
   opt.draw_cameras = !a.no_cameras;
+  opt.up = a.up.empty() ? up_axis_of(inst.meta_value("views")) : a.up;
   if (!a.eye.empty()) {
     std::vector<View> v = parse_views(a.eye + "\n", false, "--eye");
     opt.eye = v.at(0);

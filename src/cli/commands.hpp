@@ -28,6 +28,7 @@ struct ExtractArgs {
   double detail = 1.0;
   std::uint64_t scene_seed = 1;
   std::string views;  // generator spec; empty = the scene's default / sphere:300
+  std::string up;     // the scene's up axis, added to the generator; empty = z
   std::string camera;
   std::string sampling = "faces";
   int samples = 1;
@@ -73,7 +74,7 @@ struct VerifyArgs {
 int verify(const VerifyArgs& a);
 
 struct RenderArgs {
-  std::string instance, solution, output, ply, eye, tour, format = "auto";
+  std::string instance, solution, output, ply, eye, tour, format = "auto", up;
   int width = 800, height = 600;
   bool overlap = false, no_cameras = false;
 };

@@ -164,7 +164,11 @@ std::vector<Verb> add_extract(CLI::App& app) {
   ex_c->add_option("--views", a->views,
                    "Candidate views: sphere:N[,radius=F] | hemisphere:N[,radius=F,min_elevation=DEG] | "
                    "normals:N[,standoff=D,seed=S] | grid:spacing=D,height=H,yaw=K,pitch=A;B | file:PATH "
-                   "(default: the scene's own, else sphere:300)");
+                   "(default: the scene's own, else sphere:300); each but file takes up=AXIS too");
+  ex_c->add_option("--up", a->up,
+                   "The scene's up axis x|y|z|-x|-y|-z for the view generator (upper hemisphere, horizontal grid, "
+                   "camera roll): adds up=AXIS to --views (default z)")
+      ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}));
   ex_c->add_option("--camera", a->camera,
                    "Camera: hfov=60,vfov=45,near=AUTO,far=AUTO,incidence=70,width=128,height=96 "
                    "(degrees; near/far default to 0.01 and 4 x bounding radius)");
@@ -278,6 +282,11 @@ std::vector<Verb> add_render(CLI::App& app) {
   render_c->add_option("--width", a->width, "Image width")->capture_default_str();
   render_c->add_option("--height", a->height, "Image height")->capture_default_str();
   render_c->add_option("--eye", a->eye, "Viewpoint px,py,pz,dx,dy,dz (default: automatic)");
+  render_c
+      ->add_option("--up", a->up,
+                   "The scene's up axis for the automatic viewpoint: x|y|z|-x|-y|-z (default: the instance's, from "
+                   "extract --up, else z)")
+      ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}));
   render_c->add_flag("--overlap", a->overlap, "Green = seen by one chosen view, red = by several (Kaba Fig. 2)");
   render_c->add_flag("--no-cameras", a->no_cameras, "Do not draw the chosen cameras");
   render_c->add_option("--tour", a->tour, "Draw the paths of this tour file (vpbench tour)");

@@ -67,17 +67,18 @@ std::vector<std::array<std::uint8_t, 3>> face_colours(const Instance& inst, cons
 
 namespace {
 // Above one side of the box holding the mesh and, when drawn, the tours.
-View automatic_eye(const TriMesh& mesh, const std::vector<std::vector<Vec3>>& paths) {
+View automatic_eye(const TriMesh& mesh, const std::vector<std::vector<Vec3>>& paths, const std::string& up) {
+  const Eigen::Matrix3d frame = up_rotation(up, "--up");
   Aabb b = mesh.bounds();
   for (const auto& p : paths)
     for (const auto& q : p) b.extend(q);
   Vec3 c = b.centre();
   double r = 0.5 * b.diagonal();
   View v;
-  Vec3 dir = Vec3(0.55, -0.75, 0.45).normalized();
+  Vec3 dir = frame * Vec3(0.55, -0.75, 0.45).normalized();
   v.position = c + 2.6 * r * dir;
   v.direction = -dir;
-  v.up = Vec3::UnitZ();
+  v.up = frame * Vec3::UnitZ();
   return v;
 }
 
@@ -95,7 +96,7 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
     throw InputError("", "", "image size must be in [1, 16384]");
   const auto colours = face_colours(inst, sol, opt.overlap);
   RayScene scene(inst.mesh);
-  View eye = opt.eye ? *opt.eye : automatic_eye(inst.mesh, opt.paths);
+  View eye = opt.eye ? *opt.eye : automatic_eye(inst.mesh, opt.paths, opt.up);
   CameraFrame f = camera_frame(eye);
   const double t = std::tan(0.5 * opt.fov_deg * std::numbers::pi / 180);
   const double aspect = static_cast<double>(opt.width) / opt.height;

@@ -20,6 +20,7 @@ namespace vp {
 struct RenderOptions {
   int width = 800, height = 600;
   std::optional<View> eye;  // automatic when empty: above one side of the bounding box
+  std::string up = "z";     // the scene's up axis for the automatic eye (views.hpp, up_rotation)
   double fov_deg = 45;
   bool overlap = false;  // Kaba Fig. 2: green = seen by one chosen view, red = by several
   bool draw_cameras = true;

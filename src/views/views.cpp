@@ -91,11 +91,22 @@ Sphere bounding_sphere(const TriMesh& mesh) {
   return {c, r};
 }
 
-View look_at(const Vec3& pos, const Vec3& target) {
+std::string take_up(std::map<std::string, std::string>& kv) {
+  auto it = kv.find("up");
+  if (it == kv.end()) return "z";
+  std::string axis = it->second;
+  kv.erase(it);
+  return axis;
+}
+
+// Looking from pos at target, rolled so that `up` points up in the image
+// (another axis when looking along it).
+View look_at(const Vec3& pos, const Vec3& target, const Eigen::Matrix3d& frame) {
   View v;
   v.position = pos;
   v.direction = (target - pos).normalized();
-  v.up = std::abs(v.direction.z()) > 0.999 ? Vec3::UnitY() : Vec3::UnitZ();
+  const Vec3 up = frame * Vec3::UnitZ();
+  v.up = std::abs(v.direction.dot(up)) > 0.999 ? Vec3(frame * Vec3::UnitY()) : up;
   return v;
 }
 
@@ -121,6 +132,28 @@ std::uint64_t splitmix(std::uint64_t& s) {
 }
 
 }  // namespace
+
+// The rotation taking +z to the scene's up axis (x, y, z, -x, -y, -z): the
+// generators build their poses with z up and turn them by it. Exact
+// permutations with signs, so z-up poses are unchanged to the bit.
+Eigen::Matrix3d up_rotation(const std::string& axis, const std::string& what) {
+  Eigen::Matrix3d r;
+  if (axis == "z")
+    r.setIdentity();
+  else if (axis == "-z")
+    r << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  else if (axis == "y")
+    r << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+  else if (axis == "-y")
+    r << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  else if (axis == "x")
+    r << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+  else if (axis == "-x")
+    r << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+  else
+    throw InputError("", "", fmt::format("{}: up='{}' must be one of x, y, z, -x, -y, -z", what, axis));
+  return r;
+}
 
 void Camera::validate(const std::string& source) const {
   auto bad = [&](const std::string& why) { throw InputError(source, "", "invalid camera: " + why); };
@@ -255,6 +288,7 @@ std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh) {
     return read_view_file(rest);
   }
   auto kv = parse_kv(rest, what);
+  const Eigen::Matrix3d frame = up_rotation(take_up(kv), what);
   Sphere bs = bounding_sphere(mesh);
   std::vector<View> views;
   if (kind == "sphere" || kind == "hemisphere") {
@@ -264,7 +298,7 @@ std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh) {
     if (!(factor > 0)) throw InputError("", "", what + ": radius must be > 0");
     reject_unknown(kv, what);
     for (const Vec3& d : fibonacci(n, kind == "hemisphere", min_elev))
-      views.push_back(look_at(bs.centre + factor * bs.radius * d, bs.centre));
+      views.push_back(look_at(bs.centre + factor * bs.radius * (frame * d), bs.centre, frame));
   } else if (kind == "normals") {
     int n = count_arg(kv, what, 300);
     double standoff = get_real(kv, "standoff", 0.5 * bs.radius, what);
@@ -281,10 +315,12 @@ std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh) {
       double u = (i + static_cast<double>(splitmix(s) >> 11) * 0x1.0p-53) / n * acc;
       auto f = static_cast<std::size_t>(std::lower_bound(cdf.begin(), cdf.end(), u) - cdf.begin());
       f = std::min(f, cdf.size() - 1);
-      views.push_back(look_at(g.centroid[f] + standoff * g.normal[f], g.centroid[f]));
+      views.push_back(look_at(g.centroid[f] + standoff * g.normal[f], g.centroid[f], frame));
     }
   } else if (kind == "grid") {
-    Aabb b = mesh.bounds();
+    // Built in the frame where `up` is z, then turned back.
+    Aabb b;
+    for (const auto& p : mesh.vertices) b.extend(frame.transpose() * p);
     double spacing = get_real(kv, "spacing", std::max(b.hi.x() - b.lo.x(), b.hi.y() - b.lo.y()) / 10.0, what);
     double height = get_real(kv, "height", 1.7, what);
     int yaw = static_cast<int>(get_real(kv, "yaw", 8, what));
@@ -308,9 +344,9 @@ std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh) {
           for (double pitch : pitches) {
             double a = 2 * kPi * k / yaw, p = pitch * kDeg;
             View v;
-            v.position = Vec3(x, y, b.lo.z() + height);
-            v.direction = Vec3(std::cos(p) * std::cos(a), std::cos(p) * std::sin(a), std::sin(p));
-            v.up = Vec3::UnitZ();
+            v.position = frame * Vec3(x, y, b.lo.z() + height);
+            v.direction = frame * Vec3(std::cos(p) * std::cos(a), std::cos(p) * std::sin(a), std::sin(p));
+            v.up = frame * Vec3::UnitZ();
             views.push_back(v);
           }
   } else {
@@ -319,6 +355,27 @@ std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh) {
   }
   if (views.empty()) throw InputError("", "", what + ": generated no views");
   return views;
+}
+
+std::string up_axis_of(const std::string& spec) {
+  const auto colon = spec.find(':');
+  if (colon == std::string::npos || spec.compare(0, colon, "file") == 0) return "z";
+  auto kv = parse_kv(spec.substr(colon + 1), "--views " + spec);
+  return take_up(kv);
+}
+
+std::string with_up_axis(const std::string& spec, const std::string& axis) {
+  if (axis.empty()) return spec;
+  const std::string what = "--up " + axis;
+  up_rotation(axis, what);
+  const auto colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  if (kind == "file")
+    throw InputError("", "", what + ": views from a file carry their own up vectors (--views " + spec + ")");
+  const std::string rest = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  if (parse_kv(rest, "--views " + spec).count("up"))
+    throw InputError("", "", fmt::format("{} and --views {}: the up axis is given twice", what, spec));
+  return spec + (rest.empty() ? ":" : ",") + "up=" + axis;
 }
 
 void check_views_spec(const std::string& spec) {

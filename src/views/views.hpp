@@ -48,11 +48,24 @@ CameraFrame camera_frame(const View& v);
 
 // Candidate view generators (docs/cli.md):
 //   sphere:N[,radius=F]            Fibonacci sphere of radius F x bounding radius (default 2), looking at the centre
-//   hemisphere:N[,radius=F,min_elevation=DEG]  the upper half (z >= centre) of that sphere
+//   hemisphere:N[,radius=F,min_elevation=DEG]  the upper half (above the centre) of that sphere
 //   normals:N[,standoff=D,seed=S]  at area-sampled faces, D along the normal, looking back
 //   grid:[spacing=D,height=H,yaw=K,pitch=DEG;DEG..]  ground poses on a horizontal grid
 //   file:PATH                      CSV (px,py,pz,dx,dy,dz[,ux,uy,uz][,cost]) or JSON
+// Every generator but file takes up=x|y|z|-x|-y|-z (default z): the scene's
+// up axis, which sets "upper", "horizontal" and the cameras' roll.
 std::vector<View> generate_views(const std::string& spec, const TriMesh& mesh);
+
+// The rotation taking +z to the up axis named x, y, z, -x, -y or -z
+// (InputError naming `what` otherwise).
+Eigen::Matrix3d up_rotation(const std::string& axis, const std::string& what);
+
+// The up axis a generator spec names (up=...), else "z".
+std::string up_axis_of(const std::string& spec);
+
+// `spec` with up=axis added (extract --up): unchanged for an empty axis;
+// InputError for an unknown axis, a file: generator or an up= already there.
+std::string with_up_axis(const std::string& spec, const std::string& axis);
 
 // Checks a generator's text (and reads its view file) without a mesh: the
 // InputError generate_views would throw, thrown before any extraction.

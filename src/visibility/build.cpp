@@ -8,16 +8,18 @@
 #include "core/io.hpp"
 #include "core/memory.hpp"
 #include "mesh/scenes.hpp"
+#include "views/views.hpp"
 
 namespace vp {
 
 namespace {
-std::string resolved_views(const ExtractSpec& spec) {
+std::string generator_of(const ExtractSpec& spec) {
   if (!spec.views.empty()) return spec.views;
   for (const auto& s : scene_catalogue())
     if (!spec.scene.empty() && s.name == spec.scene) return s.default_views;
   return "sphere:300";
 }
+std::string resolved_views(const ExtractSpec& spec) { return with_up_axis(generator_of(spec), spec.up); }
 }  // namespace
 
 std::string spec_hash(const ExtractSpec& spec) {

@@ -17,6 +17,7 @@ struct ExtractSpec {
   double detail = 1.0;
   std::uint64_t scene_seed = 1;
   std::string views;   // generator spec; empty = the scene's default, else sphere:300
+  std::string up;      // up axis added to the generator (with_up_axis); empty = the generator's own
   std::string camera;  // parse_camera text; empty = defaults
   ExtractOptions options;
   std::string name;  // instance name; empty = scene name / mesh file stem
