@@ -2,6 +2,8 @@
 // isolated runs (crash, hang, memory), durable records under SIGKILL, emitted
 // jobs through GNU parallel + merge, and reports.
 #include <gtest/gtest.h>
+
+#include <sstream>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -236,6 +238,28 @@ TEST(Campaign, TinyCampaignEndToEnd) {
   EXPECT_NE(md.find("| greedy |"), std::string::npos);
   EXPECT_NE(md.find("| annealing |"), std::string::npos);
   EXPECT_NE(read_text(d / "rep" / "table1.csv").find("1,cube12,greedy,greedy,1,1,"), std::string::npos);
+  // runs.csv: a row per record with every scalar, as many cells as the
+  // header (commas inside quoted cells not counted), parameters as k=v.
+  std::istringstream runs(read_text(d / "rep" / "runs.csv"));
+  std::string header, row;
+  std::getline(runs, header);
+  for (const char* col : {"views,", "wall_s,", "time_limit,", "params,", "certified_bound,", "training_best_objective"})
+    EXPECT_NE(header.find(col), std::string::npos) << col << " in " << header;
+  auto cells = [](const std::string& line) {
+    std::size_t n = 1;
+    bool quoted = false;
+    for (char ch : line) {
+      if (ch == '"') quoted = !quoted;
+      if (ch == ',' && !quoted) ++n;
+    }
+    return n;
+  };
+  std::size_t rows = 0;
+  while (std::getline(runs, row)) {
+    ++rows;
+    EXPECT_EQ(cells(row), cells(header)) << row;
+  }
+  EXPECT_EQ(rows, 8u);
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     EXPECT_TRUE(fs::exists(d / "rep" / "plots" / "views-rcc1.png"));
     EXPECT_GT(fs::file_size(d / "rep" / "plots" / "views-rcc1.png"), 1000u);

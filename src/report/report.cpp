@@ -406,19 +406,31 @@ std::string failures_section(const std::vector<json>& recs) {
                              fails;
 }
 
+// One row per record with every scalar it carries: parameters as k=v;k=v,
+// the RL agents' best answer during training in its own columns.
 std::string runs_csv(const std::vector<json>& recs) {
-  std::string csv =
-      "run_id,instance,label,solver,rcc,seed,status,objective,lower_bound,coverage,time_s,"
-      "time_to_best_s,memory_peak_mb,host,commit\n";
+  static const char* const kScalars[] = {"run_id",          "campaign",    "instance",   "instance_fingerprint",
+                                         "label",           "solver",      "rcc",        "seed",
+                                         "status",          "objective",   "views",      "lower_bound",
+                                         "certified_bound", "bound_proof", "coverage",   "time_s",
+                                         "time_to_best_s",  "wall_s",      "time_limit", "memory_peak_mb",
+                                         "improve",         "message",     "host",       "commit",
+                                         "started"};
+  auto cell = [](const json& r, const char* k) -> std::string {
+    if (!r.contains(k) || r[k].is_null()) return "";
+    return r[k].is_string() ? csv_field(r[k].get<std::string>()) : r[k].dump();
+  };
+  std::string csv;
+  for (const char* k : kScalars) csv += std::string(k) + ",";
+  csv += "params,training_best_objective,training_best_views\n";
   for (const auto& r : recs) {
-    auto v = [&](const char* k) -> std::string {
-      if (!r.contains(k) || r[k].is_null()) return "";
-      if (r[k].is_string()) return csv_field(r[k].get<std::string>());
-      return r[k].dump();
-    };
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", v("run_id"), v("instance"), v("label"),
-                       v("solver"), v("rcc"), v("seed"), v("status"), v("objective"), v("lower_bound"), v("coverage"),
-                       v("time_s"), v("time_to_best_s"), v("memory_peak_mb"), v("host"), v("commit"));
+    for (const char* k : kScalars) csv += cell(r, k) + ",";
+    std::string params;
+    const json given = r.value("params", json::object());
+    for (const auto& [k, v] : given.items())
+      params += (params.empty() ? "" : ";") + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+    const json best = r.value("best_during_training", json::object());
+    csv += fmt::format("{},{},{}\n", csv_field(params), cell(best, "objective"), cell(best, "views"));
   }
   return csv;
 }
