@@ -79,12 +79,15 @@ std::vector<std::string> tour_flags(const json& t) {
 
 }  // namespace
 
-std::string instance_format(const CampaignInstance& ci) { return ci.cached() ? "vpi" : ci.format; }
+// Extracted and unit-cost instances are cached in the binary format
+// (docs/formats.md, "Binary instance"): smaller and faster to load for
+// every run that reads them.
+std::string instance_format(const CampaignInstance& ci) { return ci.cached() ? "vpb" : ci.format; }
 
 std::string instance_path(const CampaignInstance& ci, const std::string& output_dir) {
   if (!ci.cached()) return fs::absolute(ci.file).string();
   std::string key = ci.key.substr(ci.key.find(':') + 1);
-  return fs::absolute(fs::path(output_dir) / "cache" / (ci.name + "-" + key + ".vpi")).string();
+  return fs::absolute(fs::path(output_dir) / "cache" / (ci.name + "-" + key + ".vpb")).string();
 }
 
 namespace {
@@ -215,13 +218,13 @@ void write_unit_cost_copy(const CampaignInstance& ci, const std::string& path) {
   std::fill(inst.view_cost.begin(), inst.view_cost.end(), 1.0);
   inst.name = ci.name;
   inst.meta.emplace_back("costs", "unit (every view cost set to 1 from " + ci.file + ")");
-  write_vpi(inst, path);
+  write_vpb(inst, path);
 }
 
 void extract_to(const CampaignInstance& ci, const std::string& path, bool quiet) {
   BuildReport rep;
   Instance inst = build_instance(ci.spec, &rep);
-  write_vpi(inst, path);
+  write_vpb(inst, path);
   if (!quiet)
     fmt::print(stderr, "compare:   {} faces, {} views kept of {}, {} nonzeros, {:.2f} s\n", rep.mesh_faces,
                inst.num_views(), rep.candidate_views, inst.nnz(), rep.extract.seconds);
