@@ -310,12 +310,21 @@ class Exact final : public Solver {
       }
     }
     r.extra["bnb_nodes"] = nodes;
+    return answered(p, term, answer, proven, k * unit, "branch and bound", std::move(r));
+  }
+
+  // The result of a linear search from below that stopped at "at most k
+  // views?" (k_cost = k times the unit cost), having `answer` as its best
+  // cover. A bound only with what proves it: the optimum, a refutation by
+  // `search`, or the LP's multipliers (k is then their rounded bound).
+  static SolverResult answered(const Problem& p, const Termination& term, const std::vector<ViewId>& answer,
+                               bool proven, double k_cost, const std::string& search, SolverResult r) {
+    const double unit = p.inst.view_cost.empty() ? 1.0 : p.inst.view_cost[0];
     const double cost = static_cast<double>(answer.size()) * unit;
     r.selected = answer;
     if (proven || !r.bound_proof.empty() || !r.multipliers.empty())
-      r.lower_bound = proven ? cost : std::min(cost, k * unit);
-    if (proven && r.bound_proof.empty())
-      r.bound_proof = proof_beyond(p.inst, p.rcc, r.multipliers, cost, "branch and bound");
+      r.lower_bound = proven ? cost : std::min(cost, k_cost);
+    if (proven && r.bound_proof.empty()) r.bound_proof = proof_beyond(p.inst, p.rcc, r.multipliers, cost, search);
     r.status = proven ? SolveStatus::Optimal : term.timed_out() ? SolveStatus::TimeLimit : SolveStatus::Feasible;
     return r;
   }
@@ -372,17 +381,8 @@ class Exact final : public Solver {
       }
     }
     r.extra["sat_clauses_learnt"] = groups.size();
-    const double cost = static_cast<double>(answer.size()) * unit;
-    r.selected = answer;
-    // A bound only with what proves it: the optimum, a SAT refutation, or
-    // the LP's multipliers (k is then their rounded bound).
-    if (proven || !r.bound_proof.empty() || !r.multipliers.empty())
-      r.lower_bound = proven ? cost : std::min(cost, k * unit);
-    if (proven && r.bound_proof.empty())
-      r.bound_proof = proof_beyond(p.inst, p.rcc, r.multipliers, cost, "sat (CaDiCaL)");
-    r.status = proven ? SolveStatus::Optimal : term.timed_out() ? SolveStatus::TimeLimit : SolveStatus::Feasible;
     r.extra["sat_calls"] = calls;
-    return r;
+    return answered(p, term, answer, proven, k * unit, "sat (CaDiCaL)", std::move(r));
   }
 };
 }  // namespace
