@@ -5,8 +5,10 @@
 //  1. Pruned greedy for a first cover, and (methods sat, bnb) a certified lower
 //     bound: the LP relaxation by Clp's dual simplex, whose row duals are the
 //     multipliers of the bound certificate (solution.hpp) that `vpbench
-//     verify` re-evaluates; CBC (method cbc) computes the same LP at its root
-//     and certifies its bound with those duals.
+//     verify` re-evaluates (where Clp does not finish in half the time, the
+//     subgradient multipliers of the lagrangian solver instead); CBC (method
+//     cbc) computes the same LP at its root and certifies its bound with
+//     those duals.
 //  2. (methods sat, bnb, and partial cover) A better cover by row-weighting local
 //     search (RWLS, Gao, Weise & Li 2015) for a share of the time, or until it
 //     meets the LP bound.
@@ -214,17 +216,7 @@ class Exact final : public Solver {
     }
     // The LP's duals certify the bound that the SAT search starts from; CBC
     // solves the same LP at its root and hands over its duals itself.
-    double lb = 0;
-    // At most half the time, so that a short run still has a local search.
-    const Termination lp_term(0.5 * term.remaining(), -1, -1, term.external());
-    const std::optional<LpBound> lp = method != "cbc" ? lp_bound(p.inst, p.rcc, lp_term, &progress) : std::nullopt;
-    if (lp) {
-      r.multipliers = lp->multipliers;
-      lb = lagrangian_bound(p.inst, p.rcc, r.multipliers);
-      if (integral_costs(p.inst)) lb = std::ceil(lb - 1e-6);
-      progress.bound(lb, fmt::format("LP relaxation {:.6g} (Clp)", lp->value));
-      r.extra["lp_objective"] = lp->value;
-    }
+    const double lb = method != "cbc" ? root_bound(p, term, progress, r) : 0;
     // The SAT search needs a good cover first, since each k below it is a
     // question to refute; at partial cover RWLS finds better covers than
     // CBC's heuristics. At full cover with weighted costs CBC's own
@@ -248,6 +240,32 @@ class Exact final : public Solver {
     if (method != "sat" && method != "cbc" && method != "bnb")
       throw InputError("", "", fmt::format("--param method={}: expected auto, sat, bnb or cbc", method));
     return method;
+  }
+
+  // The root's multipliers into r (their bound returned, rounded up for
+  // integral costs): the LP's duals by Clp in at most half the time left;
+  // where Clp does not finish (the partial-cover LP of a large instance),
+  // the subgradient multipliers of the `lagrangian` solver in a tenth of it,
+  // a weaker bound but one that the searches can prune with.
+  static double root_bound(const Problem& p, const Termination& term, Progress& progress, SolverResult& r) {
+    const Termination lp_term(0.5 * term.remaining(), -1, -1, term.external());
+    std::string source;
+    if (const std::optional<LpBound> lp = lp_bound(p.inst, p.rcc, lp_term, &progress)) {
+      r.multipliers = lp->multipliers;
+      r.extra["lp_objective"] = lp->value;
+      source = fmt::format("LP relaxation {:.6g} (Clp)", lp->value);
+    } else if (!term.stop()) {
+      const Termination sub(std::max(0.01, 0.1 * term.remaining()), term.iteration_limit(), -1, term.external());
+      const SolverEntry& lag = find_solver("lagrangian");
+      Progress quiet(sub, false);
+      r.multipliers = lag.make()->solve(p, ParamSet::parse(lag.info, {}), sub, quiet).multipliers;
+      source = "Lagrangian multipliers (subgradient; Clp's LP did not finish)";
+    }
+    if (r.multipliers.empty()) return 0;
+    double lb = lagrangian_bound(p.inst, p.rcc, r.multipliers);
+    if (integral_costs(p.inst)) lb = std::ceil(lb - 1e-6);
+    progress.bound(lb, source);
+    return lb;
   }
 
   // RWLS for `share` of the time left, or until it reaches the bound `lb`;
