@@ -194,10 +194,11 @@ class Search {
 
   // 1 a cover (in chosen_), 0 none below this node, -1 stopped.
   int node() {
-    if (++nodes_ % 256 == 0) {
-      if (term_.stop()) return -1;
+    // A node of a large instance reads thousands of rows: the clock is
+    // checked at every one, so that a run ends at its limit.
+    if (term_.stop()) return -1;
+    if (++nodes_ % 64 == 0)
       progress_.heartbeat(fmt::format("branch and bound: at most {} views? {} nodes", k_, nodes_));
-    }
     if (covered_ >= p_.required) return 1;
     if (static_cast<int>(chosen_.size()) >= k_) return 0;
     std::vector<int> excluded;

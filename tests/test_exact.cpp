@@ -18,6 +18,7 @@
 #include "solvers/partial_bnb.hpp"
 #include "solvers/reduce.hpp"
 #include "solvers/solvers.hpp"
+#include "visibility/build.hpp"
 #include "random_instances.hpp"
 #include "test_util.hpp"
 
@@ -194,6 +195,17 @@ TEST(PartialBnb, AnswersEqualEnumeration) {
         }
     }
   }
+}
+
+// The branch and bound on a large partial-cover instance (knot sphere:300,
+// 20 917 distinct rows: a node reads thousands) stops at the time limit.
+TEST(Exact, PartialCoverSearchEndsAtTheTimeLimit) {
+  const Instance inst = build_instance({.scene = "knot", .views = "sphere:300"});
+  const Solution s = run_exact(inst, 0.99, 3.0);
+  EXPECT_LE(s.time_s, (3.0 + 0.1) * test::time_scale());
+  EXPECT_TRUE(verify(inst, s).ok);
+  ASSERT_TRUE(s.lower_bound);
+  EXPECT_LE(*s.lower_bound, 9);  // the best known cover (bench/suite/REFERENCE.tsv)
 }
 
 TEST(Exact, SatMethodRefusesWeightedCosts) {
