@@ -15,10 +15,11 @@
 //    (a view whose selection would lift the bound above k is excluded);
 //  - dead weight: faces with no selected and no free view stay uncovered;
 //    more than B of them ends the branch.
-// Tried and not kept (no fewer nodes on knot and bunny sphere:100 at rcc
-// 0.99, slower per node): a packing bound on faces with disjoint free views,
-// multipliers u + mu * area maximised over mu, and the critical weight of
-// faces left with a single free view (docs/performance.md, "Exact solver").
+// Tried and not kept (at most 5 % fewer nodes on knot and bunny sphere:100
+// at rcc 0.99, slower per node): a packing bound on faces with disjoint free
+// views, multipliers u + mu * area maximised over mu, and the critical
+// weight of faces left with a single free view (docs/performance.md,
+// "Exact solver").
 #pragma once
 #include <cstdint>
 #include <optional>
