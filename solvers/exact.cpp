@@ -224,7 +224,8 @@ class Exact final : public Solver {
     if ((method != "cbc" || p.rcc < 1.0) && best.cost() > lb + 1e-9)
       local_search(p, params.get_real("warm_share"), lb, term, progress, best);
     if (method == "cbc") return with_cbc(p, params, term, progress, best, std::move(r));
-    if (method == "bnb") return with_bnb(p, term, progress, best, lb, std::move(r));
+    if (method == "bnb")
+      return with_bnb(p, static_cast<int>(params.get_int("threads")), term, progress, best, lb, std::move(r));
     return with_sat(p, term, progress, best, lb, std::move(r));
   }
 
@@ -300,8 +301,8 @@ class Exact final : public Solver {
 
   // Linear search from below as in with_sat, each "at most k views?"
   // answered by the branch and bound of solvers/partial_bnb.hpp.
-  static SolverResult with_bnb(const Problem& p, const Termination& term, Progress& progress, const CoverState& best,
-                               double lb, SolverResult r) {
+  static SolverResult with_bnb(const Problem& p, int threads, const Termination& term, Progress& progress,
+                               const CoverState& best, double lb, SolverResult r) {
     const double unit = p.inst.view_cost.empty() ? 1.0 : p.inst.view_cost[0];
     const int upper = static_cast<int>(std::llround(best.cost() / unit));
     int k = std::max(1, static_cast<int>(std::ceil(lb / unit - 1e-9)));
@@ -310,7 +311,7 @@ class Exact final : public Solver {
     std::int64_t nodes = 0;
     while (!proven && k < upper && !term.stop()) {
       const auto excluded = excluded_by_reduced_cost(p.inst, p.rcc, r.multipliers, k * unit);
-      const BnbAnswer a = partial_cover_bnb(p, k, excluded, r.multipliers, term, progress);
+      const BnbAnswer a = partial_cover_bnb(p, k, excluded, r.multipliers, term, progress, threads);
       nodes += a.nodes;
       if (a.kind == BnbAnswer::Kind::None) {
         ++k;
@@ -406,20 +407,21 @@ class Exact final : public Solver {
 }  // namespace
 
 SolverEntry exact_entry() {
-  SolverInfo info{"exact",
-                  "proves the optimum or returns its best cover with a certified bound: local-search upper bound, LP "
-                  "lower bound (Clp, dual certificate), then a linear search on the view count, each count refuted by "
-                  "SAT (CaDiCaL; unit costs, full cover) or a Lagrangian branch and bound (unit costs, partial "
-                  "cover), or CBC branch and cut (weighted costs)",
-                  "Sinz 2005 (sequential counter); Biere et al. 2020 (CaDiCaL); Beasley 1987 (Lagrangian tree "
-                  "search); Gao, Weise & Li 2015 (RWLS); COIN-OR Clp/CBC",
-                  {{"method", ParamType::String, "auto", 0, 0,
-                    "auto (equal costs: sat at rcc 1, bnb below; else cbc), sat, bnb (both equal costs), or cbc"},
-                   {"warm_share", ParamType::Real, "0.05", 0, 0.9,
-                    "methods sat and bnb, and partial cover: share of the time for the local-search cover before the "
-                    "proof"},
-                   {"threads", ParamType::Int, "1", 1, 64, "CBC threads (method cbc)"}},
-                  {.proves_optimality = true, .lower_bound = true, .anytime = true, .reduces = true}};
+  SolverInfo info{
+      "exact",
+      "proves the optimum or returns its best cover with a certified bound: local-search upper bound, LP "
+      "lower bound (Clp, dual certificate), then a linear search on the view count, each count refuted by "
+      "SAT (CaDiCaL; unit costs, full cover) or a Lagrangian branch and bound (unit costs, partial "
+      "cover), or CBC branch and cut (weighted costs)",
+      "Sinz 2005 (sequential counter); Biere et al. 2020 (CaDiCaL); Beasley 1987 (Lagrangian tree "
+      "search); Gao, Weise & Li 2015 (RWLS); COIN-OR Clp/CBC",
+      {{"method", ParamType::String, "auto", 0, 0,
+        "auto (equal costs: sat at rcc 1, bnb below; else cbc), sat, bnb (both equal costs), or cbc"},
+       {"warm_share", ParamType::Real, "0.05", 0, 0.9,
+        "methods sat and bnb, and partial cover: share of the time for the local-search cover before the "
+        "proof"},
+       {"threads", ParamType::Int, "1", 1, 64, "CBC threads (method cbc), branch-and-bound workers (method bnb)"}},
+      {.proves_optimality = true, .lower_bound = true, .anytime = true, .reduces = true}};
   return {info, [] { return std::make_unique<Exact>(); }};
 }
 

@@ -2,29 +2,66 @@
 
 #include <fmt/format.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <numeric>
 
 namespace vp {
 
 namespace {
 
+// What the searches of one question share across worker threads: the
+// question, the heartbeat (one thread prints at a time), the node count, and
+// the first subtree, in depth-first order, known to hold a cover.
+struct Shared {
+  const Problem& p;
+  const int k;
+  const Termination& term;
+  Progress& progress;
+  std::mutex beat;
+  std::atomic<std::int64_t> nodes{0};
+  std::atomic<std::size_t> first_cover{std::numeric_limits<std::size_t>::max()};
+};
+
+// A subtree of the search: the views selected on its path from the root and
+// every view excluded there (words of a bitset).
+struct Subtree {
+  std::vector<int> chosen;
+  std::vector<std::uint64_t> excluded;
+};
+
+struct SubtreeAnswer {
+  int res = -1;  // as Search::node
+  std::vector<int> cover;
+  std::int64_t nodes = 0;
+};
+
+// Count: the type of the per-row counts of free and selected views, at most
+// the number of views (16 bits where that fits: the counts are the arrays
+// the search reads most, and half their size is measurably faster,
+// docs/performance.md "Exact solver").
+template <class Count>
 class Search {
  public:
-  Search(const Problem& p, int k, const std::vector<double>& u, const Termination& term, Progress& progress)
-      : p_(p),
-        k_(k),
-        term_(term),
-        progress_(progress),
-        n_(static_cast<int>(p.inst.num_views())),
-        words_((n_ + 63) / 64) {
+  Search(Shared& sh, const std::vector<double>& u)
+      : sh_(sh), p_(sh.p), k_(sh.k), term_(sh.term), n_(static_cast<int>(p_.inst.num_views())), words_((n_ + 63) / 64) {
     build_rows(u);
-    budget_ = p.inst.coverable_weight() - p.required;
+    budget_ = p_.inst.coverable_weight() - p_.required;
     excluded_.assign(words_, 0);
     selected_.assign(words_, 0);
   }
+
+  std::int64_t nodes() const { return nodes_; }
 
   BnbAnswer run(const std::vector<ViewId>& excluded) {
     for (ViewId v : excluded) exclude(v.value());
@@ -34,6 +71,43 @@ class Search {
     a.kind = res == 1 ? BnbAnswer::Kind::Cover : res == 0 ? BnbAnswer::Kind::None : BnbAnswer::Kind::Stopped;
     if (res == 1)
       for (int j : chosen_) a.cover.push_back(ViewId(j));
+    return a;
+  }
+
+  // The subtrees at `depth` below the root (and nodes above it that already
+  // cover enough), in depth-first order, into `out`; -1 when stopped.
+  int collect(const std::vector<ViewId>& excluded, int depth, std::vector<Subtree>& out) {
+    for (ViewId v : excluded) exclude(v.index());
+    frontier_ = depth;
+    frontier_out_ = &out;
+    const int res = dead_ > slack_budget() ? 0 : node();
+    frontier_out_ = nullptr;
+    for (ViewId v : excluded) unexclude(v.index());
+    return res;
+  }
+
+  // Subtree number `index` searched; it gives up (-1) when the clock stops
+  // it or when an earlier subtree is known to hold a cover. After a cover
+  // the search is left in the cover's state: the caller discards it.
+  SubtreeAnswer search(const Subtree& t, std::size_t index) {
+    index_ = index;
+    const std::int64_t before = nodes_;
+    for (int j : t.chosen) select(j);
+    std::vector<int> excluded;
+    for (int j = 0; j < n_; ++j)
+      if ((t.excluded[j / 64] >> (j % 64) & 1) && is_free(j)) {
+        exclude(j);
+        excluded.push_back(j);
+      }
+    SubtreeAnswer a;
+    a.res = node();
+    a.nodes = nodes_ - before;
+    if (a.res == 1) {
+      a.cover = chosen_;
+      return a;
+    }
+    for (int j : excluded) unexclude(j);
+    for (auto it = t.chosen.rbegin(); it != t.chosen.rend(); ++it) unselect(*it);
     return a;
   }
 
@@ -53,7 +127,7 @@ class Search {
         bits_[r * words_ + v.index() / 64] |= std::uint64_t(1) << (v.index() % 64);
         view_rows_[v.index()].push_back(r);
       }
-      free_.push_back(static_cast<int>(inst.views_of(f).size()));
+      free_.push_back(static_cast<Count>(inst.views_of(f).size()));
       u_.push_back(u.empty() ? 0.0 : u[i] / unit);
       for (ViewId v : inst.views_of(f)) score_[v.index()] += u_.back();
     }
@@ -156,6 +230,12 @@ class Search {
     return need > 1e-12 * p_.inst.coverable_weight() ? std::numeric_limits<double>::infinity() : bound;
   }
 
+  void beat() {
+    const std::int64_t total = sh_.nodes.fetch_add(64, std::memory_order_relaxed) + 64;
+    if (std::unique_lock lock(sh_.beat, std::try_to_lock); lock)
+      sh_.progress.heartbeat(fmt::format("branch and bound: at most {} views? {} nodes", k_, total));
+  }
+
   bool open(int r) const { return sel_[r] == 0 && free_[r] > 0; }
   // The free views of row r into `out` (words_ long).
   void free_views(int r, std::uint64_t* out) const {
@@ -196,9 +276,12 @@ class Search {
   int node() {
     // A node of a large instance reads thousands of rows: the clock is
     // checked at every one, so that a run ends at its limit.
-    if (term_.stop()) return -1;
-    if (++nodes_ % 64 == 0)
-      progress_.heartbeat(fmt::format("branch and bound: at most {} views? {} nodes", k_, nodes_));
+    if (frontier_out_ && (static_cast<int>(chosen_.size()) == frontier_ || covered_ >= p_.required)) {
+      frontier_out_->push_back({chosen_, excluded_});
+      return 0;
+    }
+    if (term_.stop() || sh_.first_cover.load(std::memory_order_relaxed) < index_) return -1;
+    if (++nodes_ % 64 == 0) beat();
     if (covered_ >= p_.required) return 1;
     if (static_cast<int>(chosen_.size()) >= k_) return 0;
     std::vector<int> excluded;
@@ -226,27 +309,97 @@ class Search {
     return res == 2 ? 0 : res;
   }
 
+  Shared& sh_;
   const Problem& p_;
   const int k_;
   const Termination& term_;
-  Progress& progress_;
   const int n_, words_;
+  int frontier_ = -1;  // collect(): the depth of the subtrees
+  std::vector<Subtree>* frontier_out_ = nullptr;
+  std::size_t index_ = 0;  // search(): the subtree's number
   std::vector<double> weight_, u_, score_, negative_;
   std::vector<int> by_ratio_;
   std::vector<std::uint64_t> bits_;  // row r's views: words_ words from r * words_
   std::vector<std::vector<int>> view_rows_;
-  std::vector<int> free_, sel_, order_, chosen_;
+  std::vector<Count> free_, sel_;
+  std::vector<int> order_, chosen_;
   std::vector<std::uint64_t> excluded_, selected_;
   double budget_ = 0, covered_ = 0, dead_ = 0;
   std::int64_t nodes_ = 0;
 };
 
+// The subtrees for `workers` threads: the shallowest depth that gives at
+// least 16 a worker (enough to balance subtrees of unequal sizes), at most
+// k - 1. -1 when the clock stopped the collection.
+template <class Search>
+int split(Search& lead, int k, int workers, const std::vector<ViewId>& excluded, std::vector<Subtree>& subtrees) {
+  for (int depth = 1;; ++depth) {
+    subtrees.clear();
+    const int res = lead.collect(excluded, depth, subtrees);
+    if (res < 0 || subtrees.empty() || subtrees.size() >= 16u * workers || depth >= k - 1) return res;
+  }
+}
+
+// The subtrees searched by `workers` threads. The answer is the one of a
+// depth-first search: the cover of the first subtree that holds one (later
+// subtrees give up once it is known), else none; stopped when the clock
+// stopped any subtree before it. Nodes are counted up to that subtree, so
+// that the count does not depend on the threads' timing.
+template <class Search>
+BnbAnswer parallel(Shared& sh, const std::vector<double>& u, const std::vector<Subtree>& subtrees, int workers,
+                   std::int64_t nodes) {
+  std::vector<SubtreeAnswer> answers(subtrees.size());
+  tbb::enumerable_thread_specific<std::unique_ptr<Search>> searches;
+  tbb::task_arena arena(workers);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, subtrees.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          std::unique_ptr<Search>& s = searches.local();
+          if (!s) s = std::make_unique<Search>(sh, u);
+          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            if (sh.first_cover.load() < i) continue;
+            answers[i] = s->search(subtrees[i], i);
+            if (answers[i].res != 1) continue;
+            s.reset();
+            std::size_t first = sh.first_cover.load();
+            while (i < first && !sh.first_cover.compare_exchange_weak(first, i)) {
+            }
+          }
+        },
+        tbb::simple_partitioner());
+  });
+  BnbAnswer a;
+  a.kind = BnbAnswer::Kind::None;
+  for (std::size_t i = 0; i < subtrees.size() && i <= sh.first_cover.load(); ++i) {
+    nodes += answers[i].nodes;
+    if (answers[i].res == -1) a.kind = BnbAnswer::Kind::Stopped;
+    if (answers[i].res != 1 || a.kind == BnbAnswer::Kind::Stopped) continue;
+    a.kind = BnbAnswer::Kind::Cover;
+    for (int j : answers[i].cover) a.cover.push_back(ViewId(j));
+  }
+  a.nodes = nodes;
+  return a;
+}
+
+template <class Count>
+BnbAnswer answer(Shared& sh, const std::vector<ViewId>& excluded, const std::vector<double>& u, int workers) {
+  Search<Count> lead(sh, u);
+  if (workers <= 1 || sh.k < 2) return lead.run(excluded);
+  std::vector<Subtree> subtrees;
+  if (split(lead, sh.k, workers, excluded, subtrees) < 0)
+    return {.kind = BnbAnswer::Kind::Stopped, .nodes = lead.nodes()};
+  return parallel<Search<Count>>(sh, u, subtrees, workers, lead.nodes());
+}
+
 }  // namespace
 
 BnbAnswer partial_cover_bnb(const Problem& p, int k, const std::vector<ViewId>& excluded, const std::vector<double>& u,
-                            const Termination& term, Progress& progress) {
-  Search s(p, k, u, term, progress);
-  return s.run(excluded);
+                            const Termination& term, Progress& progress, int workers) {
+  Shared sh{p, k, term, progress};
+  if (p.inst.num_views() <= static_cast<std::size_t>(std::numeric_limits<std::int16_t>::max()))
+    return answer<std::int16_t>(sh, excluded, u, workers);
+  return answer<std::int32_t>(sh, excluded, u, workers);
 }
 
 }  // namespace vp

@@ -15,6 +15,10 @@
 //    (a view whose selection would lift the bound above k is excluded);
 //  - dead weight: faces with no selected and no free view stay uncovered;
 //    more than B of them ends the branch.
+// With `workers` > 1 the subtrees below the first levels are searched by
+// that many threads (TBB); the answer is the single thread's (the first
+// cover in depth-first order), and neither it nor the node count depends on
+// the threads' timing.
 // Tried and not kept (at most 5 % fewer nodes on knot and bunny sphere:100
 // at rcc 0.99, slower per node): a packing bound on faces with disjoint free
 // views, multipliers u + mu * area maximised over mu, and the critical
@@ -40,6 +44,6 @@ struct BnbAnswer {
 // `u`: multipliers by face (the root LP's duals) for the Lagrangian bound
 // at each node; empty for none.
 BnbAnswer partial_cover_bnb(const Problem& p, int k, const std::vector<ViewId>& excluded, const std::vector<double>& u,
-                            const Termination& term, Progress& progress);
+                            const Termination& term, Progress& progress, int workers = 1);
 
 }  // namespace vp

@@ -151,8 +151,8 @@ TEST(Exact, EqualsEnumerationOnRandomInstances) {
 }
 
 // The branch and bound's answer to "a cover of at most k views?" at every k
-// and several covers, with and without LP multipliers, equals enumeration's;
-// a cover it returns meets the target within k views. Faces seen by up to
+// and several covers, with and without LP multipliers, equals enumeration's,
+// with one worker or two; a cover it returns meets the target within k views. Faces seen by up to
 // six views, so that the bounds and both kinds of branch are exercised.
 TEST(PartialBnb, AnswersEqualEnumeration) {
   std::mt19937 rng(29);
@@ -187,6 +187,12 @@ TEST(PartialBnb, AnswersEqualEnumeration) {
           ASSERT_NE(a.kind, BnbAnswer::Kind::Stopped);
           EXPECT_EQ(a.kind == BnbAnswer::Kind::Cover, opt <= k)
               << "trial " << trial << " rcc " << rcc << " k " << k << " optimum " << opt << " duals " << !u.empty();
+          // Two workers give the single thread's answer, and the same
+          // node count on every run.
+          const BnbAnswer two = partial_cover_bnb(p, k, {}, u, term, progress, 2);
+          EXPECT_EQ(two.kind, a.kind) << "trial " << trial << " rcc " << rcc << " k " << k;
+          EXPECT_EQ(two.cover, a.cover) << "trial " << trial << " rcc " << rcc << " k " << k;
+          EXPECT_EQ(partial_cover_bnb(p, k, {}, u, term, progress, 2).nodes, two.nodes);
           if (a.kind != BnbAnswer::Kind::Cover) continue;
           EXPECT_LE(a.cover.size(), static_cast<std::size_t>(k));
           CoverState st(dense);
