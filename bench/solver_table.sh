@@ -28,8 +28,8 @@ for s in solvers:
         d = json.load(open(p))
         c = f"{len(d['selected'])}"
         if d.get("lower_bound") is not None: c += f" (bound {d['lower_bound']:.0f})"
-        b = d.get("best_during_training")
-        if b: c += f"; best in training {len(b['selected'])}"
+        for b in d.get("alternatives", []):
+            if b["name"] == "best_during_training": c += f"; best in training {len(b['selected'])}"
         if d["status"] not in ("feasible", "optimal", "time_limit"): c += f" [{d['status']}]"
         cells.append(c); times.append(f"{d['time_s']:.1f}")
     print(f"| {s} | {cells[0]} | {cells[1]} | {times[0]} / {times[1]} |")

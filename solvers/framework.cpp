@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "solution/verify.hpp"
@@ -202,6 +203,8 @@ void Progress::heartbeat(const std::string& comment) {
   if (verbose_ && term_.elapsed() - last_print_ >= kHeartbeatSeconds) print(comment);
 }
 
+void Progress::note(const std::string& comment) { print(comment); }
+
 void Progress::print(const std::string& comment) {
   if (!verbose_) return;
   last_print_ = term_.elapsed();
@@ -322,6 +325,18 @@ static void attach_certificate(const Instance& inst, double rcc, const std::vect
   sol.certificate = std::move(cert);
 }
 
+// The cost and the covered fraction of the coverable weight of `views`.
+static std::pair<double, double> cost_and_coverage(const Instance& inst, const std::vector<ViewId>& views) {
+  std::vector<char> covered(inst.num_faces(), 0);
+  double cost = 0, weight = 0;
+  for (ViewId v : views) {
+    cost += inst.view_cost[v.index()];
+    for (FaceId f : inst.faces_of(v))
+      if (!covered[f.index()]++) weight += inst.face_weight[f.index()];
+  }
+  return {cost, inst.coverable_weight() > 0 ? weight / inst.coverable_weight() : 1.0};
+}
+
 Solution run_solver(const Instance& inst, const std::string& label, const RunOptions& opt) {
   if (!(opt.rcc > 0 && opt.rcc <= 1)) throw InputError("", "", fmt::format("--rcc {} must be in (0, 1]", opt.rcc));
   if (!(opt.time_limit > 0)) throw InputError("", "", fmt::format("--time-limit {} must be > 0", opt.time_limit));
@@ -403,15 +418,12 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
     }
   }
   // Objective and coverage from the original instance, never from the solver.
-  std::vector<char> covered(inst.num_faces(), 0);
-  double cw = 0;
-  sol.objective = 0;
-  for (ViewId v : sol.selected) {
-    sol.objective += inst.view_cost[v.index()];
-    for (FaceId f : inst.faces_of(v))
-      if (!covered[f.index()]++) cw += inst.face_weight[f.index()];
+  std::tie(sol.objective, sol.coverage) = cost_and_coverage(inst, sol.selected);
+  for (AlternativeAnswer alt : r.alternatives) {
+    for (ViewId& v : alt.selected) v = red.original_view(v);
+    std::tie(alt.objective, alt.coverage) = cost_and_coverage(inst, alt.selected);
+    sol.alternatives.push_back(std::move(alt));
   }
-  sol.coverage = inst.coverable_weight() > 0 ? cw / inst.coverable_weight() : 1.0;
   if (sol.status != SolveStatus::Error && sol.status != SolveStatus::Infeasible && !sol.selected.empty()) {
     Verdict v = verify(inst, sol);
     if (!v.ok) {

@@ -121,6 +121,9 @@ class Progress {
   // kHeartbeatSeconds (verbose runs only): long searches are never silent.
   // Cheap enough to call every iteration.
   void heartbeat(const std::string& comment);
+  // A line now (verbose runs only) that leaves the trace alone: news of an
+  // alternative answer, which is not the answer the trace follows.
+  void note(const std::string& comment);
   static constexpr double kHeartbeatSeconds = 2.0;
   const std::vector<TracePoint>& trace() const { return trace_; }
   double best() const { return best_; }
@@ -145,6 +148,9 @@ struct SolverResult {
   // BoundCertificate); run_solver maps them to the original faces.
   std::vector<double> multipliers;
   std::string bound_proof;  // the search that proves lower_bound beyond L(u); "" when L(u) does
+  // Other answers (name, views, time found); run_solver computes their
+  // objective and coverage from the instance and verifies them.
+  std::vector<AlternativeAnswer> alternatives;
   nlohmann::json extra = nlohmann::json::object();
 };
 

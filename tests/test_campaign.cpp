@@ -628,12 +628,17 @@ TEST(Campaign, RlBestDuringTrainingIsVerifiedAndReported) {
     ASSERT_TRUE(r.contains("best_during_training")) << r.dump();
     EXPECT_TRUE(r["best_during_training"]["verified"].get<bool>());
     best = r["best_during_training"]["objective"].get<double>();
+    // Its own time, within the run's; the record's time to best is the plan's.
+    EXPECT_GT(r["best_during_training"]["time_s"].get<double>(), 0);
+    EXPECT_LE(r["best_during_training"]["time_s"].get<double>(), r["time_s"].get<double>());
   }
   EXPECT_GT(best, 0);
   EXPECT_LE(best, greedy);  // Kaba: at least as good as greedy
   ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"),
             0);
-  EXPECT_NE(test::read_text(d / "rep" / "report.md").find("| rl-sarsa (best in training) |"), std::string::npos);
+  const std::string md = test::read_text(d / "rep" / "report.md");
+  EXPECT_NE(md.find("| rl-sarsa (best in training) |"), std::string::npos);
+  EXPECT_EQ(md.find("nan"), std::string::npos) << md;
 }
 
 }  // namespace

@@ -139,6 +139,35 @@ std::size_t best_sequence_length(const Instance& inst, const std::vector<double>
   return best;
 }
 
+// The agent's best in training: the one alternative answer of its solution.
+const AlternativeAnswer& training_best(const Solution& s) {
+  static const AlternativeAnswer none{};
+  EXPECT_EQ(s.alternatives.size(), 1u) << s.solver;
+  if (s.alternatives.empty()) return none;
+  EXPECT_EQ(s.alternatives[0].name, "best_during_training");
+  return s.alternatives[0];
+}
+
+// The answer's trace is the plan's: its last point is the plan's objective,
+// found when planning ended, and the best in training carries its own time.
+TEST(RlAgents, TraceFollowsThePlanAndTheTrainingBestHasItsTime) {
+  Instance inst = shipped("knot-small-sphere40.vpi");
+  for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
+    Solution s = run(inst, agent, {"episodes=300"});
+    ASSERT_TRUE(verify(inst, s).ok) << agent;
+    ASSERT_FALSE(s.trace.empty()) << agent;
+    EXPECT_DOUBLE_EQ(s.trace.back().objective, s.objective) << agent;
+    for (const TracePoint& tp : s.trace) EXPECT_GE(tp.objective, s.objective - 1e-9) << agent;
+    const AlternativeAnswer& b = training_best(s);
+    EXPECT_GT(b.time_s, 0) << agent;
+    EXPECT_LE(b.time_s, s.time_s) << agent;
+    // A claim the verifier rejects makes the file invalid.
+    Solution forged = s;
+    forged.alternatives[0].objective -= 1;
+    EXPECT_FALSE(verify(inst, forged).ok) << agent;
+  }
+}
+
 TEST(RlAgents, PlansReachTheBestLambdaSequenceAndNeverLoseToGreedy) {
   Instance inst = shipped("cube-sphere12.vpi");
   std::size_t best = best_sequence_length(inst, {0, 1}, 1.0);
@@ -147,9 +176,8 @@ TEST(RlAgents, PlansReachTheBestLambdaSequenceAndNeverLoseToGreedy) {
     Solution s = run(inst, agent, {"episodes=3000"});
     ASSERT_TRUE(verify(inst, s).ok) << agent;
     EXPECT_EQ(s.extra["training"]["plan_length"].get<std::size_t>(), best) << agent;
-    const auto& b = s.extra["best_during_training"];
-    ASSERT_TRUE(b.is_object()) << agent;
-    EXPECT_LE(b["objective"].get<double>(), greedy.objective) << agent;
+    const AlternativeAnswer& b = training_best(s);
+    EXPECT_LE(b.objective, greedy.objective) << agent;
     EXPECT_EQ(s.extra["learning_curve"]["points"].size(), 200u) << agent;
   }
 }
@@ -161,8 +189,7 @@ TEST(RlAgents, BestDuringTrainingNeverWorseThanGreedyOnTheKnot) {
     for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
       Solution s = run(inst, agent, {"episodes=500"}, rcc);
       EXPECT_TRUE(verify(inst, s).ok) << agent;
-      EXPECT_LE(s.extra["best_during_training"]["objective"].get<double>(), greedy.objective)
-          << agent << " rcc " << rcc;
+      EXPECT_LE(training_best(s).objective, greedy.objective) << agent << " rcc " << rcc;
     }
   }
 }
@@ -185,7 +212,7 @@ TEST(RlAgents, DemonstrationAndTrainingTargetAreParameters) {
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       Solution s = run(inst, agent, {"episodes=1", "demo_episode=false"}, 1.0, seed);
       ASSERT_TRUE(verify(inst, s).ok) << agent;
-      other_answer |= s.extra["best_during_training"] != demo.extra["best_during_training"];
+      other_answer |= training_best(s).selected != training_best(demo).selected;
     }
     EXPECT_TRUE(other_answer) << agent;
     // train_rcc equal to the run's rcc is the default; trained at 1.0, the

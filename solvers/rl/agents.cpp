@@ -241,16 +241,6 @@ std::uint64_t episode_seed(std::uint64_t seed, std::int64_t episode) {
   return x ^ (x >> 31);
 }
 
-nlohmann::json answer_json(const Instance& inst, const std::vector<ViewId>& sel) {
-  CoverState s(inst);
-  for (ViewId v : sel) s.select(v);
-  nlohmann::json ids = nlohmann::json::array();
-  for (ViewId v : sel) ids.push_back(v.value());
-  return {{"selected", ids},
-          {"objective", s.cost()},
-          {"coverage", inst.coverable_weight() > 0 ? s.covered() / inst.coverable_weight() : 1.0}};
-}
-
 // Greedy's first view (most area per cost), where the demonstration episode starts.
 std::int32_t greedy_first_view(const Instance& inst) {
   std::int32_t first = 0;
@@ -298,8 +288,9 @@ class TrainingBest {
     return {state_.order(), state_.covered() >= p_.required};
   }
 
-  // Offers an episode's views; true when they are the best answer so far.
-  bool offer(const std::vector<std::int32_t>& seq) {
+  // Offers an episode's views, met at time_s; true when they are the best
+  // answer so far.
+  bool offer(const std::vector<std::int32_t>& seq, double time_s) {
     Fnv1a h;
     h.bytes(seq.data(), seq.size() * sizeof(seq[0]));
     if (!seen_.insert(h.digest()).second) return false;
@@ -309,11 +300,13 @@ class TrainingBest {
     if (!ok || cost >= cost_) return false;
     cost_ = cost;
     best_ = sel;
+    time_s_ = time_s;
     return true;
   }
 
   const std::vector<ViewId>& best() const { return best_; }
   double cost() const { return cost_; }
+  double time_s() const { return time_s_; }
 
  private:
   const Problem& p_;
@@ -322,6 +315,7 @@ class TrainingBest {
   std::unordered_set<std::uint64_t> seen_;
   std::vector<ViewId> best_;
   double cost_ = std::numeric_limits<double>::infinity();
+  double time_s_ = 0;
 };
 
 // Kaba Fig. 6 as data: the mean views per episode over blocks of
@@ -412,7 +406,8 @@ class RlSolver final : public Solver {
       write_file_atomic(p.save_model, [&](std::ostream& out) { out << text; });
     }
     r.extra["learning_curve"] = {{"columns", {"episode", "mean_views"}}, {"points", curve.points()}};
-    r.extra["best_during_training"] = best.best().empty() ? nlohmann::json(nullptr) : answer_json(inst, best.best());
+    if (!best.best().empty())
+      r.alternatives.push_back({.name = "best_during_training", .selected = best.best(), .time_s = best.time_s()});
     r.extra["training"] = {{"episodes", done},
                            {"episodes_total", agent.episodes_trained()},
                            {"nbv_cache_states", env.cache_size()},
@@ -464,7 +459,10 @@ class RlSolver final : public Solver {
       agent.count_episode();
       ++done;
       slowest_episode = std::max(slowest_episode, term.elapsed() - episode_start);
-      if (best.offer(env.active())) progress.improved(best.cost(), fmt::format("training episode {}", e));
+      // The trace follows the answer, the policy's plan; the training best
+      // is an alternative answer with its own time.
+      if (best.offer(env.active(), term.elapsed()))
+        progress.note(fmt::format("best in training {} (episode {})", best.cost(), e));
       curve.add(e, views, done);
       if (tty && std::chrono::steady_clock::now() - last_print > std::chrono::seconds(2)) {
         last_print = std::chrono::steady_clock::now();

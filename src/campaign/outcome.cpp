@@ -120,18 +120,15 @@ bool classify_exit(json& rec, const Campaign& c, const RunExit& e, const std::st
 
 namespace {
 
-// The RL agents' anytime answer (Kaba: "at least as good as greedy"),
-// verified like the plan.
-json verified_training_best(const Instance& inst, const Solution& sol) {
-  const json& best = sol.extra["best_during_training"];
-  Solution bt = sol;
-  bt.selected.clear();
-  bt.objective = best.value("objective", 0.0);  // the claims the verifier checks
-  bt.coverage = best.value("coverage", 0.0);
-  for (const auto& v : best.value("selected", json::array()))
-    if (v.is_number_integer()) bt.selected.push_back(ViewId(v.get<std::int32_t>()));
-  const Verdict bv = verify(inst, bt);
-  return {{"objective", bv.objective}, {"views", bt.selected.size()}, {"coverage", bv.coverage}, {"verified", bv.ok}};
+// An alternative answer (the RL agents' best in training: Kaba's "at least
+// as good as greedy"), verified like the answer, with its own time.
+json verified_alternative(const Instance& inst, const Solution& sol, const AlternativeAnswer& alt) {
+  const Verdict v = verify_alternative(inst, sol, alt);
+  return {{"objective", v.objective},
+          {"views", alt.selected.size()},
+          {"coverage", v.coverage},
+          {"time_s", alt.time_s},
+          {"verified", v.ok}};
 }
 
 // Time of the first trace point as good as the verified objective.
@@ -157,8 +154,7 @@ void add_verified_answer(json& rec, const Instance& inst, const Solution& sol, c
   rec["views"] = sol.selected.size();
   rec["coverage"] = v.coverage;
   rec["time_to_best_s"] = time_to_best(sol, v.objective);
-  if (sol.extra.contains("best_during_training") && sol.extra["best_during_training"].is_object())
-    rec["best_during_training"] = verified_training_best(inst, sol);
+  for (const AlternativeAnswer& alt : sol.alternatives) rec[alt.name] = verified_alternative(inst, sol, alt);
   std::string st = to_string(sol.status);
   std::transform(st.begin(), st.end(), st.begin(), [](unsigned char ch) { return std::toupper(ch); });
   rec["status"] = st;

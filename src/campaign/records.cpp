@@ -53,7 +53,8 @@ void check_record(const json& j, const std::string& path, std::size_t line) {
     const json& b = j["best_during_training"];
     if (!b.is_object() || !b.contains("objective") || !b["objective"].is_number() || !b.contains("verified") ||
         !b["verified"].is_boolean())
-      bad("best_during_training", "expected {objective, views, coverage, verified}");
+      bad("best_during_training", "expected {objective, views, coverage, time_s, verified}");
+    if (b.contains("time_s") && !b["time_s"].is_number()) bad("best_during_training", "time_s: expected a number");
   }
   if (j.contains("tour") && !j["tour"].is_null()) {
     const json& t = j["tour"];

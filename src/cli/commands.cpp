@@ -287,6 +287,9 @@ int verify(const VerifyArgs& a) {
       fmt::print("OK: {} views, objective {}, coverage {:.6f} (rcc {}), solver {}\n", sol.selected.size(), v.objective,
                  v.coverage, sol.rcc, sol.solver);
       if (sol.lower_bound) fmt::print("    lower bound {}: {}\n", *sol.lower_bound, v.bound_note);
+      for (const AlternativeAnswer& alt : sol.alternatives)
+        fmt::print("    and {}: {} views, objective {}, coverage {:.6f}\n", alt.name, alt.selected.size(),
+                   alt.objective, alt.coverage);
     } else
       for (const auto& p : v.problems) fmt::print("FAIL: {}: {}\n", a.solution, p);
   }

@@ -139,6 +139,9 @@ int solve(const SolveArgs& a) {
       fmt::print(stderr, "{}: status {}, {} views, objective {}, coverage {:.6f}, lower bound {}, {:.3f} s -> {}\n",
                  sol.solver, to_string(sol.status), sol.selected.size(), sol.objective, sol.coverage, lb, seconds,
                  a.output);
+      for (const AlternativeAnswer& alt : sol.alternatives)
+        fmt::print(stderr, "  and {}: {} views, objective {}, coverage {:.6f}, found at {:.3f} s\n", alt.name,
+                   alt.selected.size(), alt.objective, alt.coverage, alt.time_s);
       if (sol.extra.contains("verification"))
         for (const auto& p : sol.extra["verification"])
           fmt::print(stderr, "verification failed: {}\n", p.get<std::string>());

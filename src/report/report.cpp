@@ -84,9 +84,11 @@ void add_training_best(Table& t, const json& r, const std::string& inst, const s
   t.labels.add(bl);
   t.solver_of[bl] = r.value("solver", label);
   Cell& b = t.cells[{inst, bl, rcc}];
-  b.objective.push_back(r["best_during_training"]["objective"].get<double>());
+  const json& best = r["best_during_training"];
+  b.objective.push_back(best["objective"].get<double>());
   b.time_s.push_back(r["time_s"].is_number() ? r["time_s"].get<double>() : 0.0);
-  b.time_to_best.push_back(NAN);
+  // Records before the alternative carried its time give the run's.
+  b.time_to_best.push_back(best.value("time_s", b.time_s.back()));
 }
 
 void add_reference(Table& t, const json& r) {
@@ -422,7 +424,7 @@ std::string runs_csv(const std::vector<json>& recs) {
   };
   std::string csv;
   for (const char* k : kScalars) csv += std::string(k) + ",";
-  csv += "params,training_best_objective,training_best_views\n";
+  csv += "params,training_best_objective,training_best_views,training_best_time_s\n";
   for (const auto& r : recs) {
     for (const char* k : kScalars) csv += cell(r, k) + ",";
     std::string params;
@@ -430,7 +432,8 @@ std::string runs_csv(const std::vector<json>& recs) {
     for (const auto& [k, v] : given.items())
       params += (params.empty() ? "" : ";") + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
     const json best = r.value("best_during_training", json::object());
-    csv += fmt::format("{},{},{}\n", csv_field(params), cell(best, "objective"), cell(best, "views"));
+    csv += fmt::format("{},{},{},{}\n", csv_field(params), cell(best, "objective"), cell(best, "views"),
+                       cell(best, "time_s"));
   }
   return csv;
 }

@@ -41,6 +41,12 @@ SolveStatus parse_solve_status(const std::string& s) {
 
 static nlohmann::json num_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+static nlohmann::json view_ids(const std::vector<ViewId>& views) {
+  auto a = nlohmann::json::array();
+  for (ViewId v : views) a.push_back(v.value());
+  return a;
+}
+
 nlohmann::json to_json(const Solution& s) {
   nlohmann::json j;
   j["format"] = kFormat;
@@ -50,9 +56,7 @@ nlohmann::json to_json(const Solution& s) {
   j["params"] = s.params;
   j["seed"] = s.seed;
   j["status"] = to_string(s.status);
-  auto sel = nlohmann::json::array();
-  for (ViewId v : s.selected) sel.push_back(v.value());
-  j["selected"] = sel;
+  j["selected"] = view_ids(s.selected);
   j["objective"] = s.objective;
   j["coverage"] = s.coverage;
   j["rcc"] = s.rcc;
@@ -69,6 +73,16 @@ nlohmann::json to_json(const Solution& s) {
     tr.push_back(
         {num_or_null(p.time_s), num_or_null(p.objective), p.bound ? num_or_null(*p.bound) : nlohmann::json(nullptr)});
   j["trace"] = tr;
+  if (!s.alternatives.empty()) {
+    auto alts = nlohmann::json::array();
+    for (const auto& a : s.alternatives)
+      alts.push_back({{"name", a.name},
+                      {"selected", view_ids(a.selected)},
+                      {"objective", a.objective},
+                      {"coverage", a.coverage},
+                      {"time_s", a.time_s}});
+    j["alternatives"] = alts;
+  }
   for (const auto& [k, v] : s.extra.items()) j[k] = v;
   return j;
 }
@@ -76,6 +90,7 @@ nlohmann::json to_json(const Solution& s) {
 void drop_measurements(Solution& s) {
   s.time_s = 0;
   for (auto& p : s.trace) p.time_s = 0;
+  for (auto& a : s.alternatives) a.time_s = 0;
   s.extra.erase("timing");
 }
 
@@ -102,6 +117,45 @@ static BoundCertificate certificate_from_json(const nlohmann::json& c, const Bad
     cert.multipliers.emplace_back(FaceId(static_cast<std::int32_t>(f)), u);
   }
   return cert;
+}
+
+template <class Bad>
+static std::vector<ViewId> view_ids_from_json(const nlohmann::json& sel, const std::string& field, const Bad& bad) {
+  if (!sel.is_array()) bad(field, "must be an array of view ids");
+  std::vector<ViewId> views;
+  for (std::size_t i = 0; i < sel.size(); ++i) {
+    if (!sel[i].is_number_integer()) bad(field, fmt::format("entry {} is not an integer", i));
+    auto v = sel[i].get<std::int64_t>();
+    if (v < 0 || v > std::numeric_limits<std::int32_t>::max())
+      bad(field, fmt::format("entry {} ({}) is not a valid view id", i, v));
+    views.push_back(ViewId(static_cast<std::int32_t>(v)));
+  }
+  return views;
+}
+
+template <class Bad>
+static std::vector<AlternativeAnswer> alternatives_from_json(const nlohmann::json& alts, const Bad& bad) {
+  if (!alts.is_array()) bad("alternatives", "must be an array");
+  std::vector<AlternativeAnswer> out;
+  for (std::size_t i = 0; i < alts.size(); ++i) {
+    const std::string field = fmt::format("alternatives[{}]", i);
+    const auto& a = alts[i];
+    if (!a.is_object()) bad(field, "must be an object");
+    AlternativeAnswer alt;
+    if (!a.contains("name") || !a["name"].is_string()) bad(field + ".name", "must be a string");
+    alt.name = a["name"].get<std::string>();
+    alt.selected =
+        view_ids_from_json(a.contains("selected") ? a["selected"] : nlohmann::json(), field + ".selected", bad);
+    const std::pair<const char*, double*> numbers[] = {
+        {"objective", &alt.objective}, {"coverage", &alt.coverage}, {"time_s", &alt.time_s}};
+    for (const auto& [key, value] : numbers) {
+      const nlohmann::json& x = a.contains(key) ? a[key] : nlohmann::json();
+      if (!x.is_number() || !std::isfinite(x.template get<double>())) bad(field + "." + key, "must be a finite number");
+      *value = x.template get<double>();
+    }
+    out.push_back(std::move(alt));
+  }
+  return out;
 }
 
 Solution solution_from_json(const nlohmann::json& j, const std::string& src) {
@@ -141,15 +195,7 @@ Solution solution_from_json(const nlohmann::json& j, const std::string& src) {
   } catch (const InputError& e) {
     bad("status", e.reason());
   }
-  const auto& sel = need("selected");
-  if (!sel.is_array()) bad("selected", "must be an array of view ids");
-  for (std::size_t i = 0; i < sel.size(); ++i) {
-    if (!sel[i].is_number_integer()) bad("selected", fmt::format("entry {} is not an integer", i));
-    auto v = sel[i].get<std::int64_t>();
-    if (v < 0 || v > std::numeric_limits<std::int32_t>::max())
-      bad("selected", fmt::format("entry {} ({}) is not a valid view id", i, v));
-    s.selected.push_back(ViewId(static_cast<std::int32_t>(v)));
-  }
+  s.selected = view_ids_from_json(need("selected"), "selected", bad);
   s.objective = num("objective");
   s.coverage = num("coverage");
   s.rcc = num("rcc");
@@ -164,12 +210,13 @@ Solution solution_from_json(const nlohmann::json& j, const std::string& src) {
     if (!j["bound_proof"].is_string()) bad("bound_proof", "must be a string");
     s.bound_proof = j["bound_proof"].get<std::string>();
   }
-  static const char* known[] = {"format",     "instance", "instance_fingerprint",
-                                "solver",     "params",   "seed",
-                                "status",     "selected", "objective",
-                                "coverage",   "rcc",      "lower_bound",
-                                "time_s",     "trace",    "bound_certificate",
-                                "bound_proof"};
+  if (j.contains("alternatives")) s.alternatives = alternatives_from_json(j["alternatives"], bad);
+  static const char* known[] = {"format",      "instance",    "instance_fingerprint",
+                                "solver",      "params",      "seed",
+                                "status",      "selected",    "objective",
+                                "coverage",    "rcc",         "lower_bound",
+                                "time_s",      "trace",       "bound_certificate",
+                                "bound_proof", "alternatives"};
   for (const auto& [k, v] : j.items())
     if (std::find(std::begin(known), std::end(known), k) == std::end(known)) s.extra[k] = v;
   if (j.contains("trace") && j["trace"].is_array())

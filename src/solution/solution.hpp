@@ -37,6 +37,17 @@ struct BoundCertificate {
   double value = 0;  // L(u) as the solver computed it (before rounding)
 };
 
+// Another answer of the same run, verified like `selected` but kept apart
+// from it: the RL agents' best cover met during training (Kaba et al. 2017,
+// the anytime answer beside the policy's plan), with the time it was found.
+struct AlternativeAnswer {
+  std::string name;  // "best_during_training"
+  std::vector<ViewId> selected;
+  double objective = 0;  // the claims the verifier checks, as for the answer
+  double coverage = 0;
+  double time_s = 0;  // when the solver found it
+};
+
 struct Solution {
   std::string instance;  // instance name or path
   std::string instance_fingerprint;
@@ -55,8 +66,9 @@ struct Solution {
   // "branch-and-cut (CBC)"); such proofs are re-proved in the tests.
   std::string bound_proof;
   double time_s = 0;
-  std::vector<TracePoint> trace;
-  nlohmann::json extra = nlohmann::json::object();  // solver-specific fields (e.g. best_during_training)
+  std::vector<TracePoint> trace;  // of `selected` only
+  std::vector<AlternativeAnswer> alternatives;
+  nlohmann::json extra = nlohmann::json::object();  // solver-specific fields (e.g. learning_curve)
 };
 
 nlohmann::json to_json(const Solution& s);
@@ -65,7 +77,7 @@ void write_solution(const Solution& s, const std::string& path);
 Solution read_solution(const std::string& path);
 
 // Zeroes what measures the run rather than the answer: time_s, the trace's
-// times and the solver's `timing` object (docs/formats.md). Two runs with the
+// and the alternatives' times and the solver's `timing` object (docs/formats.md). Two runs with the
 // same seed and an iteration (not time) limit then write byte-identical files.
 void drop_measurements(Solution& s);
 

@@ -129,8 +129,23 @@ Verdict verify(const Instance& inst, const Solution& sol) {
   } else {
     problem(fmt::format("status is {}: no solution to verify", to_string(sol.status)));
   }
+  for (const AlternativeAnswer& alt : sol.alternatives)
+    for (const std::string& why : verify_alternative(inst, sol, alt).problems)
+      problem(fmt::format("alternative answer '{}': {}", alt.name, why));
   v.ok = v.problems.empty();
   return v;
+}
+
+Verdict verify_alternative(const Instance& inst, const Solution& sol, const AlternativeAnswer& alt) {
+  Solution as = sol;
+  as.status = SolveStatus::Feasible;
+  as.selected = alt.selected;
+  as.objective = alt.objective;
+  as.coverage = alt.coverage;
+  as.lower_bound.reset();
+  as.certificate.reset();
+  as.alternatives.clear();
+  return verify(inst, as);
 }
 
 }  // namespace vp

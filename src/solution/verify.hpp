@@ -33,6 +33,12 @@ bool meets_target(double covered_weight, double coverable_weight, double rcc);
 // (solution.hpp, BoundCertificate), before rounding. Any u gives a valid bound.
 double lagrangian_bound(const Instance& inst, double rcc, const std::vector<double>& u);
 
+// The answer, its bound, and every alternative answer (a problem of one is
+// a problem of the file, named by the alternative).
 Verdict verify(const Instance& inst, const Solution& sol);
+
+// One alternative answer of `sol`, verified as an answer of its own (target,
+// objective and coverage claims; no bound).
+Verdict verify_alternative(const Instance& inst, const Solution& sol, const AlternativeAnswer& alt);
 
 }  // namespace vp
