@@ -260,11 +260,35 @@ TEST(Campaign, TinyCampaignEndToEnd) {
     EXPECT_EQ(cells(row), cells(header)) << row;
   }
   EXPECT_EQ(rows, 8u);
-  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-    EXPECT_TRUE(fs::exists(d / "rep" / "plots" / "views-rcc1.png"));
-    EXPECT_GT(fs::file_size(d / "rep" / "plots" / "views-rcc1.png"), 1000u);
-  } else {
-    EXPECT_TRUE(fs::exists(d / "rep" / "plots" / "views-rcc1.gp"));
+  // The header says what the results are of; cells over seeds carry the
+  // spread; the paired test against greedy is there.
+  for (const char* row : {"| commit | ", "| host | ", "| time limit, s | ", "| seed | ", "Paired sign test against greedy",
+                          "| annealing | 4 |"})
+    EXPECT_NE(md.find(row), std::string::npos) << row << " in\n" << md;
+  EXPECT_EQ(md.find("| machine | unknown |"), std::string::npos) << md;
+  EXPECT_NE(md.find(" ± "), std::string::npos) << md;
+  // The performance profile: from (1, 0), ratios >= 1, fractions in [0, 1].
+  std::istringstream profile(read_text(d / "rep" / "plots" / "profile-objective.dat"));
+  int points = 0;
+  for (std::string line; std::getline(profile, line);) {
+    std::istringstream l(line);
+    double tau = 0, fraction = 0;
+    if (line.empty() || line[0] == '#' || !(l >> tau >> fraction)) continue;
+    ++points;
+    EXPECT_GE(tau, 1.0) << line;
+    EXPECT_GE(fraction, 0.0) << line;
+    EXPECT_LE(fraction, 1.0) << line;
+  }
+  EXPECT_GT(points, 4);
+  const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  for (const char* plot : {"gap-rcc1", "box-gap-rcc1", "profile-objective"}) {
+    EXPECT_TRUE(fs::exists(d / "rep" / "plots" / (std::string(plot) + ".gp"))) << plot;
+    if (!gnuplot) continue;
+    for (const char* ext : {".png", ".svg"}) {
+      const fs::path f = d / "rep" / "plots" / (std::string(plot) + ext);
+      ASSERT_TRUE(fs::exists(f)) << f;
+      EXPECT_GT(fs::file_size(f), 1000u) << f;
+    }
   }
 }
 

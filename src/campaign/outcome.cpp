@@ -53,6 +53,7 @@ json new_record(const Campaign& c, const Run& r, const RecordContext& ctx, const
               {"wall_s", e.wall_s},
               {"memory_peak_mb", e.peak_mb},
               {"host", ctx.host},
+              {"machine", ctx.machine},
               {"vpbench_version", ctx.version},
               {"commit", ctx.commit},
               {"started", nullptr},
@@ -172,6 +173,7 @@ void scrub_execution_fields(json& rec) {
   for (const char* k : {"time_s", "time_to_best_s", "wall_s", "memory_peak_mb"})
     if (!rec[k].is_null()) rec[k] = 0;
   rec["host"] = "";
+  rec["machine"] = "";
   rec["started"] = "";
   if (rec.contains("tour") && rec["tour"].contains("planning_s")) rec["tour"]["planning_s"] = 0;
 }

@@ -23,6 +23,7 @@ struct RunExit {
 // Where a record's run executed.
 struct RecordContext {
   std::string host, version, commit;
+  std::string machine;  // CPU model and core count, for the report's header
 };
 
 // The record with every field present, status ERROR, nothing verified yet.

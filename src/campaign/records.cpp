@@ -32,7 +32,7 @@ void check_record(const json& j, const std::string& path, std::size_t line) {
                         "coverage", "lower_bound", "time_s", "time_to_best_s", "wall_s", "solution"})
     if (!j.contains(k)) bad(k, "missing");
   for (const char* k : {"run_id", "campaign", "campaign_hash", "instance", "instance_key", "solver", "label", "status",
-                        "commit", "vpbench_version", "host", "message", "bound_proof"})
+                        "commit", "vpbench_version", "host", "machine", "message", "bound_proof"})
     if (j.contains(k) && !j[k].is_string()) bad(k, "expected a string");
   for (const char* k : {"instance_fingerprint", "started", "solution", "log"})
     if (j.contains(k) && !j[k].is_string() && !j[k].is_null()) bad(k, "expected a string or null");
@@ -209,7 +209,8 @@ void write_records(const std::vector<json>& records, const std::string& path) {
 
 json outcome_fields(const json& record) {
   json o = record;
-  for (const char* k : {"time_s", "time_to_best_s", "wall_s", "memory_peak_mb", "host", "started", "log"}) o.erase(k);
+  for (const char* k : {"time_s", "time_to_best_s", "wall_s", "memory_peak_mb", "host", "machine", "started", "log"})
+    o.erase(k);
   if (o.contains("tour") && o["tour"].is_object()) o["tour"].erase("planning_s");
   return o;
 }

@@ -46,6 +46,17 @@ std::string host_name() {
   return buf;
 }
 
+// "CPU model, N cores" from /proc/cpuinfo (Linux), else the core count.
+std::string machine_text() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model;
+  while (model.empty() && std::getline(in, line))
+    if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos)
+      model = line.substr(line.find(':') + 2);
+  const unsigned cores = std::thread::hardware_concurrency();
+  return fmt::format("{}{} cores", model.empty() ? "" : model + ", ", cores);
+}
+
 std::string clock_text(double s) {
   auto t = static_cast<long>(std::lround(std::max(0.0, s)));
   return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
@@ -307,7 +318,7 @@ class Scheduler {
         pending_(std::move(pending)),
         failed_(std::move(failed)),
         sharded_(sharded),
-        ctx_{host_name(), opt.version, opt.commit} {
+        ctx_{host_name(), opt.version, opt.commit, machine_text()} {
     for (const auto& r : pending_) remaining_[r.instance]++;
   }
 

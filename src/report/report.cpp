@@ -54,6 +54,14 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? NAN : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+double stdev(const std::vector<double>& v) {
+  if (v.size() < 2) return NAN;
+  const double m = mean(v);
+  double ss = 0;
+  for (double x : v) ss += (x - m) * (x - m);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
 double best_of(const Cell& c) {
   return c.objective.empty() ? NAN : *std::min_element(c.objective.begin(), c.objective.end());
 }
@@ -246,23 +254,27 @@ std::string solver_table(const Table& t, const std::string& title, const CellTex
   return s + "\n";
 }
 
-// Kaba Table 1's cell: best / mean views over seeds, and the failed runs.
+// Kaba Table 1's cell: best / mean ± sd of the views over seeds, and the
+// failed runs.
 std::string views_cell(const Cell& c) {
   std::string cell;
   if (!c.objective.empty())
-    cell = c.objective.size() > 1 ? fmt::format("{} / {:.2f}", num(best_of(c)), mean(c.objective)) : num(best_of(c));
+    cell = c.objective.size() > 1
+               ? fmt::format("{} / {:.2f} ± {:.2f}", num(best_of(c)), mean(c.objective), stdev(c.objective))
+               : num(best_of(c));
   if (!c.failures.empty()) cell += fmt::format("{}({}×{})", cell.empty() ? "" : " ", c.failures.size(), c.failures[0]);
   return cell;
 }
 
 std::string table1_csv_row(const Table& t, double rcc, const std::string& i, const std::string& l, const Cell& c) {
   const double best = best_of(c);
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", rcc, csv_field(i), csv_field(l), t.solver_of.at(l),
-                     std::max(c.records.size(), c.objective.size()), c.objective.size(),
-                     std::isnan(best) ? "" : num(best),
-                     c.objective.empty() ? "" : fmt::format("{:.4f}", mean(c.objective)),
-                     c.time_s.empty() ? "" : fmt::format("{:.4f}", mean(c.time_s)),
-                     c.time_to_best.empty() ? "" : fmt::format("{:.4f}", mean(c.time_to_best)), c.failures.size());
+  const double sd = stdev(c.objective);
+  return fmt::format(
+      "{},{},{},{},{},{},{},{},{},{},{},{}\n", rcc, csv_field(i), csv_field(l), t.solver_of.at(l),
+      std::max(c.records.size(), c.objective.size()), c.objective.size(), std::isnan(best) ? "" : num(best),
+      c.objective.empty() ? "" : fmt::format("{:.4f}", mean(c.objective)),
+      std::isnan(sd) ? "" : fmt::format("{:.4f}", sd), c.time_s.empty() ? "" : fmt::format("{:.4f}", mean(c.time_s)),
+      c.time_to_best.empty() ? "" : fmt::format("{:.4f}", mean(c.time_to_best)), c.failures.size());
 }
 
 std::string optimum_row(const Table& t, double rcc) {
@@ -438,6 +450,73 @@ std::string runs_csv(const std::vector<json>& recs) {
   return csv;
 }
 
+// The distinct values of a record field, with how many records hold each.
+std::string distinct(const std::vector<json>& recs, const char* key) {
+  std::map<std::string, int> n;
+  for (const auto& r : recs)
+    if (r.contains(key) && !r[key].is_null()) ++n[r[key].is_string() ? r[key].get<std::string>() : r[key].dump()];
+  std::string s;
+  for (const auto& [v, c] : n) s += fmt::format("{}{} ({})", s.empty() ? "" : ", ", v.empty() ? "unknown" : v, c);
+  return s.empty() ? "unknown" : s;
+}
+
+// What the results are of: campaign, commits, machines, limits and seeds.
+std::string header_section(const Table& t, const std::string& results) {
+  std::string md = fmt::format("# vpbench report: campaign '{}'\n\n{} records from `{}`.\n\n",
+                               t.records.front().value("campaign", "?"), t.records.size(), results);
+  md += "| | values (records) |\n|---|---|\n";
+  md += "| commit | " + distinct(t.records, "commit") + " |\n";
+  md += "| host | " + distinct(t.records, "host") + " |\n";
+  md += "| machine | " + distinct(t.records, "machine") + " |\n";
+  md += "| time limit, s | " + distinct(t.records, "time_limit") + " |\n";
+  md += "| seed | " + distinct(t.records, "seed") + " |\n\n";
+  return md;
+}
+
+// P(X >= k) for X ~ Binomial(n, 1/2).
+double binomial_tail(int k, int n) {
+  double p = 0;
+  for (int x = std::max(k, 0); x <= n; ++x)
+    p += std::exp(std::lgamma(n + 1.0) - std::lgamma(x + 1.0) - std::lgamma(n - x + 1.0) - n * std::log(2.0));
+  return std::min(1.0, p);
+}
+
+// A paired sign test of every solver against greedy: each answered run of
+// the solver (instances x rcc x seeds) against greedy's answer on the same
+// instance and rcc; ties dropped. One-sided p-values for "fewer views than
+// greedy" and "more views than greedy" (runs of one instance over seeds are
+// not independent, so the p-values are indicative).
+std::string sign_test_section(const Table& t) {
+  auto greedy = std::find_if(t.labels.items.begin(), t.labels.items.end(),
+                             [&](const std::string& l) { return t.solver_of.at(l) == "greedy"; });
+  if (greedy == t.labels.items.end()) return "";
+  std::string md = fmt::format(
+      "## Paired sign test against {}\n\nEvery answered run (instance × rcc × seed) against {}'s answer on the "
+      "same instance and rcc; ties are dropped. p(fewer) is the one-sided p-value of \"uses fewer views than "
+      "{}\", p(more) of \"uses more\". Runs of one instance over seeds are not independent: the p-values are "
+      "indicative.\n\n| solver | runs | fewer | ties | more | p(fewer) | p(more) "
+      "|\n|---|---:|---:|---:|---:|---:|---:|\n",
+      *greedy, *greedy, *greedy);
+  for (const auto& l : t.labels.items) {
+    if (l == *greedy) continue;
+    int fewer = 0, more = 0, ties = 0;
+    for (const auto& [key, c] : t.cells) {
+      const auto& [i, label, rcc] = key;
+      const Cell* g = t.cell(i, *greedy, rcc);
+      if (label != l || !g || g->objective.empty()) continue;
+      const double base = best_of(*g);
+      for (double v : c.objective) {
+        const bool same = std::fabs(v - base) <= 1e-9 * std::max(1.0, std::fabs(base));
+        (same ? ties : v < base ? fewer : more) += 1;
+      }
+    }
+    if (fewer + more + ties == 0) continue;
+    md += fmt::format("| {} | {} | {} | {} | {} | {:.3g} | {:.3g} |\n", l, fewer + more + ties, fewer, ties, more,
+                      binomial_tail(fewer, fewer + more), binomial_tail(more, fewer + more));
+  }
+  return md + "\n";
+}
+
 }  // namespace
 
 ReportSummary write_report(const ReportOptions& opt) {
@@ -450,15 +529,15 @@ ReportSummary write_report(const ReportOptions& opt) {
   Output out{opt.output_dir, sum};
   const Table t = collect(std::move(recs));
 
-  std::string md = fmt::format("# vpbench report: campaign '{}'\n\n{} records from `{}` (vpbench {}).\n\n",
-                               t.records.front().value("campaign", "?"), t.records.size(), opt.results,
-                               t.records.front().value("commit", "?"));
+  std::string md = header_section(t, opt.results);
   md +=
-      "Cells give the views used (objective) as *best / mean* over seeds; a single number when one run "
+      "Cells give the views used (objective) as *best / mean ± sd* over seeds; a single number when one run "
       "(deterministic solvers run once). Every answer was re-checked by the independent verifier; failed runs show "
       "their status.\n\n";
-  std::string table1 = "rcc,instance,label,solver,runs,answered,best,mean,mean_time_s,mean_time_to_best_s,failures\n";
+  std::string table1 =
+      "rcc,instance,label,solver,runs,answered,best,mean,sd,mean_time_s,mean_time_to_best_s,failures\n";
   for (double rcc : t.rccs) md += views_section(t, rcc, table1);
+  md += sign_test_section(t);
   md += tours_section(t.records);
   if (!opt.reference.empty()) md += reference_section(t.records, opt.reference, sum.warnings);
   if (!opt.optima.empty()) md += orlib_section(t, opt.optima, out);

@@ -58,9 +58,10 @@ struct Output {
   void emit(const std::string& name, const std::string& content);
 };
 
-std::string num(double x);                  // "7", or "7.25"
-double mean(const std::vector<double>& v);  // NaN when empty
-double best_of(const Cell& c);              // NaN when no answer
+std::string num(double x);                   // "7", or "7.25"
+double mean(const std::vector<double>& v);   // NaN when empty
+double stdev(const std::vector<double>& v);  // sample standard deviation; NaN below two values
+double best_of(const Cell& c);               // NaN when no answer
 std::string csv_field(const std::string& s);
 std::string rcc_text(double r);
 std::string gp_quote(const std::string& s);  // a gnuplot string
