@@ -1,6 +1,7 @@
 // Exploration (Tamassia et al.): the visibility constraints, the 3-D DDA, the
 // descriptor counters, transparency, the BAL reader, PCA alignment, the
 // strategies and determinism.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -338,6 +339,33 @@ TEST(Explore, CoordinationHelpsOnTheCity) {
   EXPECT_GT(f["coordinated"], f["uncoordinated"]);
   EXPECT_GT(f["coordinated"], f["random"]);
   EXPECT_TRUE(fs::exists(d / "sweep" / "coordinated-3.json"));
+}
+
+// The coordination rule is a switch (Tamassia §IV-B claims whole voxels;
+// the default claims the direction bin): recorded in the file, the same for
+// one robot (nothing is claimed), a different run for three.
+TEST(Explore, CoordinationRuleIsASwitch) {
+  auto d = test::temp_dir();
+  const std::string bin = VPBENCH_BINARY;
+  auto run = [&](const std::string& rule, int robots) {
+    const fs::path out = d / fmt::format("{}-{}.json", rule, robots);
+    EXPECT_EQ(std::system(fmt::format("{} explore --scene city --density 0.2 --robots {} --budget 60 --seed 1 "
+                                      "--coordination {} -q -o {}",
+                                      bin, robots, rule, out.string())
+                              .c_str()),
+              0);
+    return nlohmann::json::parse(test::read_text(out));
+  };
+  const auto voxel3 = run("voxel", 3), bin3 = run("bin", 3), voxel1 = run("voxel", 1), bin1 = run("bin", 1);
+  EXPECT_EQ(voxel3["settings"]["coordination"], "voxel");
+  EXPECT_EQ(bin3["settings"]["coordination"], "bin");
+  EXPECT_EQ(voxel1["observed_fraction"], bin1["observed_fraction"]);
+  EXPECT_NE(voxel3["observed_fraction"], bin3["observed_fraction"]);
+  EXPECT_EQ(std::system((bin + " explore --scene city --coordination cell -q -o " + (d / "x.json").string() +
+                         " 2>/dev/null")
+                            .c_str()) >>
+                8,
+            2);
 }
 
 TEST(Explore, SameSeedGivesTheSameFileThroughTheCli) {

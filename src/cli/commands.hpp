@@ -140,7 +140,7 @@ struct EvaluateArgs {
 int evaluate(const EvaluateArgs& a);
 
 struct ExploreArgs {
-  std::string source, scene, output, utility, robots = "1", strategy = "coordinated", start;
+  std::string source, scene, output, utility, robots = "1", strategy = "coordinated", start, coordination = "bin";
   double budget = 400, metres_per_unit = 1, density = 0.5, voxel = 4, detail = 1;
   double A = -1, B = -1, C = -1;
   std::uint64_t seed = 1, scene_seed = 1;

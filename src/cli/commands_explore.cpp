@@ -75,6 +75,7 @@ ExploreSettings settings_from(const ExploreArgs& a) {
   s.voxel_m = a.voxel;
   s.seed = a.seed;
   s.start = a.start;
+  s.claim_whole_voxels = a.coordination == "voxel";
   if (!a.utility.empty()) {
     json u = parse_json(read_file(a.utility), a.utility);
     for (const char* k : {"A", "B", "C"})
@@ -154,6 +155,7 @@ int explore_cmd(const ExploreArgs& a) {
                          {"source", scene.source},
                          {"strategy", to_string(st)},
                          {"robots", k},
+                         {"coordination", s.claim_whole_voxels ? "voxel" : "bin"},
                          {"seed", s.seed},
                          {"budget_m", s.budget_m},
                          {"observed_fraction", r.observed_fraction},

@@ -376,20 +376,24 @@ bool Exploration::choose_random(std::size_t r) {
   return false;
 }
 
-// What the other robots' next poses will observe (coordinated, §IV-B): the
-// utility a voxel yields in eq. (15) is that of one direction bin, so the
-// discount is per (voxel, direction) — discounting whole voxels lost to
-// uncoordinated robots on the city at 2-3 robots; per direction it gains at
-// 3 and 5 (docs/results.md).
+// What the other robots' next poses will observe (coordinated, §IV-B), by
+// (voxel, direction bin): the paper discounts whole voxels
+// (claim_whole_voxels); by default only the bin each voxel will be seen
+// from, since the utility a voxel yields in eq. (15) is that of one bin.
 std::vector<std::uint8_t> Exploration::claimed_bins(std::size_t r, const Descriptor& d) const {
   std::vector<std::uint8_t> claimed;
   if (strategy_ != Strategy::Coordinated || robots_.size() < 2) return claimed;
-  claimed.assign(g_.count() * static_cast<std::size_t>(d.bins()), 0);
+  const auto bins = static_cast<std::size_t>(d.bins());
+  claimed.assign(g_.count() * bins, 0);
   for (std::size_t o = 0; o < robots_.size(); ++o)
     if (o != r && robots_[o].active && robots_[o].travelling)
-      for (auto k : robots_[o].target_voxels)
-        claimed[static_cast<std::size_t>(k) * static_cast<std::size_t>(d.bins()) +
-                static_cast<std::size_t>(d.bin(robots_[o].target.t - g_.centre(k)))] = 1;
+      for (auto k : robots_[o].target_voxels) {
+        const std::size_t first = static_cast<std::size_t>(k) * bins;
+        if (s_.claim_whole_voxels)
+          std::fill_n(claimed.begin() + static_cast<std::ptrdiff_t>(first), bins, 1);
+        else
+          claimed[first + static_cast<std::size_t>(d.bin(robots_[o].target.t - g_.centre(k)))] = 1;
+      }
   return claimed;
 }
 
@@ -526,6 +530,7 @@ ExploreResult explore(const ExploreScene& sc, const ExploreSettings& s, Strategy
 
 json settings_json(const ExploreSettings& s) {
   return {{"metres_per_unit", s.metres_per_unit},
+          {"coordination", s.claim_whole_voxels ? "voxel" : "bin"},
           {"voxel_m", s.voxel_m},
           {"sigma_deg", s.sigma_deg},
           {"fov_deg", s.camera.fov_deg},

@@ -48,6 +48,11 @@ struct ExploreSettings {
   double obstacle_low_m = 0.5, obstacle_high_m = 2.5;  // navigation map band above the floor
   std::uint64_t seed = 1;
   std::string start;  // "x,y" in scene units; empty = the free cell nearest the cloud's centre
+  // Coordinated strategy (§IV-B): what another robot's next pose claims,
+  // whole voxels as the paper discounts them (`voxel`), or only the
+  // direction bin it will observe each voxel from (`bin`, the default:
+  // eq. (15) gives a voxel's utility per bin; docs/results.md measures both).
+  bool claim_whole_voxels = false;
 };
 
 struct RobotRun {
