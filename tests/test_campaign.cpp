@@ -639,6 +639,23 @@ TEST(Campaign, TourStageRecordsLengthAndCoveragePerMetre) {
 namespace vp {
 namespace {
 
+// Instances with their own rcc (Kaba's two groups): each rcc's tables have
+// the columns of the instances run there, not empty columns of the others.
+TEST(Report, TablesHaveTheColumnsOfTheInstancesRunAtTheirRcc) {
+  auto d = test::temp_dir();
+  const std::string dir = std::string(VPBENCH_SOURCE_DIR) + "/instances/";
+  compare_records(d, R"({"format": "vpbench-campaign/1", "name": "groups", "instances": [
+    {"file": ")" + dir + R"(cube-sphere12.vpi", "name": "cube12", "rcc": 0.99},
+    {"file": ")" + dir + R"(knot-small-sphere40.vpi", "name": "knot40", "rcc": 1.0}],
+    "solvers": [{"solver": "greedy"}], "time_limit": 10})");
+  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "rep").string() + " --no-plots -q"),
+            0);
+  const std::string md = test::read_text(d / "rep" / "report.md");
+  EXPECT_NE(md.find("## Views used at rcc = 0.99 (Kaba Table 1 layout)\n\n| solver | cube12 |\n"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("## Views used at rcc = 1 (Kaba Table 1 layout)\n\n| solver | knot40 |\n"), std::string::npos) << md;
+}
+
 TEST(Campaign, RlBestDuringTrainingIsVerifiedAndReported) {
   auto d = test::temp_dir();
   const auto recs = compare_records(d, std::string(R"({"format": "vpbench-campaign/1", "name": "rl",

@@ -235,16 +235,27 @@ std::string reference_section(const std::vector<json>& recs, const std::string& 
 
 // A Markdown table, rows solvers, columns instances; rows without any cell are left out.
 using CellText = std::function<std::optional<std::string>(const std::string& instance, const std::string& label)>;
-std::string solver_table(const Table& t, const std::string& title, const CellText& cell) {
+// The instances with a run at rcc, in the campaign's order: a table's columns.
+std::vector<std::string> instances_at(const Table& t, double rcc) {
+  std::vector<std::string> out;
+  for (const auto& i : t.instances.items)
+    if (std::any_of(t.labels.items.begin(), t.labels.items.end(),
+                    [&](const std::string& l) { return t.cell(i, l, rcc) != nullptr; }))
+      out.push_back(i);
+  return out;
+}
+
+std::string solver_table(const Table& t, double rcc, const std::string& title, const CellText& cell) {
+  const std::vector<std::string> columns = instances_at(t, rcc);
   std::string s = title + "\n\n| solver |";
-  for (const auto& i : t.instances.items) s += " " + i + " |";
+  for (const auto& i : columns) s += " " + i + " |";
   s += "\n|---|";
-  for (std::size_t k = 0; k < t.instances.items.size(); ++k) s += "---:|";
+  for (std::size_t k = 0; k < columns.size(); ++k) s += "---:|";
   s += "\n";
   for (const auto& l : t.labels.items) {
     std::string row = "| " + l + " |";
     bool any = false;
-    for (const auto& i : t.instances.items) {
+    for (const auto& i : columns) {
       auto c = cell(i, l);
       any = any || c.has_value();
       row += c ? " " + *c + " |" : " |";
@@ -279,7 +290,7 @@ std::string table1_csv_row(const Table& t, double rcc, const std::string& i, con
 
 std::string optimum_row(const Table& t, double rcc) {
   std::string md = "| **optimum or best bound** |";
-  for (const auto& i : t.instances.items) {
+  for (const auto& i : instances_at(t, rcc)) {
     const Ref* rf = t.ref(i, rcc);
     if (!rf)
       md += " |";
@@ -302,7 +313,7 @@ std::string gap_table(const Table& t, double rcc) {
     return "No optimum or lower bound is known at this rcc (campaigns with ilp-cbc, lp-ipopt or lagrangian give one), "
            "so no gap table.\n\n";
   return solver_table(
-      t, fmt::format("### Gap to the optimum (or, *italic*, to the best bound) at rcc = {}, in %", rcc_text(rcc)),
+      t, rcc, fmt::format("### Gap to the optimum (or, *italic*, to the best bound) at rcc = {}, in %", rcc_text(rcc)),
       [&](const std::string& i, const std::string& l) -> std::optional<std::string> {
         const Cell* c = t.cell(i, l, rcc);
         const Ref* rf = t.ref(i, rcc);
@@ -315,15 +326,16 @@ std::string gap_table(const Table& t, double rcc) {
 // One rcc: views used (Kaba Table 1 layout), the optimum row, gaps, times.
 // Appends the cells' rows to table1.csv.
 std::string views_section(const Table& t, double rcc, std::string& csv) {
+  const std::vector<std::string> columns = instances_at(t, rcc);
   std::string md = fmt::format("## Views used at rcc = {} (Kaba Table 1 layout)\n\n| solver |", rcc_text(rcc));
-  for (const auto& i : t.instances.items) md += " " + i + " |";
+  for (const auto& i : columns) md += " " + i + " |";
   md += "\n|---|";
-  for (std::size_t k = 0; k < t.instances.items.size(); ++k) md += "---:|";
+  for (std::size_t k = 0; k < columns.size(); ++k) md += "---:|";
   md += "\n";
   for (const auto& l : t.labels.items) {
     bool any = false;
     std::string row = "| " + l + " |";
-    for (const auto& i : t.instances.items) {
+    for (const auto& i : columns) {
       const Cell* c = t.cell(i, l, rcc);
       if (!c) {
         row += " |";
@@ -336,7 +348,8 @@ std::string views_section(const Table& t, double rcc, std::string& csv) {
     if (any) md += row + "\n";
   }
   md += optimum_row(t, rcc) + gap_table(t, rcc);
-  md += solver_table(t, fmt::format("### Time at rcc = {}: mean seconds to the best answer / in total", rcc_text(rcc)),
+  md += solver_table(t, rcc,
+                     fmt::format("### Time at rcc = {}: mean seconds to the best answer / in total", rcc_text(rcc)),
                      [&](const std::string& i, const std::string& l) -> std::optional<std::string> {
                        const Cell* c = t.cell(i, l, rcc);
                        if (!c || c->time_s.empty()) return std::nullopt;
