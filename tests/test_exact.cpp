@@ -15,6 +15,7 @@
 #include "solution/verify.hpp"
 #include "solvers/coverage.hpp"
 #include "solvers/model_export.hpp"
+#include "campaign/reference.hpp"
 #include "solvers/partial_bnb.hpp"
 #include "solvers/reduce.hpp"
 #include "solvers/solvers.hpp"
@@ -212,6 +213,24 @@ TEST(Exact, PartialCoverSearchEndsAtTheTimeLimit) {
   EXPECT_TRUE(verify(inst, s).ok);
   ASSERT_TRUE(s.lower_bound);
   EXPECT_LE(*s.lower_bound, 9);  // the best known cover (bench/suite/REFERENCE.tsv)
+}
+
+// Of records with equal bounds, the reference keeps the one proved fastest
+// (a row's seconds say how long the proof takes); a higher bound wins
+// whatever its time.
+TEST(Reference, EqualBoundsKeepTheFastestProof) {
+  auto rec = [](double bound, double wall, const char* proof) {
+    return nlohmann::json{{"instance", "i"},  {"rcc", 0.99},          {"status", "OPTIMAL"},
+                          {"label", "exact"}, {"objective", 9.0},     {"lower_bound", bound},
+                          {"wall_s", wall},   {"bound_proof", proof}, {"instance_fingerprint", "f"}};
+  };
+  Reference r = reference_from_records({rec(9, 1230, "slow"), rec(9, 582, "fast"), rec(8, 10, "weaker")});
+  ASSERT_EQ(r.rows.size(), 1u);
+  EXPECT_EQ(*r.rows[0].lower_bound, 9);
+  EXPECT_DOUBLE_EQ(r.rows[0].seconds, 582);
+  EXPECT_EQ(r.rows[0].bound_by, "exact: fast");
+  r = reference_from_records({rec(8, 10, "weaker"), rec(9, 1230, "slow")});
+  EXPECT_DOUBLE_EQ(r.rows[0].seconds, 1230);
 }
 
 TEST(Exact, SatMethodRefusesWeightedCosts) {

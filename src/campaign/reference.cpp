@@ -123,11 +123,14 @@ Reference reference_from_records(const std::vector<nlohmann::json>& records) {
       r.best_known = rec["objective"].get<double>();
       r.found_by = label;
     }
-    if (rec["lower_bound"].is_number() && (!r.lower_bound || rec["lower_bound"].get<double>() > *r.lower_bound)) {
+    // The highest bound; of equal bounds, the one proved fastest.
+    const double wall = rec["wall_s"].is_number() ? rec["wall_s"].get<double>() : 0.0;
+    if (rec["lower_bound"].is_number() && (!r.lower_bound || rec["lower_bound"].get<double>() > *r.lower_bound ||
+                                           (rec["lower_bound"].get<double>() == *r.lower_bound && wall < r.seconds))) {
       r.lower_bound = rec["lower_bound"].get<double>();
       const std::string proof = rec.value("bound_proof", "");
       r.bound_by = label + ": " + (proof.empty() ? std::string("LP dual certificate") : proof);
-      r.seconds = rec["wall_s"].is_number() ? rec["wall_s"].get<double>() : 0.0;
+      r.seconds = wall;
     }
   }
   Reference ref;

@@ -86,25 +86,35 @@ void gap_bars_and_boxes(const Table& t, Output& out, std::vector<Plot>& plots) {
     std::string dat = "instance";
     for (const auto& l : t.labels.items) dat += fmt::format(" \"{}\"", l);
     dat += "\n";
+    bool rows = false;
     for (const auto& i : t.instances.items) {
+      const double b = best_found(t, i, rcc);
+      if (!std::isfinite(b)) continue;  // no answer at this rcc
+      rows = true;
       dat += fmt::format("\"{}\"", i);
       for (const auto& l : t.labels.items) {
         const Cell* c = t.cell(i, l, rcc);
-        const double b = best_found(t, i, rcc);
-        dat += (!c || c->objective.empty() || !std::isfinite(b)) ? std::string(" NaN")
-                                                                 : fmt::format(" {:.4f}", 100 * (best_of(*c) / b - 1));
+        dat += (!c || c->objective.empty()) ? std::string(" NaN") : fmt::format(" {:.4f}", 100 * (best_of(*c) / b - 1));
       }
       dat += "\n";
     }
+    if (!rows) continue;
     const std::string name = fmt::format("gap-rcc{}", rcc_text(rcc));
     out.emit("plots/" + name + ".dat", dat);
+    // Bars keep their label's colour; past the eighth label a fill pattern
+    // (not a dash) tells them apart (gnuplot's hatchings; 3 is solid).
+    static constexpr int kPatterns[] = {2, 4, 5, 6, 7, 1};
+    std::string bars;
+    for (std::size_t k = 0; k < t.labels.items.size(); ++k)
+      bars += fmt::format("{}'{}.dat' using {}:xtic(1) title columnheader({}) lt {} dt 1 fs {} border -1",
+                          k ? ", " : "", name, k + 2, k + 2, k + 1,
+                          k < 8 ? std::string("solid 0.8") : fmt::format("pattern {}", kPatterns[(k - 8) % 6]));
     plots.push_back(
         {name + ".png",
-         fmt::format("set style data histograms\nset style histogram clustered gap 1\nset style fill solid "
-                     "0.8 border -1\nset yrange [0:*]\nset key outside right\nset ylabel 'gap to the best found, %'\n"
-                     "set xtics rotate by -30\nset title 'Best answer per instance against the best found, rcc = {}'\n"
-                     "plot for [c=2:{}] '{}.dat' using c:xtic(1) title columnheader(c)\n",
-                     rcc_text(rcc), t.labels.items.size() + 1, name)});
+         fmt::format("set style data histograms\nset style histogram clustered gap 1\nset yrange [0:*]\n"
+                     "set key outside right\nset ylabel 'gap to the best found, %'\nset xtics rotate by -30\n"
+                     "set title 'Best answer per instance against the best found, rcc = {}'\nplot {}\n",
+                     rcc_text(rcc), bars)});
     std::string box, xtics, cmds;
     int idx = 0;
     for (const auto& l : t.labels.items) {
