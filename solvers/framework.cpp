@@ -345,8 +345,8 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   Termination term(opt.time_limit, opt.iteration_limit, opt.target, opt.stop);
 
   // Reductions keep the problem identical for the target (solvers/reduce.hpp).
-  // Constructive baselines (greedy, lambda-greedy, RL) see the original so that
-  // they are the published algorithms step for step (and use the adjacency).
+  // Constructive baselines (greedy, lambda-greedy, RL) see the original, as
+  // the papers run them (and use the adjacency for boundary lengths).
   const bool reduce = opt.reduce && entry.info.caps.reduces;
   Reduction red = reduce ? reduce_instance(inst, opt.rcc) : identity_reduction(inst);
   const Instance& work = red.reduced ? *red.reduced : inst;
