@@ -11,7 +11,7 @@ PACKAGES=(build-essential cmake ninja-build ccache git pkg-config zlib1g-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libbenchmark-dev libgtest-dev coinor-libcbc-dev libtbb-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libstb-dev gnuplot-nox parallel
-  libopenblas0-serial libcadical-dev)
+  libopenblas0-serial libcadical-dev libsqlite3-dev)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

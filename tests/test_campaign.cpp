@@ -2,6 +2,7 @@
 // isolated runs (crash, hang, memory), durable records under SIGKILL, emitted
 // jobs through GNU parallel + merge, and reports.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <sstream>
 #include <signal.h>
@@ -262,8 +263,8 @@ TEST(Campaign, TinyCampaignEndToEnd) {
   EXPECT_EQ(rows, 8u);
   // The header says what the results are of; cells over seeds carry the
   // spread; the paired test against greedy is there.
-  for (const char* row : {"| commit | ", "| host | ", "| time limit, s | ", "| seed | ", "Paired sign test against greedy",
-                          "| annealing | 4 |"})
+  for (const char* row : {"| commit | ", "| host | ", "| time limit, s | ", "| seed | ",
+                          "Paired sign test against greedy", "| annealing | 4 |"})
     EXPECT_NE(md.find(row), std::string::npos) << row << " in\n" << md;
   EXPECT_EQ(md.find("| machine | unknown |"), std::string::npos) << md;
   EXPECT_NE(md.find(" ± "), std::string::npos) << md;
@@ -653,7 +654,8 @@ TEST(Report, TablesHaveTheColumnsOfTheInstancesRunAtTheirRcc) {
   const std::string md = test::read_text(d / "rep" / "report.md");
   EXPECT_NE(md.find("## Views used at rcc = 0.99 (Kaba Table 1 layout)\n\n| solver | cube12 |\n"), std::string::npos)
       << md;
-  EXPECT_NE(md.find("## Views used at rcc = 1 (Kaba Table 1 layout)\n\n| solver | knot40 |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("## Views used at rcc = 1 (Kaba Table 1 layout)\n\n| solver | knot40 |\n"), std::string::npos)
+      << md;
 }
 
 TEST(Campaign, RlBestDuringTrainingIsVerifiedAndReported) {
@@ -680,6 +682,37 @@ TEST(Campaign, RlBestDuringTrainingIsVerifiedAndReported) {
   const std::string md = test::read_text(d / "rep" / "report.md");
   EXPECT_NE(md.find("| rl-sarsa (best in training) |"), std::string::npos);
   EXPECT_EQ(md.find("nan"), std::string::npos) << md;
+
+  // The same records as an SQLite database: a row per record with its
+  // training best, every trace point of every solution, the instance.
+  const fs::path db = d / "runs.db";
+  ASSERT_EQ(run_cmd(vpbench() + " export " + (d / "out").string() + " --sqlite " + db.string() + " -q"), 0);
+  std::size_t points = 0;
+  for (const auto& r : recs)
+    points += read_solution((d / "out" / r["solution"].get<std::string>()).string()).trace.size();
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(db.string().c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  auto count = [&](const char* sql) {
+    sqlite3_stmt* st = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(h, sql, -1, &st, nullptr), SQLITE_OK) << sql;
+    const std::int64_t n = sqlite3_step(st) == SQLITE_ROW ? sqlite3_column_int64(st, 0) : -1;
+    sqlite3_finalize(st);
+    return n;
+  };
+  EXPECT_EQ(count("SELECT COUNT(*) FROM runs"), static_cast<std::int64_t>(recs.size()));
+  EXPECT_EQ(count("SELECT COUNT(*) FROM runs WHERE solver = 'rl-sarsa' AND training_best_time_s > 0"), 1);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM runs WHERE typeof(objective) = 'real' AND typeof(seed) = 'integer'"),
+            static_cast<std::int64_t>(recs.size()));
+  EXPECT_EQ(count("SELECT COUNT(*) FROM traces"), static_cast<std::int64_t>(points));
+  EXPECT_EQ(count("SELECT runs FROM instances WHERE instance = 'knot40'"), 2);
+  sqlite3_close(h);
+  // A folder without records, or an output that cannot be written: exit 2,
+  // nothing left behind.
+  fs::create_directories(d / "empty");
+  EXPECT_EQ(run_cmd(vpbench() + " export " + (d / "empty").string() + " --sqlite " + (d / "e.db").string() + " -q"), 2);
+  EXPECT_EQ(run_cmd(vpbench() + " export " + (d / "out").string() + " --sqlite /proc/runs.db -q"), 2);
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos);
+  EXPECT_FALSE(fs::exists(d / "e.db"));
 }
 
 }  // namespace

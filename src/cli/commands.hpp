@@ -102,6 +102,12 @@ struct ReportArgs {
 };
 int report(const ReportArgs& a);
 
+struct ExportArgs {
+  std::string results, sqlite;
+  bool quiet = false;
+};
+int export_cmd(const ExportArgs& a);
+
 struct SuiteBuildArgs {
   std::string suite, output_dir, reference;
 };

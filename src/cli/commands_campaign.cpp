@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "campaign/records.hpp"
+#include "core/io.hpp"
 #include "campaign/runner.hpp"
 #include "cli/commands.hpp"
 #include "core/lock.hpp"
@@ -85,6 +86,15 @@ int report(const ReportArgs& a) {
     for (const auto& w : s.warnings) fmt::print(stderr, "report: warning: {}\n", w);
     fmt::print(stderr, "report: wrote {} files; start with {}/report.md\n", s.files.size(), a.output_dir);
   }
+  return kExitOk;
+}
+
+int export_cmd(const ExportArgs& a) {
+  check_output_path(a.sqlite);
+  const ExportCounts c = export_sqlite(a.results, a.sqlite);
+  if (!a.quiet)
+    fmt::print(stderr, "export: {} runs, {} trace points, {} instances -> {}\n", c.runs, c.trace_points, c.instances,
+               a.sqlite);
   return kExitOk;
 }
 

@@ -507,6 +507,17 @@ std::vector<Verb> add_report(CLI::App& app) {
   return {{report_c, [a] { return vp::cli::report(*a); }}};
 }
 
+// vpbench export
+std::vector<Verb> add_export(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::ExportArgs>();
+  auto* export_c = app.add_subcommand(
+      "export", "A result folder as an SQLite database: tables runs, traces and instances (docs/formats.md)");
+  export_c->add_option("results", a->results, "Result folder of `vpbench compare` (or a .jsonl file)")->required();
+  export_c->add_option("--sqlite", a->sqlite, "Database file to write (replaced if it exists)")->required();
+  export_c->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
+  return {{export_c, [a] { return vp::cli::export_cmd(*a); }}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -522,8 +533,9 @@ int main(int argc, char** argv) {
       "Exit status: 0 ok, 1 check failed (e.g. verify), 2 bad input, 3 internal error.\n"
       "Formats and semantics: docs/formats.md, docs/cli.md.");
   std::vector<Verb> verbs;
-  for (auto add : {add_demo, add_scene, add_extract, add_info, add_convert, add_solvers, add_solve, add_verify,
-                   add_render, add_tour, add_evaluate, add_explore, add_compare, add_merge, add_suite, add_report})
+  for (auto add :
+       {add_demo, add_scene, add_extract, add_info, add_convert, add_solvers, add_solve, add_verify, add_render,
+        add_tour, add_evaluate, add_explore, add_compare, add_merge, add_suite, add_report, add_export})
     for (auto& v : add(app)) verbs.push_back(std::move(v));
   try {
     app.parse(argc, argv);

@@ -54,6 +54,25 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? NAN : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+const std::vector<const char*>& record_scalars() {
+  static const std::vector<const char*> keys = {"run_id",          "campaign",    "instance",   "instance_fingerprint",
+                                                "label",           "solver",      "rcc",        "seed",
+                                                "status",          "objective",   "views",      "lower_bound",
+                                                "certified_bound", "bound_proof", "coverage",   "time_s",
+                                                "time_to_best_s",  "wall_s",      "time_limit", "memory_peak_mb",
+                                                "improve",         "message",     "host",       "machine",
+                                                "commit",          "started"};
+  return keys;
+}
+
+std::string params_text(const json& record) {
+  std::string params;
+  const json given = record.value("params", json::object());  // iterated below: not a temporary
+  for (const auto& [k, v] : given.items())
+    params += (params.empty() ? "" : ";") + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+  return params;
+}
+
 double stdev(const std::vector<double>& v) {
   if (v.size() < 2) return NAN;
   const double m = mean(v);
@@ -436,13 +455,7 @@ std::string failures_section(const std::vector<json>& recs) {
 // One row per record with every scalar it carries: parameters as k=v;k=v,
 // the RL agents' best answer during training in its own columns.
 std::string runs_csv(const std::vector<json>& recs) {
-  static const char* const kScalars[] = {"run_id",          "campaign",    "instance",   "instance_fingerprint",
-                                         "label",           "solver",      "rcc",        "seed",
-                                         "status",          "objective",   "views",      "lower_bound",
-                                         "certified_bound", "bound_proof", "coverage",   "time_s",
-                                         "time_to_best_s",  "wall_s",      "time_limit", "memory_peak_mb",
-                                         "improve",         "message",     "host",       "commit",
-                                         "started"};
+  const std::vector<const char*>& kScalars = record_scalars();
   auto cell = [](const json& r, const char* k) -> std::string {
     if (!r.contains(k) || r[k].is_null()) return "";
     return r[k].is_string() ? csv_field(r[k].get<std::string>()) : r[k].dump();
@@ -452,10 +465,7 @@ std::string runs_csv(const std::vector<json>& recs) {
   csv += "params,training_best_objective,training_best_views,training_best_time_s\n";
   for (const auto& r : recs) {
     for (const char* k : kScalars) csv += cell(r, k) + ",";
-    std::string params;
-    const json given = r.value("params", json::object());
-    for (const auto& [k, v] : given.items())
-      params += (params.empty() ? "" : ";") + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+    const std::string params = params_text(r);
     const json best = r.value("best_during_training", json::object());
     csv += fmt::format("{},{},{},{}\n", csv_field(params), cell(best, "objective"), cell(best, "views"),
                        cell(best, "time_s"));

@@ -27,6 +27,18 @@ struct ReportSummary {
 
 ReportSummary write_report(const ReportOptions& opt);
 
+// The records of a result folder (or .jsonl file) as an SQLite database, in
+// the manner of OMPL's benchmark database: tables runs (every scalar of a
+// record, params as k=v;k=v and as JSON, the training best), traces (run_id,
+// time_s, objective, bound: each answered run's trace from its solution
+// file) and instances (name, fingerprint, runs). Written to a temporary file
+// beside `db` and renamed, so no half-written database is left. Returns the
+// counts of rows written to runs and traces.
+struct ExportCounts {
+  std::size_t runs = 0, trace_points = 0, instances = 0;
+};
+ExportCounts export_sqlite(const std::string& results, const std::string& db);
+
 // Runs gnuplot on `script` in `dir` (the script's relative file names resolve
 // there; gnuplot's notes go to dir/gnuplot.log), killed after 120 s. Returns
 // its exit code: 127 when gnuplot is not installed, -1 when a signal ended it.

@@ -58,7 +58,12 @@ struct Output {
   void emit(const std::string& name, const std::string& content);
 };
 
-std::string num(double x);                   // "7", or "7.25"
+std::string num(double x);  // "7", or "7.25"
+// The scalar fields of a record, in runs.csv's (and the SQLite runs table's)
+// column order; and its parameters as k=v;k=v.
+const std::vector<const char*>& record_scalars();
+std::string params_text(const nlohmann::json& record);
+
 double mean(const std::vector<double>& v);   // NaN when empty
 double stdev(const std::vector<double>& v);  // sample standard deviation; NaN below two values
 double best_of(const Cell& c);               // NaN when no answer
