@@ -55,12 +55,14 @@ std::vector<double> ratios(const Table& t, const std::string& label, double rcc)
 }
 
 // Kaba Fig. 7: per method, the mean over instances (and seeds) of the views
-// used relative to the best answer found on the instance, versus rcc.
+// used relative to the best answer found on the instance, versus rcc; the
+// agents' plans, as in the paper (not their training bests).
 void fig7(const Table& t, Output& out, std::vector<Plot>& plots) {
   if (t.rccs.size() < 2) return;
   std::string dat, cmds;
   int idx = 0;
   for (const auto& l : t.labels.items) {
+    if (is_training_best(l)) continue;
     std::string block;
     for (double rcc : t.rccs)
       if (const std::vector<double> r = ratios(t, l, rcc); !r.empty()) block += fmt::format("{} {}\n", rcc, mean(r));
@@ -71,11 +73,12 @@ void fig7(const Table& t, Output& out, std::vector<Plot>& plots) {
     ++idx;
   }
   out.emit("plots/fig7.dat", dat);
-  plots.push_back({"fig7-views-vs-rcc.png",
-                   "set xlabel 'relative coverage criterion (rcc)'\nset ylabel 'objective / best found (mean)'\n"
-                   "set key outside right\nset offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n"
-                   "set title 'Views versus rcc, relative to the best answer per instance (Kaba Fig. 7)'\nplot " +
-                       cmds + "\n"});
+  plots.push_back(
+      {"fig7-views-vs-rcc.png",
+       "set xlabel 'relative coverage criterion (rcc)'\nset ylabel 'objective / best found on the instance (mean)'\n"
+       "set key outside right\nset offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n"
+       "set title 'Views versus rcc (Kaba Fig. 7)'\nplot " +
+           cmds + "\n"});
 }
 
 // Per rcc: the gap of each solver's best answer to the best found, per

@@ -54,6 +54,11 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? NAN : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+bool is_training_best(const std::string& label) {
+  const std::string suffix = kTrainingBest;
+  return label.size() > suffix.size() && label.compare(label.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 const std::vector<const char*>& record_scalars() {
   static const std::vector<const char*> keys = {"run_id",          "campaign",    "instance",   "instance_fingerprint",
                                                 "label",           "solver",      "rcc",        "seed",
@@ -107,7 +112,7 @@ void add_training_best(Table& t, const json& r, const std::string& inst, const s
   if (!r.contains("best_during_training") || !r["best_during_training"].is_object() ||
       !r["best_during_training"].value("verified", false))
     return;
-  const std::string bl = label + " (best in training)";
+  const std::string bl = label + kTrainingBest;
   t.labels.add(bl);
   t.solver_of[bl] = r.value("solver", label);
   Cell& b = t.cells[{inst, bl, rcc}];
@@ -122,6 +127,10 @@ void add_reference(Table& t, const json& r) {
   if (!answered(r.value("status", ""))) return;
   Ref& f = t.refs[{r["instance"].get<std::string>(), r["rcc"].get<double>()}];
   if (r["objective"].is_number()) f.best = std::min(f.best, r["objective"].get<double>());
+  // A verified training best is an answer too: nothing is better than the best found.
+  if (r.contains("best_during_training") && r["best_during_training"].is_object() &&
+      r["best_during_training"].value("verified", false) && r["best_during_training"]["objective"].is_number())
+    f.best = std::min(f.best, r["best_during_training"]["objective"].get<double>());
   if (r["lower_bound"].is_number()) f.bound = std::max(f.bound, r["lower_bound"].get<double>());
   if (r["status"] == "OPTIMAL") f.optimal = true;
 }

@@ -64,6 +64,10 @@ std::string num(double x);  // "7", or "7.25"
 const std::vector<const char*>& record_scalars();
 std::string params_text(const nlohmann::json& record);
 
+// The suffix of the label of the RL agents' training-best rows.
+inline constexpr const char* kTrainingBest = " (best in training)";
+bool is_training_best(const std::string& label);
+
 double mean(const std::vector<double>& v);   // NaN when empty
 double stdev(const std::vector<double>& v);  // sample standard deviation; NaN below two values
 double best_of(const Cell& c);               // NaN when no answer
