@@ -378,11 +378,6 @@ std::vector<Verb> add_explore(CLI::App& app) {
     c->add_option("--C", a->C, "Utility weight per radian turned (eq. 9)");
     c->add_option("--start", a->start, "Start x,y (scene units); default the free cell nearest the cloud's centre");
     c->add_option("--seed", a->seed, "Seed (random strategies, OMPL)")->check(seed_check())->capture_default_str();
-    c->add_option("--coordination", a->coordination,
-                  "Coordinated strategy: discount what other robots will see per voxel (as published) or per "
-                  "(voxel, direction bin)")
-        ->check(CLI::IsMember({"voxel", "bin"}))
-        ->capture_default_str();
     c->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   };
   auto* explore_c = app.add_subcommand("explore",
@@ -394,6 +389,12 @@ std::vector<Verb> add_explore(CLI::App& app) {
                    "coordinated, uncoordinated, random, semi-random, offline (set cover "
                    "+ tour on candidate ground poses), or all")
       ->check(CLI::IsMember({"coordinated", "uncoordinated", "random", "semi-random", "offline", "all"}))
+      ->capture_default_str();
+  explore_c
+      ->add_option("--coordination", a->coordination,
+                   "Coordinated strategy: discount what other robots will see per voxel (as published) or per "
+                   "(voxel, direction bin)")
+      ->check(CLI::IsMember({"voxel", "bin"}))
       ->capture_default_str();
   explore_c
       ->add_option("-o,--output", a->output,

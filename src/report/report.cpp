@@ -233,6 +233,11 @@ std::string reference_section(const std::vector<json>& recs, const std::string& 
     auto [it, fresh] = best[{inst, rcc}].try_emplace(label, r["objective"].get<double>());
     if (!fresh) it->second = std::min(it->second, r["objective"].get<double>());
   }
+  if (best.empty())
+    return fmt::format(
+        "## Gap to the reference values (from {})\n\nNo instance of these results (by name and rcc) is in the "
+        "reference.\n\n",
+        path);
   std::string md = fmt::format(
       "## Gap to the reference values (from {}), in %\n\n"
       "Gap = (best cover - lower bound) / lower bound; **bold** bounds are proven optima.\n\n"
@@ -486,7 +491,10 @@ std::string runs_csv(const std::vector<json>& recs) {
 std::string distinct(const std::vector<json>& recs, const char* key) {
   std::map<std::string, int> n;
   for (const auto& r : recs)
-    if (r.contains(key) && !r[key].is_null()) ++n[r[key].is_string() ? r[key].get<std::string>() : r[key].dump()];
+    if (r.contains(key) && !r[key].is_null())
+      ++n[r[key].is_string()   ? r[key].get<std::string>()
+          : r[key].is_number() ? num(r[key].get<double>())
+                               : r[key].dump()];
   std::string s;
   for (const auto& [v, c] : n) s += fmt::format("{}{} ({})", s.empty() ? "" : ", ", v.empty() ? "unknown" : v, c);
   return s.empty() ? "unknown" : s;
