@@ -656,6 +656,26 @@ TEST(Report, TablesHaveTheColumnsOfTheInstancesRunAtTheirRcc) {
       << md;
   EXPECT_NE(md.find("## Views used at rcc = 1 (Kaba Table 1 layout)\n\n| solver | knot40 |\n"), std::string::npos)
       << md;
+
+  // The same tables as LaTeX booktabs and as CSV files.
+  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "tex").string() +
+                    " --no-plots --format tex -q"),
+            0);
+  const std::string tex = test::read_text(d / "tex" / "report-tables.tex");
+  EXPECT_NE(tex.find("\\caption{Views used at rcc = 0.99 (Kaba Table 1 layout)}\n\\begin{tabular}{lr}\n\\toprule\n"
+                     "solver & cube12 \\\\\n\\midrule\n"),
+            std::string::npos)
+      << tex;
+  EXPECT_EQ(std::count(tex.begin(), tex.end(), '{'), std::count(tex.begin(), tex.end(), '}')) << tex;
+  EXPECT_EQ(tex.find("| "), std::string::npos) << tex;
+  ASSERT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "csv").string() +
+                    " --no-plots --format csv -q"),
+            0);
+  const fs::path views = d / "csv" / "tables" / "02-views-used-at-rcc-0-99-kaba-table-1-layout.csv";
+  ASSERT_TRUE(fs::exists(views));
+  EXPECT_EQ(test::read_text(views).rfind("solver,cube12\ngreedy,", 0), 0u) << test::read_text(views);
+  EXPECT_EQ(run_cmd(vpbench() + " report " + (d / "out").string() + " -o " + (d / "x").string() + " --format html -q"),
+            2);
 }
 
 TEST(Campaign, RlBestDuringTrainingIsVerifiedAndReported) {

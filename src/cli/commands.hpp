@@ -97,7 +97,7 @@ struct CompareArgs {
 int compare(const CompareArgs& a);
 
 struct ReportArgs {
-  std::string results, output_dir, optima, reference;
+  std::string results, output_dir, optima, reference, format = "md";
   bool no_plots = false, quiet = false;
 };
 int report(const ReportArgs& a);

@@ -74,7 +74,8 @@ int report(const ReportArgs& a) {
                           .optima = a.optima,
                           .reference = a.reference,
                           .plots = !a.no_plots,
-                          .quiet = a.quiet};
+                          .quiet = a.quiet,
+                          .format = a.format};
   const bool running = std::filesystem::is_directory(a.results) && FolderLock::busy(a.results);
   ReportSummary s = write_report(opt);
   if (running)

@@ -503,6 +503,12 @@ std::vector<Verb> add_report(CLI::App& app) {
   report_c->add_option("--reference", a->reference,
                        "Reference values of an instance suite (bench/suite/REFERENCE.tsv): gaps to certified bounds");
   report_c->add_flag("--no-plots", a->no_plots, "Tables only");
+  report_c
+      ->add_option("--format", a->format,
+                   "Tables also as LaTeX booktabs (tex: report-tables.tex) or CSV files (csv: tables/); md: "
+                   "report.md only")
+      ->check(CLI::IsMember({"md", "tex", "csv"}))
+      ->capture_default_str();
   report_c->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
 
   return {{report_c, [a] { return vp::cli::report(*a); }}};

@@ -586,6 +586,11 @@ ReportSummary write_report(const ReportOptions& opt) {
   out.emit("runs.csv", runs_csv(t.records));
   if (opt.plots) md += write_plots(t, results_dir, out);
   out.emit("report.md", md);
+  if (opt.format == "tex") out.emit("report-tables.tex", tables_tex(md));
+  if (opt.format == "csv") {
+    fs::create_directories(out.dir / "tables");
+    for (const auto& [name, csv] : tables_csv(md)) out.emit(name, csv);
+  }
   return sum;
 }
 

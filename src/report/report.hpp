@@ -18,6 +18,7 @@ struct ReportOptions {
   std::string reference;  // REFERENCE.tsv of an instance suite (campaign/reference.hpp)
   bool plots = true;
   bool quiet = false;
+  std::string format = "md";  // tables also as "tex" (report-tables.tex) or "csv" (tables/*.csv)
 };
 
 struct ReportSummary {

@@ -75,6 +75,11 @@ std::string csv_field(const std::string& s);
 std::string rcc_text(double r);
 std::string gp_quote(const std::string& s);  // a gnuplot string
 
+// Every Markdown table of report.md (under the heading before it) as LaTeX
+// booktabs tables, or as CSV files named tables/NN-heading.csv.
+std::string tables_tex(const std::string& md);
+std::vector<std::pair<std::string, std::string>> tables_csv(const std::string& md);
+
 // The plots (PNG through gnuplot, with their .dat and .gp kept) and the
 // Markdown section that shows them.
 std::string write_plots(const Table& t, const std::filesystem::path& results_dir, Output& out);
