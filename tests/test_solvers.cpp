@@ -55,7 +55,8 @@ TEST(Solvers, AgainstBruteForceOnRandomSmallInstances) {
       for (const auto& e : solver_registry()) {
         Solution s = run(inst, e.info.name, rcc, 10, {}, 1, 2000);
         Verdict v = verify(inst, s);
-        ASSERT_TRUE(v.ok) << e.info.name << " trial " << trial << ": " << (v.problems.empty() ? "" : v.problems[0]);
+        ASSERT_TRUE(v.ok) << e.info.name << " trial " << trial << ": " << (v.problems.empty() ? "" : v.problems[0])
+                          << " " << s.extra.value("error", "");
         EXPECT_GE(s.objective, opt - 1e-9) << e.info.name;
         if (s.lower_bound) EXPECT_LE(*s.lower_bound, opt + 1e-9) << e.info.name;
         if (e.info.caps.proves_optimality) {
