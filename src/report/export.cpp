@@ -121,16 +121,9 @@ std::size_t insert_traces(Db& db, const std::vector<json>& recs, const fs::path&
   sqlite3_stmt* s = db.prepare("INSERT INTO traces VALUES (?, ?, ?, ?)");
   std::size_t n = 0;
   for (const json& r : recs) {
-    if (!r.contains("solution") || !r["solution"].is_string()) continue;
-    const fs::path p = results_dir / r["solution"].get<std::string>();
-    if (!fs::is_regular_file(p)) continue;
-    Solution sol;
-    try {
-      sol = read_solution(p.string());
-    } catch (const InputError&) {
-      continue;
-    }
-    for (const TracePoint& tp : sol.trace) {
+    const std::optional<Solution> sol = report::solution_of_record(r, results_dir);
+    if (!sol) continue;
+    for (const TracePoint& tp : sol->trace) {
       bind_value(s, 1, r["run_id"]);
       bind_value(s, 2, std::isfinite(tp.time_s) ? json(tp.time_s) : json());
       bind_value(s, 3, std::isfinite(tp.objective) ? json(tp.objective) : json());
@@ -163,7 +156,7 @@ std::size_t insert_instances(Db& db, const std::vector<json>& recs) {
 ExportCounts export_sqlite(const std::string& results, const std::string& db_path) {
   const std::vector<json> recs = load_results(results);
   if (recs.empty()) throw InputError(results, "", "holds no records");
-  const fs::path results_dir = fs::is_directory(results) ? fs::path(results) : fs::path(results).parent_path();
+  const fs::path results_dir = report::results_dir_of(results);
   const std::string tmp = fmt::format("{}.tmp-{}", db_path, ::getpid());
   fs::remove(tmp);
   ExportCounts c;

@@ -183,16 +183,10 @@ void profile(const Table& t, Output& out, std::vector<Plot>& plots) {
                    1 + 1.05 * (widest - 1) + 1e-3, best.size(), cmds)});
 }
 
-// The solution file a record names, when it is there and reads.
+// The solution of an answered record, when its file is there and reads.
 std::optional<Solution> solution_of(const json& r, const fs::path& results_dir) {
-  if (!answered(r.value("status", "")) || !r.contains("solution") || !r["solution"].is_string()) return std::nullopt;
-  const fs::path p = results_dir / r["solution"].get<std::string>();
-  if (!fs::exists(p)) return std::nullopt;
-  try {
-    return read_solution(p.string());
-  } catch (const InputError&) {
-    return std::nullopt;
-  }
+  if (!answered(r.value("status", ""))) return std::nullopt;
+  return solution_of_record(r, results_dir);
 }
 
 // A curve per label of one (instance, rcc), from the first record of the
@@ -202,14 +196,10 @@ struct Curves {
   std::string dat, cmds;
   int count = 0;
 };
-// Whether a quality block ("time objective bound" lines) holds a bound.
-bool has_bound(const std::string& block) {
-  std::istringstream in(block);
-  double time = 0, objective = 0;
-  std::string bound;
-  while (in >> time >> objective >> bound)
-    if (bound != "NaN") return true;
-  return false;
+// Whether a run has a lower bound to draw (its quality curve's third column).
+bool has_bound(const Solution& sol) {
+  return sol.lower_bound ||
+         std::any_of(sol.trace.begin(), sol.trace.end(), [](const TracePoint& tp) { return tp.bound; });
 }
 
 Curves curves(const Table& t, const std::string& i, double rcc, const fs::path& results_dir, const std::string& name,
@@ -226,7 +216,7 @@ Curves curves(const Table& t, const std::string& i, double rcc, const fs::path& 
       c.dat += "# " + l + "\n" + block + "\n\n";
       c.cmds += fmt::format("{}'{}.dat' index {} with {} lt {} title {}", c.count ? ", " : "", name, c.count, style,
                             line_type(t, l), gp_quote(l));
-      if (style_bound && has_bound(block))
+      if (style_bound && has_bound(*sol))
         c.cmds += fmt::format(", '{}.dat' index {} using 1:3 with steps lt {} dt 3 lw 1.5 title {}", name, c.count,
                               line_type(t, l), gp_quote(l + " (bound)"));
       ++c.count;
@@ -273,7 +263,7 @@ std::string learning_curve(const Solution& sol) {
 
 // Whether every answer on the instance costs a whole number (the objective
 // is then a count of views where costs are 1, and ticks are integers).
-bool unit_costs(const Table& t, const std::string& instance) {
+bool whole_objectives(const Table& t, const std::string& instance) {
   for (const auto& r : t.records)
     if (r.value("instance", "") == instance && r["objective"].is_number() &&
         r["objective"].get<double>() != std::round(r["objective"].get<double>()))
@@ -332,7 +322,7 @@ void per_instance_curves(const Table& t, const fs::path& results_dir, Output& ou
         const std::string extra =
             std::string(k.prefix) == "fig8" ? ", x with lines lc rgb '#999999' title 'y = x'" : "";
         plots.push_back({name + ".png", fmt::format(fmt::runtime(k.axes_and_title), i, rcc_text(rcc),
-                                                    unit_costs(t, i) ? "views" : "objective") +
+                                                    whole_objectives(t, i) ? "views" : "objective") +
                                             integer_ticks(c.dat, k.bounds) + "plot " + c.cmds + extra + "\n"});
       }
 }

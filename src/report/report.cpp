@@ -45,6 +45,21 @@ void Output::emit(const std::string& name, const std::string& content) {
   sum.files.push_back(p);
 }
 
+fs::path results_dir_of(const std::string& results) {
+  return fs::is_directory(results) ? fs::path(results) : fs::path(results).parent_path();
+}
+
+std::optional<Solution> solution_of_record(const json& record, const fs::path& results_dir) {
+  if (!record.contains("solution") || !record["solution"].is_string()) return std::nullopt;
+  const fs::path p = results_dir / record["solution"].get<std::string>();
+  if (!fs::is_regular_file(p)) return std::nullopt;
+  try {
+    return read_solution(p.string());
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
 std::string num(double x) {
   if (std::fabs(x - std::round(x)) < 1e-9) return fmt::format("{:.0f}", x);
   return fmt::format("{:.2f}", x);
@@ -562,8 +577,7 @@ std::string sign_test_section(const Table& t) {
 ReportSummary write_report(const ReportOptions& opt) {
   std::vector<json> recs = load_results(opt.results);
   if (recs.empty()) throw InputError(opt.results, "", "holds no records");
-  const fs::path results_dir =
-      fs::is_directory(opt.results) ? fs::path(opt.results) : fs::path(opt.results).parent_path();
+  const fs::path results_dir = results_dir_of(opt.results);
   fs::create_directories(opt.output_dir);
   ReportSummary sum;
   Output out{opt.output_dir, sum};

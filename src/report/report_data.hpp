@@ -6,12 +6,14 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "report/report.hpp"
+#include "solution/solution.hpp"
 
 namespace vp::report {
 
@@ -57,6 +59,12 @@ struct Output {
   ReportSummary& sum;
   void emit(const std::string& name, const std::string& content);
 };
+
+// The folder a result set's relative paths resolve from: the folder itself,
+// or the folder of a .jsonl file.
+std::filesystem::path results_dir_of(const std::string& results);
+// The solution file a record names, when it is a regular file that reads.
+std::optional<Solution> solution_of_record(const nlohmann::json& record, const std::filesystem::path& results_dir);
 
 std::string num(double x);  // "7", or "7.25"
 // The scalar fields of a record, in runs.csv's (and the SQLite runs table's)

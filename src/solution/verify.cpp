@@ -137,14 +137,15 @@ Verdict verify(const Instance& inst, const Solution& sol) {
 }
 
 Verdict verify_alternative(const Instance& inst, const Solution& sol, const AlternativeAnswer& alt) {
-  Solution as = sol;
+  // Only what verify reads for an answer without a bound (not the
+  // solution's trace and solver fields, which can be large).
+  Solution as;
+  as.instance_fingerprint = sol.instance_fingerprint;
+  as.rcc = sol.rcc;
   as.status = SolveStatus::Feasible;
   as.selected = alt.selected;
   as.objective = alt.objective;
   as.coverage = alt.coverage;
-  as.lower_bound.reset();
-  as.certificate.reset();
-  as.alternatives.clear();
   return verify(inst, as);
 }
 
