@@ -52,12 +52,14 @@ void BM_Extract(benchmark::State& state) {
   Case& c = get_case(static_cast<int>(state.range(0)));
   RayScene scene(c.mesh);
   ExtractOptions opt;
+  opt.cast = state.range(1) ? RayScene::Cast::Packet : RayScene::Cast::Single;
   std::size_t rays = 0;
   for (auto _ : state) {
     auto seen = visible_faces(scene, c.views, c.cam, opt, &rays);
     benchmark::DoNotOptimize(seen);
   }
-  state.SetLabel(c.label + " " + std::to_string(c.mesh.num_faces()) + " faces");
+  state.SetLabel(c.label + " " + std::to_string(c.mesh.num_faces()) + " faces, " +
+                 (state.range(1) ? "packets of 16" : "single rays"));
   state.counters["views/s"] =
       benchmark::Counter(static_cast<double>(c.views.size()), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["rays/s"] =
@@ -88,7 +90,9 @@ void BM_RawEmbreeOcclusion(benchmark::State& state) {
   std::vector<std::vector<std::uint8_t>> blocked(c.views.size());
   for (auto _ : state) {
     // Parallel over views like extraction, so both use the same cores.
-    tbb::parallel_for(std::size_t(0), c.views.size(), [&](std::size_t v) { scene.occluded(per_view[v], blocked[v]); });
+    tbb::parallel_for(std::size_t(0), c.views.size(), [&](std::size_t v) {
+      scene.occluded(per_view[v], blocked[v], state.range(1) ? RayScene::Cast::Packet : RayScene::Cast::Single);
+    });
     benchmark::DoNotOptimize(blocked);
   }
   state.SetLabel(c.label + " same rays, Embree only");
@@ -96,8 +100,8 @@ void BM_RawEmbreeOcclusion(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(total), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-BENCHMARK(BM_Extract)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RawEmbreeOcclusion)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Extract)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RawEmbreeOcclusion)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
+#include <random>
 
 #include "core/error.hpp"
 #include "instance/formats.hpp"
@@ -171,6 +173,71 @@ TEST(Visibility, ExtractionIsIdenticalForOneAndTwoThreads) {
   std::string b = vpi_text(extract_instance(knot, views, c, two));
   EXPECT_EQ(a, b);
   EXPECT_GT(a.size(), 1000u);
+}
+
+// The faces a view sees by the plain definition: every face's centroid
+// tested against eq. 1-4 and one occlusion ray each, no grouping, no order.
+std::vector<FaceId> seen_by_definition(const RayScene& scene, const View& v, const Camera& c) {
+  const TriMesh& m = scene.mesh();
+  const CameraFrame f = camera_frame(v);
+  const double deg = std::numbers::pi / 180, th = std::tan(0.5 * c.hfov_deg * deg),
+               tv = std::tan(0.5 * c.vfov_deg * deg), ci = std::cos(c.incidence_deg * deg);
+  std::vector<Ray> rays;
+  std::vector<FaceId> face;
+  for (std::size_t k = 0; k < m.num_faces(); ++k) {
+    const auto& t = m.triangles[k];
+    Vec3 x = 1.0 / 3 * m.vertices[t[0]] + 1.0 / 3 * m.vertices[t[1]] + 1.0 / 3 * m.vertices[t[2]];
+    Vec3 r = x - v.position;
+    double d = r.norm(), z = r.dot(f.forward);
+    if (!(d > c.near && d < c.far) || z <= 0 || std::abs(r.dot(f.right)) > z * th || std::abs(r.dot(f.up)) > z * tv ||
+        !(-scene.faces().normal[k].dot(r) > ci * d))
+      continue;
+    rays.push_back(Ray{v.position, (x - v.position) / d, d - scene.epsilon()});
+    face.push_back(FaceId(static_cast<std::int32_t>(k)));
+  }
+  std::vector<std::uint8_t> blocked;
+  scene.occluded(rays, blocked);
+  std::vector<FaceId> out;
+  for (std::size_t i = 0; i < rays.size(); ++i)
+    if (!blocked[i]) out.push_back(face[i]);
+  return out;
+}
+
+// Extraction skips groups of faces that cannot pass the camera model and
+// orders the rest for locality; neither may change what a view sees. Checked
+// against the definition on a mesh in its grid order and the same mesh with
+// its faces shuffled (which extraction re-orders), with wide and narrow
+// cameras, and with the rays traced in packets.
+TEST(Visibility, GroupCullingAndPacketsLeaveTheInstanceUnchanged) {
+  TriMesh knot = make_scene("knot", {0.5, 1});
+  TriMesh shuffled = knot;
+  std::mt19937 rng(7);
+  std::shuffle(shuffled.triangles.begin(), shuffled.triangles.end(), rng);
+  for (const TriMesh* mesh : {&knot, &shuffled}) {
+    RayScene scene(*mesh);
+    auto views = generate_views("sphere:40", *mesh);
+    for (double scale : {1.0, 0.35}) {
+      Camera c;
+      c.near = -1;
+      resolve_camera_limits(c, mesh->bounds());
+      c.hfov_deg *= scale;
+      c.vfov_deg *= scale;
+      c.far *= 0.5 + scale / 2;
+      c.incidence_deg = scale < 1 ? 45 : 70;
+      ExtractOptions single, packet;
+      packet.cast = RayScene::Cast::Packet;
+      auto a = visible_faces(scene, views, c, single);
+      auto b = visible_faces(scene, views, c, packet);
+      std::size_t total = 0;
+      for (std::size_t v = 0; v < views.size(); ++v) {
+        auto want = seen_by_definition(scene, views[v], c);
+        ASSERT_EQ(a[v], want) << "view " << v << ", fov scale " << scale;
+        ASSERT_EQ(b[v], want) << "packets, view " << v << ", fov scale " << scale;
+        total += want.size();
+      }
+      EXPECT_GT(total, 20 * views.size()) << "the cameras should see something";
+    }
+  }
 }
 
 TEST(Views, GeneratorsAndViewFiles) {

@@ -38,17 +38,22 @@ struct CameraTest {
         far(c.far),
         cos_inc(std::cos(c.incidence_deg * kDeg)) {}
 
-  // Eq. 1 (as a pyramid), 2, 3 and 4 for point x with face normal n.
+  // Eq. 1 (as a pyramid), 2, 3 and 4 for point x with face normal n. The
+  // tests without a square root come first (most faces fail one of them);
+  // the conjunction, and so the instance, is the same in any order.
   bool passes(const Vec3& x, const Vec3& n, double& dist) const {
     Vec3 r = x - t;
-    dist = r.norm();
-    if (!(dist > near && dist < far)) return false;  // eq. 3, eq. 2
     double z = r.dot(frame.forward);
     if (z <= 0) return false;
     if (std::abs(r.dot(frame.right)) > z * tan_h) return false;  // eq. 1, horizontal
     if (std::abs(r.dot(frame.up)) > z * tan_v) return false;     // eq. 1, vertical
-    // Eq. 4 with the normal facing the camera: angle(n, t - x) < epsilon.
-    return -n.dot(r) > cos_inc * dist;
+    // Eq. 4 with the normal facing the camera: angle(n, t - x) < epsilon;
+    // with epsilon <= 90 degrees a back face fails it before the distance.
+    double facing = -n.dot(r);
+    if (cos_inc >= 0 && !(facing > 0)) return false;
+    dist = r.norm();
+    if (!(dist > near && dist < far)) return false;  // eq. 3, eq. 2
+    return facing > cos_inc * dist;
   }
 };
 }  // namespace
@@ -61,39 +66,208 @@ SamplingMode parse_sampling_mode(const std::string& s) {
   throw InputError("", "", fmt::format("unknown sampling mode '{}' (faces, pixels)", s));
 }
 
-static void faces_mode(const RayScene& scene, const View& view, const Camera& cam, const ExtractOptions& opt,
-                       std::vector<FaceId>& out, std::size_t& rays_cast) {
-  const TriMesh& mesh = scene.mesh();
-  const FaceGeometry& g = scene.faces();
+// Interleaves the low 10 bits of x and y (a Morton code): nearby image
+// positions get nearby keys.
+static std::uint32_t morton2(std::uint32_t x, std::uint32_t y) {
+  auto spread = [](std::uint32_t v) {
+    v &= 0x3FF;
+    v = (v | (v << 8)) & 0x00FF00FF;
+    v = (v | (v << 4)) & 0x0F0F0F0F;
+    v = (v | (v << 2)) & 0x33333333;
+    v = (v | (v << 1)) & 0x55555555;
+    return v;
+  };
+  return spread(x) | (spread(y) << 1);
+}
+
+// Occlusion of one view's rays in packets: the rays, all from the camera and
+// inside its pyramid (eq. 1), are sorted by where they cross the image plane
+// (Morton order of a 1024 x 1024 grid), so each packet of 16 shares a small
+// cone of directions. blocked is returned in the rays' own order.
+static void occluded_in_tiles(const RayScene& scene, const CameraTest& test, const std::vector<Ray>& rays,
+                              std::vector<std::uint8_t>& blocked) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> key(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const Vec3& d = rays[i].direction;
+    double z = std::max(d.dot(test.frame.forward), 1e-12);
+    double u = std::clamp(0.5 + 0.5 * d.dot(test.frame.right) / (z * test.tan_h), 0.0, 1.0);
+    double v = std::clamp(0.5 + 0.5 * d.dot(test.frame.up) / (z * test.tan_v), 0.0, 1.0);
+    key[i] = {morton2(static_cast<std::uint32_t>(u * 1023.0), static_cast<std::uint32_t>(v * 1023.0)),
+              static_cast<std::uint32_t>(i)};
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<Ray> sorted(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) sorted[i] = rays[key[i].second];
+  std::vector<std::uint8_t> sorted_blocked;
+  scene.occluded(sorted, sorted_blocked, RayScene::Cast::Packet);
+  blocked.assign(rays.size(), 0);
+  for (std::size_t i = 0; i < rays.size(); ++i) blocked[key[i].second] = sorted_blocked[i];
+}
+
+// Faces in spatially coherent groups with a bounding sphere and a normal
+// cone, so that a view can reject a whole group that lies outside its
+// pyramid or range or faces away from it before testing its faces one by one.
+struct FaceClusters {
+  struct Cluster {
+    std::uint32_t begin, end;  // into order
+    Vec3 centre;
+    double radius;    // bounds every vertex, so every sample point
+    Vec3 axis;        // unit mean normal (zero: no cone, never culled by it)
+    double cone_deg;  // every unit normal of the group lies within this angle of axis
+  };
+  std::vector<std::int32_t> order;  // face ids, group by group
+  std::vector<Vec3> points;         // the faces' sample points in that order, `samples` a face
+  std::vector<Vec3> normals;        // the faces' normals in that order
+  int samples = 1;
+  std::vector<Cluster> clusters;
+};
+
+// Face ids in Morton order of their centroids, unless the file's own order
+// is already more local (grid-ordered procedural meshes): consecutive rays
+// then stay close, which Embree's traversal and the groups' bounds both need.
+static std::vector<std::int32_t> locality_order(const TriMesh& mesh, const FaceGeometry& g) {
+  const Aabb box = mesh.bounds();
+  const Vec3 span = (box.hi - box.lo).cwiseMax(Vec3::Constant(1e-300));
+  auto spread3 = [](std::uint64_t v) {
+    std::uint64_t r = 0;
+    for (int b = 0; b < 10; ++b) r |= ((v >> b) & 1u) << (3 * b);
+    return r;
+  };
+  std::vector<std::pair<std::uint64_t, std::int32_t>> key(mesh.num_faces());
+  for (std::size_t f = 0; f < key.size(); ++f) {
+    std::uint64_t code = 0;
+    for (int a = 0; a < 3; ++a)
+      code |=
+          spread3(static_cast<std::uint32_t>(std::clamp((g.centroid[f][a] - box.lo[a]) / span[a], 0.0, 1.0) * 1023.0))
+          << a;
+    key[f] = {code, static_cast<std::int32_t>(f)};
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<std::int32_t> morton(key.size()), file(key.size());
+  for (std::size_t i = 0; i < key.size(); ++i) morton[i] = key[i].second, file[i] = static_cast<std::int32_t>(i);
+  auto path_length = [&](const std::vector<std::int32_t>& order) {
+    double len = 0;
+    for (std::size_t i = 1; i < order.size(); ++i) len += (g.centroid[order[i]] - g.centroid[order[i - 1]]).norm();
+    return len;
+  };
+  return path_length(morton) < path_length(file) ? morton : file;
+}
+
+// Bounding sphere of the group's vertices and cone of its unit normals.
+static void bound_group(const TriMesh& mesh, const FaceGeometry& g, const std::vector<std::int32_t>& order,
+                        double slack, FaceClusters::Cluster& c) {
+  Aabb box;
+  Vec3 n_sum = Vec3::Zero();
+  for (std::uint32_t i = c.begin; i < c.end; ++i) {
+    for (auto v : mesh.triangles[order[i]]) box.extend(mesh.vertices[v]);
+    if (g.normal[order[i]].allFinite()) n_sum += g.normal[order[i]];
+  }
+  c.centre = box.centre();
+  c.radius = 0;
+  for (std::uint32_t i = c.begin; i < c.end; ++i)
+    for (auto v : mesh.triangles[order[i]]) c.radius = std::max(c.radius, (mesh.vertices[v] - c.centre).norm());
+  c.radius += slack;
+  c.axis = Vec3::Zero();
+  c.cone_deg = 180;
+  if (!(n_sum.norm() > 1e-12)) return;
+  c.axis = n_sum.normalized();
+  double min_cos = 1;
+  for (std::uint32_t i = c.begin; i < c.end; ++i) {
+    const Vec3& n = g.normal[order[i]];
+    // A face whose normal is not a unit vector never passes eq. 4.
+    if (n.allFinite() && n.norm() > 0.5) min_cos = std::min(min_cos, c.axis.dot(n));
+  }
+  c.cone_deg = std::acos(std::clamp(min_cos, -1.0, 1.0)) / kDeg + 1e-6;
+}
+
+static FaceClusters make_clusters(const TriMesh& mesh, const FaceGeometry& g, int samples) {
+  constexpr std::uint32_t kSize = 16;
+  FaceClusters out;
+  out.order = locality_order(mesh, g);
+  out.samples = samples;
+  for (std::int32_t f : out.order) {
+    const auto& tri = mesh.triangles[f];
+    out.normals.push_back(g.normal[f]);
+    for (int s = 0; s < samples; ++s)
+      out.points.push_back(kBary[s][0] * mesh.vertices[tri[0]] + kBary[s][1] * mesh.vertices[tri[1]] +
+                           kBary[s][2] * mesh.vertices[tri[2]]);
+  }
+  const double slack = 1e-6 * mesh.bounds().diagonal();  // rounding: culling must stay conservative
+  const auto n = static_cast<std::uint32_t>(out.order.size());
+  for (std::uint32_t b = 0; b < n; b += kSize) {
+    FaceClusters::Cluster c{};
+    c.begin = b;
+    c.end = std::min(b + kSize, n);
+    bound_group(mesh, g, out.order, slack, c);
+    out.clusters.push_back(c);
+  }
+  return out;
+}
+
+// True when no point of the group can pass eq. 1-4 for this camera.
+static bool culled(const FaceClusters::Cluster& c, const CameraTest& test) {
+  const Vec3 d = c.centre - test.t;
+  const double dist = d.norm();
+  if (dist - c.radius >= test.far || dist + c.radius <= test.near) return true;  // eq. 2, eq. 3
+  if (d.dot(test.frame.forward) + c.radius <= 0) return true;                    // behind the camera
+  const Vec3 planes[4] = {
+      test.frame.right - test.tan_h * test.frame.forward, -test.frame.right - test.tan_h * test.frame.forward,
+      test.frame.up - test.tan_v * test.frame.forward, -test.frame.up - test.tan_v * test.frame.forward};
+  for (const Vec3& p : planes)
+    if (p.dot(d) > c.radius * p.norm()) return true;  // eq. 1: wholly outside one side
+  if (c.axis.isZero() || dist <= c.radius || test.cos_inc < 0) return false;
+  // Eq. 4: for x in the sphere and n in the cone, n.(t - x) is at most
+  // |t - c| cos(max(0, angle(axis, t - c) - cone)) + radius, and |t - x| is
+  // at least |t - c| - radius.
+  const double theta = std::acos(std::clamp(-d.dot(c.axis) / dist, -1.0, 1.0)) / kDeg;
+  const double best_facing = dist * std::cos(std::max(0.0, theta - c.cone_deg) * kDeg) + c.radius;
+  return best_facing <= test.cos_inc * (dist - c.radius);
+}
+
+static void faces_mode(const RayScene& scene, const FaceClusters& groups, const View& view, const Camera& cam,
+                       const ExtractOptions& opt, std::vector<FaceId>& out, std::size_t& rays_cast) {
   const CameraTest test(view, cam);
   const int k = std::clamp(opt.samples, 1, 7);
   const int need = std::max(1, static_cast<int>(std::ceil(opt.min_fraction * k - 1e-9)));
   const double eps = scene.epsilon();
-  std::vector<Ray> rays;
-  std::vector<std::int32_t> ray_face;
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-    const auto& tri = mesh.triangles[f];
-    for (int s = 0; s < k; ++s) {
-      Vec3 x = kBary[s][0] * mesh.vertices[tri[0]] + kBary[s][1] * mesh.vertices[tri[1]] +
-               kBary[s][2] * mesh.vertices[tri[2]];
-      double dist;
-      if (!test.passes(x, g.normal[f], dist)) continue;
-      // Stop short of the face itself: the epsilon is scaled to the scene.
-      rays.push_back(Ray{view.position, (x - view.position) / dist, dist - eps});
-      ray_face.push_back(static_cast<std::int32_t>(f));
+  // One buffer set per thread, reused from view to view (no allocation or
+  // page faults per view).
+  thread_local std::vector<Ray> rays;
+  thread_local std::vector<std::int32_t> ray_face;
+  thread_local std::vector<std::uint8_t> blocked;
+  rays.clear();
+  ray_face.clear();
+  for (const auto& c : groups.clusters) {
+    if (culled(c, test)) continue;
+    for (std::uint32_t i = c.begin; i < c.end; ++i) {
+      for (int s = 0; s < k; ++s) {
+        const Vec3& x = groups.points[static_cast<std::size_t>(i) * k + s];
+        double dist;
+        if (!test.passes(x, groups.normals[i], dist)) continue;
+        // Stop short of the face itself: the epsilon is scaled to the scene.
+        rays.push_back(Ray{view.position, (x - view.position) / dist, dist - eps});
+        ray_face.push_back(groups.order[i]);
+      }
     }
   }
-  std::vector<std::uint8_t> blocked;
-  scene.occluded(rays, blocked);
+  if (opt.cast == RayScene::Cast::Packet)
+    occluded_in_tiles(scene, test, rays, blocked);
+  else
+    scene.occluded(rays, blocked);
   rays_cast += rays.size();
-  // Rays of one face are contiguous and faces ascend: count runs.
+  // Rays of one face are contiguous (faces in group order): count runs,
+  // mark the faces seen, and list them in ascending order.
+  thread_local std::vector<std::uint8_t> seen_face;
+  seen_face.assign(groups.order.size(), 0);
   for (std::size_t i = 0; i < rays.size();) {
     std::size_t j = i;
     int seen = 0;
     while (j < rays.size() && ray_face[j] == ray_face[i]) seen += blocked[j++] ? 0 : 1;
-    if (seen >= need) out.push_back(FaceId(ray_face[i]));
+    if (seen >= need) seen_face[ray_face[i]] = 1;
     i = j;
   }
+  for (std::size_t f = 0; f < seen_face.size(); ++f)
+    if (seen_face[f]) out.push_back(FaceId(static_cast<std::int32_t>(f)));
 }
 
 static void pixels_mode(const RayScene& scene, const View& view, const Camera& cam, const ExtractOptions& opt,
@@ -132,10 +306,13 @@ std::vector<std::vector<FaceId>> visible_faces(const RayScene& scene, const std:
                                                const ExtractOptions& opt, std::size_t* rays_cast) {
   std::vector<std::vector<FaceId>> seen(views.size());
   std::vector<std::size_t> rays(views.size(), 0);
+  const FaceClusters groups = opt.mode == SamplingMode::Faces
+                                  ? make_clusters(scene.mesh(), scene.faces(), std::clamp(opt.samples, 1, 7))
+                                  : FaceClusters{};
   auto body = [&] {
     tbb::parallel_for(std::size_t(0), views.size(), [&](std::size_t v) {
       if (opt.mode == SamplingMode::Faces)
-        faces_mode(scene, views[v], cam, opt, seen[v], rays[v]);
+        faces_mode(scene, groups, views[v], cam, opt, seen[v], rays[v]);
       else
         pixels_mode(scene, views[v], cam, opt, seen[v], rays[v]);
     });

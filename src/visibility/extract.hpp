@@ -26,6 +26,11 @@ struct ExtractOptions {
   double min_clearance = -1;  // views closer than this to the surface are dropped; <0: camera near
   int threads = 0;            // 0 = all cores; the output does not depend on it
   bool drop_inside = true;    // drop views inside a closed mesh's solid
+  // Faces mode: Single casts a view's rays as Embree's stream of single
+  // rays; Packet sorts them by image tile and traces them 16 at a time. Both
+  // give the same instance (a test); Single is the default because packets
+  // were slower on every mesh measured (docs/performance.md, "Extraction").
+  RayScene::Cast cast = RayScene::Cast::Single;
 };
 
 struct ExtractStats {

@@ -111,9 +111,13 @@ RayScene::~RayScene() {
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
-void RayScene::occluded(const std::vector<Ray>& rays, std::vector<std::uint8_t>& blocked) const {
-  constexpr std::size_t kBatch = 256;
+void RayScene::occluded(const std::vector<Ray>& rays, std::vector<std::uint8_t>& blocked, Cast cast) const {
   blocked.assign(rays.size(), 0);
+  if (cast == Cast::Packet) {
+    occluded_packets(rays, blocked);
+    return;
+  }
+  constexpr std::size_t kBatch = 256;
   std::vector<RTCRay> buf(kBatch);
   RTCIntersectContext ctx;
   for (std::size_t start = 0; start < rays.size(); start += kBatch) {
@@ -124,6 +128,37 @@ void RayScene::occluded(const std::vector<Ray>& rays, std::vector<std::uint8_t>&
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     rtcOccluded1M(impl_->scene, &ctx, buf.data(), static_cast<unsigned>(n), sizeof(RTCRay));
     for (std::size_t i = 0; i < n; ++i) blocked[start + i] = buf[i].tfar < 0 ? 1 : 0;
+  }
+}
+
+void RayScene::occluded_packets(const std::vector<Ray>& rays, std::vector<std::uint8_t>& blocked) const {
+  constexpr std::size_t kLanes = 16;
+  RTCRay16 packet;
+  int valid[kLanes];
+  RTCIntersectContext ctx;
+  for (std::size_t start = 0; start < rays.size(); start += kLanes) {
+    std::size_t n = std::min(kLanes, rays.size() - start);
+    for (std::size_t i = 0; i < kLanes; ++i) {
+      // Idle lanes repeat the last ray (valid = 0 keeps Embree from tracing them).
+      const Ray& r = rays[start + std::min(i, n - 1)];
+      valid[i] = i < n ? -1 : 0;
+      packet.org_x[i] = static_cast<float>(r.origin.x());
+      packet.org_y[i] = static_cast<float>(r.origin.y());
+      packet.org_z[i] = static_cast<float>(r.origin.z());
+      packet.dir_x[i] = static_cast<float>(r.direction.x());
+      packet.dir_y[i] = static_cast<float>(r.direction.y());
+      packet.dir_z[i] = static_cast<float>(r.direction.z());
+      packet.tnear[i] = 0.0f;
+      packet.tfar[i] = static_cast<float>(r.tfar);
+      packet.time[i] = 0.0f;
+      packet.mask[i] = 0xFFFFFFFFu;
+      packet.id[i] = 0;
+      packet.flags[i] = 0;
+    }
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcOccluded16(valid, impl_->scene, &ctx, &packet);
+    for (std::size_t i = 0; i < n; ++i) blocked[start + i] = packet.tfar[i] < 0 ? 1 : 0;
   }
 }
 

@@ -37,7 +37,12 @@ class RayScene {
   bool closed() const { return closed_; }
 
   // Batched occlusion: blocked[i] = 1 when something lies on rays[i] in (0, tfar).
-  void occluded(const std::vector<Ray>& rays, std::vector<std::uint8_t>& blocked) const;
+  // Single: Embree's stream of single rays (rtcOccluded1M, incoherent).
+  // Packet: packets of 16 consecutive rays traced together (rtcOccluded16,
+  // coherent); fast when consecutive rays are close in direction, which the
+  // caller arranges (extraction sorts a view's rays by image tile).
+  enum class Cast { Single, Packet };
+  void occluded(const std::vector<Ray>& rays, std::vector<std::uint8_t>& blocked, Cast cast = Cast::Single) const;
   void intersect(const std::vector<Ray>& rays, std::vector<Hit>& hits) const;  // face -1 = miss
   std::optional<Hit> intersect1(const Vec3& origin, const Vec3& dir, double tfar) const;
 
@@ -49,6 +54,7 @@ class RayScene {
   bool inside(const Vec3& p) const;
 
  private:
+  void occluded_packets(const std::vector<Ray>& rays, std::vector<std::uint8_t>& blocked) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   const TriMesh& mesh_;
