@@ -2,7 +2,7 @@
 # instance) plus solutions and verification. See docs/architecture.md for what
 # each folder may depend on.
 add_library(vpcore STATIC
-  core/error.cpp core/io.cpp core/lock.cpp core/process.cpp core/memory.cpp core/json.cpp core/text_reader.cpp
+  core/error.cpp core/io.cpp core/lock.cpp core/process.cpp core/memory.cpp core/status_line.cpp core/json.cpp core/text_reader.cpp
   mesh/mesh.cpp mesh/mesh_io.cpp mesh/scenes.cpp
   views/views.cpp
   visibility/ray_scene.cpp visibility/extract.cpp visibility/build.cpp

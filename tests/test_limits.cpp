@@ -1,8 +1,10 @@
 // Resource limits: memory admission from header counts before allocating.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <filesystem>
+#include <regex>
 
 #include "core/error.hpp"
 #include "core/memory.hpp"
@@ -45,6 +47,34 @@ TEST(Limits, CliRefusesExtractionAboveTheLimitWithExitTwoAndNoOutput) {
       (std::string(VPBENCH_BINARY) + " --memory-limit 64 extract --scene cube --views sphere:20 -q -o " + out).c_str());
   EXPECT_EQ(WEXITSTATUS(st), 0);
   EXPECT_TRUE(fs::exists(out));
+}
+
+// extract prints its peak-memory estimate (from a sample of the views)
+// before the full cast; it must be within 20 % of the peak it reaches, and a
+// limit between what is resident then and the estimate must refuse the run.
+TEST(Limits, ExtractionEstimatesItsPeakAndRefusesAboveTheLimit) {
+  auto d = test::temp_dir();
+  const std::string out = (d / "x.vpb").string(), err = (d / "err.txt").string();
+  const std::string cmd = std::string(VPBENCH_BINARY) + " extract --scene knot --detail 1.5 --views sphere:400 -o ";
+  int st = std::system((cmd + out + " 2>" + err).c_str());
+  ASSERT_EQ(WEXITSTATUS(st), 0) << test::read_text(err);
+  std::smatch m;
+  const std::string text = test::read_text(err);
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("memory: about ([0-9]+) MB at the peak"))) << text;
+  const double estimate_mb = std::stod(m[1]);
+  rusage ru{};
+  getrusage(RUSAGE_CHILDREN, &ru);  // the largest child so far: that extraction
+  const double peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
+  EXPECT_NEAR(estimate_mb, peak_mb, 0.2 * peak_mb) << text;
+  EXPECT_GT(estimate_mb, 60) << "the nonzeros should dominate: " << text;
+
+  fs::remove(out);
+  st = std::system((cmd + out + " --memory-limit " + std::to_string(static_cast<int>(0.8 * estimate_mb)) + " 2>" +
+                    err)
+                       .c_str());
+  EXPECT_EQ(WEXITSTATUS(st), 2);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_NE(test::read_text(err).find("from 16 sampled views"), std::string::npos) << test::read_text(err);
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/memory.hpp"
+#include "core/status_line.hpp"
 #include "instance/formats.hpp"
 #include "mesh/scenes.hpp"
 #include "report/render.hpp"
@@ -37,6 +39,22 @@ int scenes() {
   return kExitOk;
 }
 
+namespace {
+// The format an output name implies ("" when its extension implies none).
+std::string format_of_extension(const std::string& path) {
+  std::filesystem::path p(path);
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".gz") return format_of_extension(p.stem().string()) == "vpb" ? "vpb" : "";
+  if (ext == ".vpi") return "vpi";
+  if (ext == ".vpb") return "vpb";
+  if (ext == ".scp") return "orlib";
+  if (ext == ".mps") return "mps";
+  if (ext == ".lp") return "lp";
+  return "";
+}
+}  // namespace
+
 int extract(const ExtractArgs& a) {
   const ExtractSpec spec{.mesh = a.mesh,
                          .scene = a.scene,
@@ -52,11 +70,35 @@ int extract(const ExtractArgs& a) {
                                      .min_clearance = a.min_clearance,
                                      .threads = a.threads,
                                      .drop_inside = !a.keep_inside}};
+  const std::string format = format_of_extension(a.output);
+  if (format != "" && format != "vpi" && format != "vpb")
+    throw InputError(a.output, "",
+                     fmt::format("extract writes .vpi (text) or .vpb (binary) instances, not {}: extract, then "
+                                 "`vpbench convert`",
+                                 format));
   check_output_path(a.output);
   if (!a.quiet) fmt::print(stderr, "extract: {} ...\n", !a.scene.empty() ? "scene " + a.scene : a.mesh);
+  StatusLine status(!a.quiet);
+  ExtractHooks hooks;
+  // The binary writer holds the encoded file (LEB128 gaps: docs/performance.md).
+  hooks.output_bytes_per_nonzero = format == "vpb" ? kVpbBytesPerNonzero : 0.0;
+  hooks.estimate = [&](const ExtractEstimate& e) {
+    if (a.quiet) return;
+    status.clear();
+    fmt::print(stderr,
+               "memory: about {:.0f} MB at the peak ({:.3g} nonzeros estimated from {} of {} views; limit {:.0f} MB)\n",
+               e.peak_bytes / 1048576.0, e.nonzeros, e.sampled_views, e.views, memory_limit_bytes() / 1048576.0);
+  };
+  hooks.progress = [&](std::size_t done, std::size_t total) {
+    status.update(fmt::format("visibility: {} / {} views", done, total));
+  };
   BuildReport rep;
-  Instance inst = build_instance(spec, &rep);
-  write_vpi(inst, a.output);
+  Instance inst = build_instance(spec, &rep, hooks);
+  status.clear();
+  if (format == "vpb")
+    write_vpb(inst, a.output);
+  else
+    write_vpi(inst, a.output);
   if (!a.quiet) {
     const ExtractStats& st = rep.extract;
     if (!a.mesh.empty())
@@ -198,22 +240,6 @@ int info(const InfoArgs& a) {
   if (a.reductions) print_reductions(reductions);
   return kExitOk;
 }
-
-namespace {
-// The format an output name implies ("" when its extension implies none).
-std::string format_of_extension(const std::string& path) {
-  std::filesystem::path p(path);
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".gz") return format_of_extension(p.stem().string()) == "vpb" ? "vpb" : "";
-  if (ext == ".vpi") return "vpi";
-  if (ext == ".vpb") return "vpb";
-  if (ext == ".scp") return "orlib";
-  if (ext == ".mps") return "mps";
-  if (ext == ".lp") return "lp";
-  return "";
-}
-}  // namespace
 
 int convert(const ConvertArgs& a) {
   const std::string implied = format_of_extension(a.output);

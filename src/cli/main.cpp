@@ -65,8 +65,9 @@ static void suggest(CLI::App& app, int argc, char** argv) {
     return;
   }
   std::vector<std::string> options;
-  for (const auto* o : sub->get_options())
-    for (const auto& l : o->get_lnames()) options.push_back("--" + l);
+  for (const CLI::App* owner : {static_cast<const CLI::App*>(sub), static_cast<const CLI::App*>(&app)})
+    for (const auto* o : owner->get_options())
+      for (const auto& l : o->get_lnames()) options.push_back("--" + l);
   for (int k = 2; k < argc; ++k) {
     std::string word = argv[k];
     if (word.rfind("--", 0) != 0) continue;
@@ -535,7 +536,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   double memory_limit_mb = 0;
   app.add_option("--memory-limit", memory_limit_mb,
-                 "MB: refuse instances and extractions estimated above this (default: available memory)");
+                 "MB: refuse instances and extractions estimated above this (default: available memory); "
+                 "before or after the verb");
+  app.fallthrough();  // verbs created below inherit it: a verb passes --memory-limit up to here
   app.footer(
       "Exit status: 0 ok, 1 check failed (e.g. verify), 2 bad input, 3 internal error.\n"
       "Formats and semantics: docs/formats.md, docs/cli.md.");

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <malloc.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -43,6 +45,26 @@ void admit_memory(double bytes, const std::string& what, const std::string& file
                    fmt::format("{} needs about {:.3g} MB, above the memory limit of {:.3g} MB (available memory, or "
                                "--memory-limit / VPBENCH_MEMORY_LIMIT_MB)",
                                what, bytes / 1048576.0, limit / 1048576.0));
+}
+
+double resident_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmRSS:") {
+      double kb = 0;
+      in >> kb;
+      return kb * 1024.0;
+    }
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+
+void release_free_memory() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
 }
 
 }  // namespace vp

@@ -16,4 +16,10 @@ double memory_limit_bytes();          // +inf when unknown
 // when `bytes` exceeds the limit.
 void admit_memory(double bytes, const std::string& what, const std::string& file, const std::string& position = "");
 
+// This process's resident memory now (VmRSS), 0 when unknown.
+double resident_bytes();
+// Returns the allocator's free pages to the system (glibc malloc_trim), so
+// that memory freed between two stages of a large job leaves the peak.
+void release_free_memory();
+
 }  // namespace vp

@@ -96,6 +96,11 @@ void admit_instance_memory(double views, double faces, double nnz, double edges,
 
 std::string vpi_text(const Instance& inst) {
   std::ostringstream s;
+  write_vpi_to(inst, s);
+  return s.str();
+}
+
+void write_vpi_to(const Instance& inst, std::ostream& s) {
   fmt::print(s, "{} {}\n", kMagic, kVersion);
   fmt::print(s, "name {}\n", one_line(inst.name));
   for (const auto& [k, v] : inst.meta) fmt::print(s, "meta {} {}\n", one_line(k), one_line(v));
@@ -142,13 +147,10 @@ std::string vpi_text(const Instance& inst) {
   if (inst.has_mesh())
     for (const auto& t : inst.mesh.triangles) fmt::print(s, "{} {} {}\n", t[0], t[1], t[2]);
   fmt::print(s, "end\n");
-  return s.str();
 }
 
 void write_vpi(const Instance& inst, const std::string& path) {
-  std::string text = vpi_text(inst);
-  write_file_atomic(path,
-                    [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
+  write_file_atomic(path, [&](std::ostream& out) { write_vpi_to(inst, out); });
 }
 
 namespace {

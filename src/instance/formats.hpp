@@ -3,6 +3,7 @@
 // (each plain or gzip). Every reader reports errors with
 // file, line and reason; every writer is atomic.
 #pragma once
+#include <iosfwd>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,11 +34,17 @@ Instance parse_orlib_rail(const std::string& text, const std::string& source);
 void admit_instance_memory(double views, double faces, double nnz, double edges, double vertices,
                            const std::string& file, const std::string& position);
 
+// The text format, streamed (write_vpi holds no copy of the file in memory).
 void write_vpi(const Instance& inst, const std::string& path);
+void write_vpi_to(const Instance& inst, std::ostream& out);
 std::string vpi_text(const Instance& inst);
 // The binary format: the same content bit for bit (the same fingerprint),
 // gzip-compressed when `path` ends in .gz.
 void write_vpb(const Instance& inst, const std::string& path);
+// The binary file's size per nonzero on extracted instances, which write_vpb
+// holds in memory while writing (measured: docs/performance.md, "Extraction
+// memory"); used by extraction's memory estimate.
+inline constexpr double kVpbBytesPerNonzero = 1.2;
 std::string vpb_bytes(const Instance& inst);
 Instance parse_vpb(const std::string& bytes, const std::string& source);
 // OR-Library scp keeps only the set system and costs (costs must be integers);

@@ -20,6 +20,7 @@ std::string generator_of(const ExtractSpec& spec) {
   return "sphere:300";
 }
 std::string resolved_views(const ExtractSpec& spec) { return with_up_axis(generator_of(spec), spec.up); }
+std::string source_name(const ExtractSpec& spec) { return spec.mesh.empty() ? "scene:" + spec.scene : spec.mesh; }
 }  // namespace
 
 std::string spec_hash(const ExtractSpec& spec) {
@@ -44,7 +45,7 @@ std::string spec_hash(const ExtractSpec& spec) {
   return h.hex();
 }
 
-Instance build_instance(const ExtractSpec& spec, BuildReport* report) {
+Instance build_instance(const ExtractSpec& spec, BuildReport* report, const ExtractHooks& hooks) {
   if (spec.mesh.empty() == spec.scene.empty())
     throw InputError("", "", "extraction needs exactly one of a mesh file or a scene name");
   BuildReport local;
@@ -68,17 +69,16 @@ Instance build_instance(const ExtractSpec& spec, BuildReport* report) {
   resolve_camera_limits(cam, mesh.bounds());
   cam.validate("camera");
   std::vector<View> views = generate_views(rep.views_spec, mesh);
-  // The BVH and face geometry (~160 bytes a face), the embedded mesh, and the
-  // incidence: a view sees at most the quarter of the faces in front of it
-  // within its field of view, 12 bytes a nonzero in both CSR directions and
-  // their 16-bit copies.
-  admit_memory(160.0 * static_cast<double>(mesh.num_faces()) +
-                   12.0 * 0.25 * static_cast<double>(views.size()) * static_cast<double>(mesh.num_faces()),
-               fmt::format("extracting {} views x {} faces", views.size(), mesh.num_faces()),
-               spec.mesh.empty() ? "scene:" + spec.scene : spec.mesh);
+  // The BVH, face geometry and face groups, before they are built (~360
+  // bytes a face); the nonzeros are admitted by extract_instance once a
+  // sample of the views has been cast.
+  admit_memory(360.0 * static_cast<double>(mesh.num_faces()),
+               fmt::format("preparing {} faces for ray casting", mesh.num_faces()), source_name(spec));
   rep.mesh_faces = mesh.num_faces();
   rep.candidate_views = views.size();
-  Instance inst = extract_instance(mesh, views, cam, spec.options, &rep.extract);
+  ExtractHooks named = hooks;
+  if (named.source.empty()) named.source = source_name(spec);
+  Instance inst = extract_instance(mesh, views, cam, spec.options, &rep.extract, named);
   inst.name = !spec.name.empty()    ? spec.name
               : !spec.scene.empty() ? spec.scene
                                     : std::filesystem::path(spec.mesh).stem().string();

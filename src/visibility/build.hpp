@@ -35,6 +35,6 @@ struct BuildReport {
 // mesh file's bytes (not its path), so a moved file still hits the cache.
 std::string spec_hash(const ExtractSpec& spec);
 
-Instance build_instance(const ExtractSpec& spec, BuildReport* report = nullptr);
+Instance build_instance(const ExtractSpec& spec, BuildReport* report = nullptr, const ExtractHooks& hooks = {});
 
 }  // namespace vp

@@ -5,12 +5,14 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 
 namespace vp {
 
@@ -302,33 +304,113 @@ static void pixels_mode(const RayScene& scene, const View& view, const Camera& c
   std::sort(out.begin(), out.end());
 }
 
+namespace {
+// Casts views[order[lo..hi)] into seen and rays (each view writes only its
+// own slot, so the result is the same for any number of threads).
+struct CastJob {
+  const RayScene& scene;
+  const FaceClusters& groups;
+  const std::vector<View>& views;
+  const Camera& cam;
+  const ExtractOptions& opt;
+  std::vector<std::vector<FaceId>>& seen;
+  std::vector<std::size_t>& rays;
+  const ExtractHooks* hooks = nullptr;
+  std::atomic<std::size_t> done{0};
+
+  void run(const std::vector<std::size_t>& order, std::size_t lo, std::size_t hi) {
+    auto body = [&] {
+      tbb::parallel_for(lo, hi, [&](std::size_t i) {
+        const std::size_t v = order[i];
+        if (opt.mode == SamplingMode::Faces)
+          faces_mode(scene, groups, views[v], cam, opt, seen[v], rays[v]);
+        else
+          pixels_mode(scene, views[v], cam, opt, seen[v], rays[v]);
+        const std::size_t d = ++done;
+        if (hooks && hooks->progress) hooks->progress(d, views.size());
+      });
+    };
+    if (opt.threads > 0) {
+      tbb::task_arena arena(opt.threads);
+      arena.execute(body);
+    } else {
+      body();
+    }
+  }
+};
+
+FaceClusters groups_for(const RayScene& scene, const ExtractOptions& opt) {
+  return opt.mode == SamplingMode::Faces ? make_clusters(scene.mesh(), scene.faces(), std::clamp(opt.samples, 1, 7))
+                                         : FaceClusters{};
+}
+
+std::size_t sum(const std::vector<std::size_t>& v) {
+  std::size_t s = 0;
+  for (auto x : v) s += x;
+  return s;
+}
+
+// The bytes the instance will hold beyond what is resident when the
+// estimate is made (the mesh, the BVH and the face groups are): per nonzero
+// its two CSR directions and their 16-bit copies where ids fit, at least the
+// 8 bytes of the seen lists and the first direction side by side; per face
+// the mesh copy, weights, adjacency (about 1.5 edges a face) and the
+// transposes finalize builds; per view the pose, cost and offset.
+double instance_bytes(const TriMesh& mesh, std::size_t views, double nnz, double file_bytes_per_nnz) {
+  const double m = static_cast<double>(mesh.num_faces()), n = static_cast<double>(views);
+  const double per_nnz = 8.0 + (m <= 65536 ? 2.0 : 0.0) + (n <= 65536 ? 2.0 : 0.0);
+  const double edges = 1.5 * m;
+  const double per_mesh = 24.0 * static_cast<double>(mesh.vertices.size()) + 12.0 * m;
+  const double faces = per_mesh + 8.0 * m + edges * (8.0 + 8.0 + 8.0) + m * (8.0 + 8.0 + 12.0);
+  return std::max(8.0, per_nnz + file_bytes_per_nnz) * nnz + faces + 96.0 * n;
+}
+}  // namespace
+
 std::vector<std::vector<FaceId>> visible_faces(const RayScene& scene, const std::vector<View>& views, const Camera& cam,
                                                const ExtractOptions& opt, std::size_t* rays_cast) {
   std::vector<std::vector<FaceId>> seen(views.size());
   std::vector<std::size_t> rays(views.size(), 0);
-  const FaceClusters groups = opt.mode == SamplingMode::Faces
-                                  ? make_clusters(scene.mesh(), scene.faces(), std::clamp(opt.samples, 1, 7))
-                                  : FaceClusters{};
-  auto body = [&] {
-    tbb::parallel_for(std::size_t(0), views.size(), [&](std::size_t v) {
-      if (opt.mode == SamplingMode::Faces)
-        faces_mode(scene, groups, views[v], cam, opt, seen[v], rays[v]);
-      else
-        pixels_mode(scene, views[v], cam, opt, seen[v], rays[v]);
-    });
-  };
-  // Each view writes only its own slot, so the result is the same for any
-  // number of threads.
-  if (opt.threads > 0) {
-    tbb::task_arena arena(opt.threads);
-    arena.execute(body);
-  } else {
-    body();
+  const FaceClusters groups = groups_for(scene, opt);
+  std::vector<std::size_t> order(views.size());
+  for (std::size_t v = 0; v < order.size(); ++v) order[v] = v;
+  CastJob job{scene, groups, views, cam, opt, seen, rays};
+  job.run(order, 0, order.size());
+  if (rays_cast) *rays_cast = sum(rays);
+  return seen;
+}
+
+// A sample of up to 16 views spread over the list is cast first; its mean
+// set size gives the estimate, which is admitted and reported before the
+// rest are cast.
+static std::vector<std::vector<FaceId>> cast_estimated(const RayScene& scene, const std::vector<View>& views,
+                                                       const Camera& cam, const ExtractOptions& opt,
+                                                       const ExtractHooks& hooks, std::size_t& rays_cast) {
+  const std::size_t n = views.size(), s = std::min<std::size_t>(n, 16);
+  std::vector<std::size_t> order;
+  std::vector<std::uint8_t> sampled(n, 0);
+  for (std::size_t k = 0; k < s; ++k) {
+    order.push_back((2 * k + 1) * n / (2 * s));
+    sampled[order.back()] = 1;
   }
-  if (rays_cast) {
-    *rays_cast = 0;
-    for (auto r : rays) *rays_cast += r;
-  }
+  for (std::size_t v = 0; v < n; ++v)
+    if (!sampled[v]) order.push_back(v);
+  std::vector<std::vector<FaceId>> seen(n);
+  std::vector<std::size_t> rays(n, 0);
+  const FaceClusters groups = groups_for(scene, opt);
+  CastJob job{scene, groups, views, cam, opt, seen, rays, &hooks};
+  job.run(order, 0, s);
+  ExtractEstimate est{.views = n, .sampled_views = s};
+  for (std::size_t k = 0; k < s; ++k) est.nonzeros += static_cast<double>(seen[order[k]].size());
+  est.nonzeros *= static_cast<double>(n) / static_cast<double>(std::max<std::size_t>(s, 1));
+  est.resident_bytes = resident_bytes();
+  est.peak_bytes = est.resident_bytes + instance_bytes(scene.mesh(), n, est.nonzeros, hooks.output_bytes_per_nonzero);
+  admit_memory(est.peak_bytes,
+               fmt::format("extracting {} views x {} faces (about {:.3g} nonzeros, from {} sampled views)", n,
+                           scene.mesh().num_faces(), est.nonzeros, s),
+               hooks.source);
+  if (hooks.estimate) hooks.estimate(est);
+  job.run(order, s, n);
+  rays_cast = sum(rays);
   return seen;
 }
 
@@ -354,7 +436,7 @@ std::vector<View> filter_views(const RayScene& scene, const std::vector<View>& v
 }
 
 Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views_in, const Camera& cam,
-                          const ExtractOptions& opt, ExtractStats* stats_out) {
+                          const ExtractOptions& opt, ExtractStats* stats_out, const ExtractHooks& hooks) {
   auto t0 = std::chrono::steady_clock::now();
   cam.validate("--camera");
   if (opt.samples < 1 || opt.samples > 7) throw InputError("", "", "--samples must be in [1, 7]");
@@ -369,7 +451,7 @@ Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views_in
     throw InputError("", "",
                      fmt::format("all {} candidate views were dropped ({} inside the solid, {} too close)",
                                  views_in.size(), stats.dropped_inside, stats.dropped_close));
-  auto seen = visible_faces(scene, views, cam, opt, &stats.rays);
+  auto seen = cast_estimated(scene, views, cam, opt, hooks, stats.rays);
 
   Instance inst;
   inst.views = views;
@@ -377,14 +459,21 @@ Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views_in
   inst.mesh = mesh;
   for (const auto& v : views) inst.view_cost.push_back(v.cost);
   inst.face_weight = scene.faces().area;
-  for (const auto& s : seen) {
+  std::size_t nnz = 0;
+  for (const auto& s : seen) nnz += s.size();
+  inst.set_faces.reserve(nnz);
+  // Each view's list is freed once copied and the free pages returned, so
+  // the lists and the instance's transposes are never resident together.
+  for (auto& s : seen) {
     inst.set_faces.insert(inst.set_faces.end(), s.begin(), s.end());
     inst.set_offsets.push_back(static_cast<std::int64_t>(inst.set_faces.size()));
+    std::vector<FaceId>().swap(s);
   }
+  release_free_memory();
   MeshEdges edges = build_edges(mesh);
-  inst.edge_length = edges.length;
-  inst.edge_offsets = edges.offsets;
-  inst.edge_faces = edges.faces;
+  inst.edge_length = std::move(edges.length);
+  inst.edge_offsets = std::move(edges.offsets);
+  inst.edge_faces = std::move(edges.faces);
   inst.meta.emplace_back("sampling", to_string(opt.mode));
   if (opt.mode == SamplingMode::Faces)
     inst.meta.emplace_back("samples", fmt::format("{} min_fraction={}", opt.samples, opt.min_fraction));

@@ -3,6 +3,7 @@
 // limit, angle of incidence) with exact occlusion by the mesh itself (Embree).
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,28 @@ struct ExtractStats {
   double seconds = 0;
 };
 
+// The peak memory of an extraction, estimated before most of it is done:
+// the nonzeros from a sample of the views, the bytes from the process's
+// resident memory at that point plus what the instance and its file will
+// add (docs/performance.md, "Extraction memory" has the model and its error).
+struct ExtractEstimate {
+  std::size_t views = 0;
+  std::size_t sampled_views = 0;
+  double nonzeros = 0;
+  double resident_bytes = 0;  // when the estimate was made
+  double peak_bytes = 0;
+};
+
+// What extract_instance reports while it runs; every part is optional.
+struct ExtractHooks {
+  std::string source;                   // names the mesh or scene in a memory refusal
+  double output_bytes_per_nonzero = 0;  // the encoded file held in memory while it is written
+  // Once, after the sampled views and the memory admission, before the rest.
+  std::function<void(const ExtractEstimate&)> estimate;
+  // After each view, from worker threads: must be thread-safe and cheap.
+  std::function<void(std::size_t done, std::size_t total)> progress;
+};
+
 // Faces seen by each view (sorted ids), the core of extraction.
 std::vector<std::vector<FaceId>> visible_faces(const RayScene& scene, const std::vector<View>& views, const Camera& cam,
                                                const ExtractOptions& opt, std::size_t* rays_cast = nullptr);
@@ -51,8 +74,10 @@ std::vector<View> filter_views(const RayScene& scene, const std::vector<View>& v
 
 // The whole stage: mesh + views + camera -> instance (weights = areas,
 // adjacency = mesh edges, geometry and mesh embedded).
+// Refuses, with InputError, when the estimate exceeds the memory limit
+// (core/memory.hpp).
 Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views, const Camera& cam,
-                          const ExtractOptions& opt, ExtractStats* stats = nullptr);
+                          const ExtractOptions& opt, ExtractStats* stats = nullptr, const ExtractHooks& hooks = {});
 
 std::string to_string(SamplingMode m);
 SamplingMode parse_sampling_mode(const std::string& s);
