@@ -229,6 +229,7 @@ void write_unit_cost_copy(const CampaignInstance& ci, const std::string& path) {
   std::fill(inst.view_cost.begin(), inst.view_cost.end(), 1.0);
   inst.name = ci.name;
   inst.meta.emplace_back("costs", "unit (every view cost set to 1 from " + ci.file + ")");
+  inst.finalize(ci.file);  // new costs, new fingerprint
   write_vpb(inst, path);
 }
 

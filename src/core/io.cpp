@@ -1,6 +1,7 @@
 #include "core/io.hpp"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -24,14 +25,21 @@ namespace vp {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const std::string& path) {
-  // Only regular files: a FIFO or a device would block or never end. stat's
-  // own reason names a symlink loop or a missing permission.
+namespace {
+// Only regular files: a FIFO or a device would block or never end. stat's
+// own reason names a symlink loop or a missing permission.
+struct stat regular_file_stat(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path, "", errno == ENOENT ? std::string("no such file") : std::string(std::strerror(errno)));
   if (S_ISDIR(st.st_mode)) throw InputError(path, "", "is a directory, expected a file");
   if (!S_ISREG(st.st_mode)) throw InputError(path, "", "is not a regular file (a FIFO, socket or device)");
+  return st;
+}
+}  // namespace
+
+std::string read_file(const std::string& path) {
+  const struct stat st = regular_file_stat(path);
   // Decompressed input beyond the file's own size is admitted like any
   // allocation (a gzip bomb stops at the memory limit, not in the
   // allocator); the text is held twice at most while a reader parses it.
@@ -41,6 +49,7 @@ std::string read_file(const std::string& path) {
   if (!f) throw InputError(path, "", fmt::format("cannot open: {}", std::strerror(errno)));
   gzbuffer(f, 1 << 17);
   std::string out;
+  out.reserve(static_cast<std::size_t>(st.st_size));
   char buf[1 << 16];
   for (;;) {
     int n = gzread(f, buf, sizeof buf);
@@ -65,6 +74,28 @@ std::string read_file(const std::string& path) {
     throw InputError(path, fmt::format("byte {}", out.size()), "corrupt or truncated gzip stream");
   if (rc == Z_BUF_ERROR) throw InputError(path, fmt::format("byte {}", out.size()), "truncated gzip stream");
   return out;
+}
+
+FileBytes::FileBytes(const std::string& path) {
+  const struct stat st = regular_file_stat(path);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(path, "", fmt::format("cannot open: {}", std::strerror(errno)));
+  unsigned char magic[2] = {0, 0};
+  const bool gzip = ::pread(fd, magic, 2, 0) == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+  const auto size = static_cast<std::size_t>(st.st_size);
+  void* p = gzip || size == 0 ? MAP_FAILED : ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+  ::close(fd);
+  if (p == MAP_FAILED) {  // compressed, empty, or not mappable: read it
+    owned_ = read_file(path);
+    return;
+  }
+  ::madvise(p, size, MADV_SEQUENTIAL);
+  map_ = static_cast<const char*>(p);
+  size_ = size;
+}
+
+FileBytes::~FileBytes() {
+  if (map_) ::munmap(const_cast<char*>(map_), size_);
 }
 
 void check_output_path(const std::string& path) {
@@ -122,7 +153,7 @@ void Fnv1a::bytes(const void* data, std::size_t n) {
   const auto* p = static_cast<const unsigned char*>(data);
   for (std::size_t i = 0; i < n; ++i) {
     h_ ^= p[i];
-    h_ *= 0x100000001b3ULL;
+    h_ *= kPrime;
   }
 }
 

@@ -13,6 +13,24 @@ namespace vp {
 // magic, plain files pass through). Throws InputError naming the file.
 std::string read_file(const std::string& path);
 
+// A whole file's bytes for a reader: a plain file is memory-mapped (no copy;
+// the pages come from the page cache as the reader reaches them), a
+// gzip-compressed one is read and inflated by read_file. The same checks and
+// errors as read_file.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path);
+  ~FileBytes();
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  std::string_view view() const { return map_ ? std::string_view(map_, size_) : std::string_view(owned_); }
+
+ private:
+  std::string owned_;
+  const char* map_ = nullptr;
+  std::size_t size_ = 0;
+};
+
 // Writes a file atomically: the content goes to a temporary file in the same
 // folder, which is renamed over `path` only after `writer` returned and the data
 // were flushed. A failure or interruption leaves no partial `path` behind.
@@ -29,7 +47,20 @@ void check_output_path(const std::string& path);
 class Fnv1a {
  public:
   void bytes(const void* data, std::size_t n);
-  void u64(std::uint64_t v) { bytes(&v, sizeof v); }
+  // The eight little-endian bytes of v. A zero byte only multiplies by the
+  // prime, so four zero high bytes are one multiplication by prime^4: the
+  // same digest, in fewer dependent steps (ids and counts are below 2^32).
+  void u64(std::uint64_t v) {
+    if (v >> 32 == 0) {
+      for (int i = 0; i < 4; ++i) {
+        h_ ^= (v >> (8 * i)) & 0xff;
+        h_ *= kPrime;
+      }
+      h_ *= kPrime4;
+    } else {
+      bytes(&v, sizeof v);
+    }
+  }
   void f64(double v);
   void str(std::string_view s) {
     u64(s.size());
@@ -39,6 +70,8 @@ class Fnv1a {
   std::string hex() const;
 
  private:
+  static constexpr std::uint64_t kPrime = 0x100000001b3ULL;
+  static constexpr std::uint64_t kPrime4 = kPrime * kPrime * kPrime * kPrime;  // mod 2^64
   std::uint64_t h_ = 0xcbf29ce484222325ULL;
 };
 

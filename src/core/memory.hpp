@@ -4,6 +4,7 @@
 // is `vpbench --memory-limit MB`, else VPBENCH_MEMORY_LIMIT_MB, else the
 // machine's available memory (MemAvailable in /proc/meminfo).
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -21,5 +22,9 @@ double resident_bytes();
 // Returns the allocator's free pages to the system (glibc malloc_trim), so
 // that memory freed between two stages of a large job leaves the peak.
 void release_free_memory();
+// Asks for transparent huge pages on [p, p + bytes) before it is first
+// written (fewer page faults when a large array is filled; Linux THP in
+// "madvise" mode). A hint: ignored where unsupported or below 2 MB.
+void advise_huge_pages(const void* p, std::size_t bytes);
 
 }  // namespace vp

@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/memory.hpp"
 #include "instance/formats.hpp"
 
 namespace vp {
@@ -103,16 +104,41 @@ class ByteReader {
     pos_ += n;
     return s;
   }
-  // `count` strictly increasing ids below `limit`, gap-encoded, appended to `out`.
+  // `count` strictly increasing ids below `limit`, gap-encoded, appended to
+  // `out`. The hot loop of loading: where ten bytes remain, a varint is
+  // decoded without checking for the end of the file at every byte.
   void ids(std::uint64_t count, std::int64_t limit, const std::string& where, std::vector<FaceId>& out) {
+    const auto* begin = reinterpret_cast<const std::uint8_t*>(b_.data());
+    const auto* end = begin + b_.size();
+    const std::uint8_t* p = begin + pos_;
     std::int64_t prev = -1;
     for (std::uint64_t q = 0; q < count; ++q) {
-      const auto gap = varint("face id gap", static_cast<std::uint64_t>(limit));
+      std::uint64_t gap = 0;
+      if (end - p >= 10) {
+        std::uint8_t byte = 0;
+        int shift = 0;
+        do {
+          byte = *p++;
+          gap |= static_cast<std::uint64_t>(byte & 0x7f) << shift;
+          shift += 7;
+        } while ((byte & 0x80) && shift < 70);
+        pos_ = static_cast<std::size_t>(p - begin);
+        if (byte & 0x80) fail("face id gap: varint longer than 64 bits");
+        if (gap > static_cast<std::uint64_t>(limit)) fail(fmt::format("face id gap {} is above {}", gap, limit));
+      } else {
+        pos_ = static_cast<std::size_t>(p - begin);
+        gap = varint("face id gap", static_cast<std::uint64_t>(limit));
+        p = begin + pos_;
+      }
       const std::int64_t f = prev + 1 + static_cast<std::int64_t>(gap);
-      if (f >= limit) fail(fmt::format("{}: face id {} out of range (there are {} faces)", where, f, limit));
+      if (f >= limit) {
+        pos_ = static_cast<std::size_t>(p - begin);
+        fail(fmt::format("{}: face id {} out of range (there are {} faces)", where, f, limit));
+      }
       out.push_back(FaceId(static_cast<std::int32_t>(f)));
       prev = f;
     }
+    pos_ = static_cast<std::size_t>(p - begin);
   }
 
  private:
@@ -253,6 +279,7 @@ void read_sets_edges_mesh(ByteReader& r, const Counts& c, Instance& inst) {
   }
   const auto faces = static_cast<std::int64_t>(c.faces);
   inst.set_faces.reserve(c.nnz);
+  advise_huge_pages(inst.set_faces.data(), c.nnz * sizeof(FaceId));
   for (std::size_t j = 0; j < c.views; ++j) {
     const auto k = r.varint("set size", c.faces);
     if (inst.set_faces.size() + k > c.nnz) r.fail(fmt::format("view {}: more nonzeros than the {} declared", j, c.nnz));
@@ -308,7 +335,7 @@ void write_vpb(const Instance& inst, const std::string& path) {
                     [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
 
-Instance parse_vpb(const std::string& bytes, const std::string& source) {
+Instance parse_vpb(std::string_view bytes, const std::string& source) {
   ByteReader r(bytes, source);
   Instance inst;
   std::uint64_t fingerprint = 0;
@@ -316,7 +343,7 @@ Instance parse_vpb(const std::string& bytes, const std::string& source) {
   read_camera_and_views(r, c, source, inst);
   read_sets_edges_mesh(r, c, inst);
   if (!r.at_end()) r.fail("unexpected bytes after the last section");
-  inst.finalize(source);
+  inst.finalize(source, Instance::Fingerprint::Now);
   if (fingerprint_bits(inst.fingerprint()) != fingerprint)
     throw InputError(source, "header",
                      fmt::format("the header's fingerprint {:016x} is not the content's {}: the file is corrupt",

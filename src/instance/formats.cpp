@@ -47,7 +47,8 @@ InstanceFormat parse_instance_format(const std::string& s) {
 }
 
 Instance read_instance(const std::string& path, InstanceFormat format) {
-  std::string text = read_file(path);
+  const FileBytes file(path);
+  const std::string_view text = file.view();
   if (format == InstanceFormat::Auto) {
     std::string base = std::filesystem::path(path).filename().string();
     if (text.rfind(kMagic, 0) == 0)
@@ -294,7 +295,7 @@ void read_vpi_mesh(TextReader& r, const VpiCounts& c, Instance& inst) {
 }  // namespace
 
 // The sections of docs/formats.md's native format, in their order.
-Instance parse_vpi(const std::string& text, const std::string& source) {
+Instance parse_vpi(std::string_view text, const std::string& source) {
   TextReader r(text, source);
   Instance inst;
   const VpiCounts c = read_vpi_header(r, text.size(), inst);
@@ -305,7 +306,7 @@ Instance parse_vpi(const std::string& text, const std::string& source) {
   read_vpi_mesh(r, c, inst);
   r.expect("end");
   if (!r.at_end()) r.fail("unexpected content after 'end'");
-  inst.finalize(source);
+  inst.finalize(source, Instance::Fingerprint::Now);
   return inst;
 }
 
@@ -369,7 +370,7 @@ std::pair<std::int64_t, std::int64_t> read_orlib_counts(TextReader& r, std::size
 
 }  // namespace
 
-Instance parse_orlib_scp(const std::string& text, const std::string& source) {
+Instance parse_orlib_scp(std::string_view text, const std::string& source) {
   TextReader r(text, source);
   const auto [m, n] = read_orlib_counts(r, text.size());
   std::vector<double> costs(n);
@@ -385,11 +386,11 @@ Instance parse_orlib_scp(const std::string& text, const std::string& source) {
   if (!r.at_end()) r.fail("unexpected content after the last row");
   Instance inst = from_rows(rows, std::move(costs));
   inst.meta.emplace_back("source_format", "orlib-scp");
-  inst.finalize(source);
+  inst.finalize(source, Instance::Fingerprint::Now);
   return inst;
 }
 
-Instance parse_orlib_rail(const std::string& text, const std::string& source) {
+Instance parse_orlib_rail(std::string_view text, const std::string& source) {
   TextReader r(text, source);
   const auto [m, n] = read_orlib_counts(r, text.size());
   std::vector<double> costs(n);
@@ -404,7 +405,7 @@ Instance parse_orlib_rail(const std::string& text, const std::string& source) {
   if (!r.at_end()) r.fail("unexpected content after the last column");
   Instance inst = from_rows(rows, std::move(costs));
   inst.meta.emplace_back("source_format", "orlib-rail");
-  inst.finalize(source);
+  inst.finalize(source, Instance::Fingerprint::Now);
   return inst;
 }
 

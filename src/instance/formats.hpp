@@ -24,9 +24,9 @@ inline constexpr std::string_view kBinaryMagic{"\x89VPB\r\n\x1a\n", 8};
 // starts with kBinaryMagic, rail when the file name starts with "rail", scp
 // otherwise.
 Instance read_instance(const std::string& path, InstanceFormat format = InstanceFormat::Auto);
-Instance parse_vpi(const std::string& text, const std::string& source);
-Instance parse_orlib_scp(const std::string& text, const std::string& source);
-Instance parse_orlib_rail(const std::string& text, const std::string& source);
+Instance parse_vpi(std::string_view text, const std::string& source);
+Instance parse_orlib_scp(std::string_view text, const std::string& source);
+Instance parse_orlib_rail(std::string_view text, const std::string& source);
 
 // Refuses (InputError, core/memory.hpp) an instance of these counts whose
 // loaded size would exceed the memory limit; both readers call it before
@@ -46,7 +46,7 @@ void write_vpb(const Instance& inst, const std::string& path);
 // memory"); used by extraction's memory estimate.
 inline constexpr double kVpbBytesPerNonzero = 1.2;
 std::string vpb_bytes(const Instance& inst);
-Instance parse_vpb(const std::string& bytes, const std::string& source);
+Instance parse_vpb(std::string_view bytes, const std::string& source);
 // OR-Library scp keeps only the set system and costs (costs must be integers);
 // the returned warnings say what was dropped (face weights, geometry).
 std::vector<std::string> write_orlib_scp(const Instance& inst, const std::string& path);

@@ -2,14 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <tbb/parallel_invoke.h>
+
 #include <cmath>
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/memory.hpp"
 
 namespace vp {
 
-void Instance::finalize(const std::string& source) {
+void Instance::validate(const std::string& source) const {
   const std::size_t n = num_views(), m = num_faces();
   auto bad = [&](const std::string& pos, const std::string& why) { throw InputError(source, pos, why); };
   if (set_offsets.size() != n + 1 || set_offsets.front() != 0 ||
@@ -55,11 +58,18 @@ void Instance::finalize(const std::string& source) {
         bad(fmt::format("edge {}", e), "adjacent face ids not strictly increasing");
     }
   }
+}
 
+void Instance::build_derived(const std::string& source) {
+  const std::size_t n = num_views(), m = num_faces();
+  const std::size_t ne = num_edges();
   // Transpose view -> faces into face -> views (counting sort keeps views sorted).
   face_offsets_.assign(m + 1, 0);
   for (FaceId f : set_faces) ++face_offsets_[f.index() + 1];
   for (std::size_t i = 0; i < m; ++i) face_offsets_[i + 1] += face_offsets_[i];
+  face_views_.clear();
+  face_views_.reserve(set_faces.size());
+  advise_huge_pages(face_views_.data(), set_faces.size() * sizeof(ViewId));
   face_views_.resize(set_faces.size());
   {
     std::vector<std::int64_t> next(face_offsets_.begin(), face_offsets_.end() - 1);
@@ -75,11 +85,15 @@ void Instance::finalize(const std::string& source) {
   short_set_faces_.clear();
   short_face_views_.clear();
   if (short_faces_) {
+    short_set_faces_.reserve(set_faces.size());
+    advise_huge_pages(short_set_faces_.data(), set_faces.size() * sizeof(std::uint16_t));
     short_set_faces_.resize(set_faces.size());
     for (std::size_t k = 0; k < set_faces.size(); ++k)
       short_set_faces_[k] = static_cast<std::uint16_t>(set_faces[k].index());
   }
   if (short_views_) {
+    short_face_views_.reserve(face_views_.size());
+    advise_huge_pages(short_face_views_.data(), face_views_.size() * sizeof(std::uint16_t));
     short_face_views_.resize(face_views_.size());
     for (std::size_t k = 0; k < face_views_.size(); ++k)
       short_face_views_[k] = static_cast<std::uint16_t>(face_views_[k].index());
@@ -112,7 +126,27 @@ void Instance::finalize(const std::string& source) {
   if (!std::isfinite(cost_sum)) throw InputError(source, "views", "the view costs sum to more than the largest double");
 }
 
+void Instance::finalize(const std::string& source, Fingerprint when) {
+  validate(source);
+  fingerprint_ = LazyFingerprint{};
+  if (when == Fingerprint::Lazy) {
+    build_derived(source);
+    return;
+  }
+  // The fingerprint reads only the public lists, the transposes write only
+  // the derived ones: the two passes run side by side.
+  std::string fp;
+  tbb::parallel_invoke([&] { build_derived(source); }, [&] { fp = compute_fingerprint(); });
+  std::call_once(fingerprint_.state->once, [&] { fingerprint_.state->value = std::move(fp); });
+}
+
 std::string Instance::fingerprint() const {
+  if (!fingerprint_.state) return compute_fingerprint();
+  std::call_once(fingerprint_.state->once, [&] { fingerprint_.state->value = compute_fingerprint(); });
+  return fingerprint_.state->value;
+}
+
+std::string Instance::compute_fingerprint() const {
   Fnv1a h;
   h.str("vpbench-instance-fingerprint/1");
   h.u64(num_views());

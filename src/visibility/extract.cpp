@@ -462,6 +462,7 @@ Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views_in
   std::size_t nnz = 0;
   for (const auto& s : seen) nnz += s.size();
   inst.set_faces.reserve(nnz);
+  advise_huge_pages(inst.set_faces.data(), nnz * sizeof(FaceId));
   // Each view's list is freed once copied and the free pages returned, so
   // the lists and the instance's transposes are never resident together.
   for (auto& s : seen) {
@@ -481,7 +482,7 @@ Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views_in
     inst.meta.emplace_back("pixels", fmt::format("{}x{} min_hits={}", cam.width, cam.height, opt.min_hits));
   inst.meta.emplace_back("views_dropped",
                          fmt::format("inside={} too_close={}", stats.dropped_inside, stats.dropped_close));
-  inst.finalize("extraction");
+  inst.finalize("extraction", Instance::Fingerprint::Now);
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (stats_out) *stats_out = stats;
   return inst;
