@@ -24,6 +24,7 @@
 #include "core/io.hpp"
 #include "core/json.hpp"
 #include "core/lock.hpp"
+#include "core/status_line.hpp"
 #include "core/process.hpp"
 #include "instance/formats.hpp"
 #include "solvers/run_spec.hpp"
@@ -334,7 +335,8 @@ class Scheduler {
   json finish(const Active& a, int wstatus, const rusage& ru);
   json tour_stage(const Active& a);
   const Instance& instance(std::size_t i);
-  void print_progress(const json& rec, const Active& a, const CompareSummary& sum) const;
+  void print_progress(const json& rec, const Active& a, const CompareSummary& sum);
+  void show_running(const CompareSummary& sum);
   void kill_active();
 
   const Campaign& c_;
@@ -352,6 +354,7 @@ class Scheduler {
   std::vector<Active> active_;
   std::size_t finished_ = 0;
   Clock::time_point t0_ = Clock::now();
+  StatusLine status_{!opt_.quiet};  // on a terminal: the runs in progress
 };
 
 const Instance& Scheduler::instance(std::size_t i) {
@@ -445,7 +448,18 @@ void Scheduler::start(const Run& r, CompareSummary& sum) {
   active_.push_back(std::move(a));
 }
 
-void Scheduler::print_progress(const json& rec, const Active& a, const CompareSummary& sum) const {
+// The oldest run in progress, its time against its limit, and how many more.
+void Scheduler::show_running(const CompareSummary& sum) {
+  if (active_.empty() || !status_.active()) return;
+  const Active& a = active_.front();
+  status_.update(fmt::format("compare: [{}/{}] running {} {} rcc={} seed={}: {} of {}{}", finished_ + sum.skipped,
+                             sum.total, c_.instances[a.run.instance].name, c_.solvers[a.run.solver].label, a.run.rcc,
+                             a.run.seed, clock_text(seconds_since(a.start)), clock_text(time_limit_of(c_, a.run)),
+                             active_.size() > 1 ? fmt::format(" (+{} more)", active_.size() - 1) : ""));
+}
+
+void Scheduler::print_progress(const json& rec, const Active& a, const CompareSummary& sum) {
+  status_.clear();
   const double el = seconds_since(t0_);
   const double eta = el / static_cast<double>(finished_) * static_cast<double>(pending_.size() - finished_);
   const std::string what = rec["objective"].is_null() ? rec["message"].get<std::string>()
@@ -506,7 +520,9 @@ void Scheduler::run(CompareSummary& sum) {
       }
       enforce_limits(active_[k++]);
     }
+    show_running(sum);
   }
+  status_.clear();
   sum.interrupted = g_interrupted.load();
   if (sum.interrupted) kill_active();
   std::signal(SIGINT, previous_int);
