@@ -1,6 +1,8 @@
 // The vpbench command end to end, as a user runs it: exit statuses, messages
 // and files left behind.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <sys/wait.h>
 
 #include <fstream>
@@ -204,6 +206,30 @@ TEST(Cli, InterruptedRunSaysSo) {
 // `--help` tells the truth and docs/cli.md tells the same: every long option
 // of every verb's help (or its short form) is in the verb's row of the
 // table, apart from the two common ones the page names once.
+// The shard jobs extract --emit-jobs writes run as they are (a shell
+// here, GNU parallel or Slurm elsewhere) and join to the direct extraction.
+TEST(Cli, SplitExtractionJobsRunAndJoinToTheDirectRun) {
+  auto d = test::temp_dir();
+  const std::string k = (d / "k.vpb").string(), direct = (d / "direct.vpb").string();
+  ASSERT_EQ(vpbench("extract --scene knot --views sphere:60 -q -o " + direct, d).status, 0);
+  const auto emitted =
+      vpbench("extract --scene knot --views sphere:60 --shards 3 --emit-jobs " + (d / "jobs.txt").string() +
+                  " --emit-slurm " + (d / "job.sh").string() + " -o " + k,
+              d);
+  ASSERT_EQ(emitted.status, 0) << emitted.out;
+  EXPECT_FALSE(std::filesystem::exists(k)) << "emitting jobs extracts nothing";
+  const std::string jobs = test::read_text(d / "jobs.txt");
+  EXPECT_EQ(std::count(jobs.begin(), jobs.end(), '\n'), 3);
+  EXPECT_NE(test::read_text(d / "job.sh").find("#SBATCH --array=0-2"), std::string::npos);
+  ASSERT_EQ(std::system(("bash " + (d / "jobs.txt").string()).c_str()), 0);
+  std::string parts;
+  for (int i : {2, 0, 1}) parts += " " + (d / ("k.shard-" + std::to_string(i) + "-of-3.vpb")).string();
+  const auto joined = vpbench("join" + parts + " -o " + k, d);
+  ASSERT_EQ(joined.status, 0) << joined.out;
+  EXPECT_EQ(test::read_text(k), test::read_text(direct));
+  EXPECT_EQ(vpbench("join" + parts.substr(0, parts.rfind(' ')) + " -o " + (d / "x.vpb").string(), d).status, 2);
+}
+
 TEST(Cli, EveryOptionOfEveryVerbIsDocumented) {
   auto d = test::temp_dir();
   const std::string doc = test::read_text(std::filesystem::path(VPBENCH_SOURCE_DIR) / "docs" / "cli.md");

@@ -9,6 +9,7 @@
 #include "mesh/scenes.hpp"
 #include "test_util.hpp"
 #include "views/views.hpp"
+#include "visibility/build.hpp"
 #include "visibility/extract.hpp"
 
 namespace vp {
@@ -238,6 +239,49 @@ TEST(Visibility, GroupCullingAndPacketsLeaveTheInstanceUnchanged) {
       EXPECT_GT(total, 20 * views.size()) << "the cameras should see something";
     }
   }
+}
+
+// A split extraction (extract --shard I/N, then join) gives the instance one
+// run writes, byte for byte, with views dropped inside the solid and too
+// close to it counted over the shards; parts missing, repeated or from
+// another extraction are refused by name.
+TEST(Visibility, FourShardsJoinToTheSingleRun) {
+  ExtractSpec spec{.scene = "knot", .views = "sphere:200,radius=0.6"};
+  const Instance one = build_instance(spec);
+  EXPECT_EQ(one.meta_value("views_dropped"), "inside=26 too_close=5");
+  std::vector<Instance> parts;
+  const std::vector<std::string> names = {"p2", "p0", "p3", "p1"};
+  for (std::size_t i : {2, 0, 3, 1}) {
+    spec.shard = i;
+    spec.shards = 4;
+    parts.push_back(build_instance(spec));
+    EXPECT_LT(parts.back().num_views(), one.num_views());
+  }
+  const Instance joined = join_shards(parts, names);
+  EXPECT_EQ(joined.fingerprint(), one.fingerprint());
+  EXPECT_EQ(vpb_bytes(joined), vpb_bytes(one));
+
+  auto error_of = [&](std::vector<Instance> ps, std::vector<std::string> ns) {
+    try {
+      join_shards(std::move(ps), ns);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(error_of({parts[0], parts[1], parts[2]}, {"p2", "p0", "p3"}).find("shard 1/4 is missing"),
+            std::string::npos);
+  EXPECT_NE(error_of({parts[0], parts[1], parts[2], parts[1]}, {"p2", "p0", "p3", "again"}).find("again"),
+            std::string::npos);
+  EXPECT_NE(error_of({parts[0], one}, {"p2", "whole"}).find("whole:meta shard: not a shard"), std::string::npos);
+  spec.views = "sphere:201,radius=0.6";
+  spec.shard = 1;
+  EXPECT_NE(error_of({parts[0], parts[1], build_instance(spec), parts[2]}, {"p2", "p0", "other", "p3"}).find("other"),
+            std::string::npos);
+  EXPECT_THROW(parse_shard("4/4", "--shard"), InputError);
+  EXPECT_THROW(parse_shard("1/0", "--shard"), InputError);
+  EXPECT_THROW(parse_shard("-1/3", "--shard"), InputError);
+  EXPECT_EQ(parse_shard("2/3", "--shard"), (std::pair<std::size_t, std::size_t>{2, 3}));
 }
 
 TEST(Views, GeneratorsAndViewFiles) {

@@ -16,12 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A POSIX shell word.
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
+std::string quote(const std::string& s) { return shell_word(s); }
 
 struct JobPaths {
   std::string self, campaign, out;

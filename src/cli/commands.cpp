@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 
@@ -55,7 +56,83 @@ std::string format_of_extension(const std::string& path) {
 }
 }  // namespace
 
+namespace {
+// The flags that make `vpbench extract` repeat this extraction (every
+// setting spelled out, so a job does not depend on the defaults of the
+// binary that runs it).
+std::string extract_command_line(const ExtractArgs& a) {
+  std::string cmd = " extract";
+  auto word = [&](const char* flag, const std::string& v) {
+    if (!v.empty()) cmd += fmt::format(" {}{}", flag, shell_word(v));
+  };
+  word("", a.mesh.empty() ? "" : std::filesystem::absolute(a.mesh).string());
+  word("--scene ", a.scene);
+  cmd += fmt::format(" --detail {} --scene-seed {}", a.detail, a.scene_seed);
+  word("--views ", a.views);
+  word("--up ", a.up);
+  word("--camera ", a.camera);
+  cmd += fmt::format(" --sampling {} --samples {} --min-fraction {} --min-hits {}", shell_word(a.sampling), a.samples,
+                     a.min_fraction, a.min_hits);
+  if (a.min_clearance >= 0) cmd += fmt::format(" --min-clearance {}", a.min_clearance);
+  if (a.keep_inside) cmd += " --keep-inside";
+  return cmd + fmt::format(" -j {}", a.threads);
+}
+
+// OUT.vpb -> the absolute OUT without its extension; its shards are
+// OUT.shard-I-of-N.vpb beside it.
+std::string shard_stem(const std::string& output) {
+  std::string stem = std::filesystem::absolute(output).string();
+  for (const char* ext : {".gz", ".vpb", ".vpi"})
+    if (stem.ends_with(ext)) stem.resize(stem.size() - std::strlen(ext));
+  return stem;
+}
+std::string shard_path(const std::string& output, std::size_t i, std::size_t n) {
+  return fmt::format("{}.shard-{}-of-{}.vpb", shard_stem(output), i, n);
+}
+
+// --shards N with --emit-jobs / --emit-slurm: the N shard extractions as
+// job lines (GNU parallel) or a Slurm array, and the join that follows.
+int emit_extract_jobs(const ExtractArgs& a) {
+  if (a.shards < 1) throw InputError("", "", "--emit-jobs / --emit-slurm need --shards N (N >= 1)");
+  const std::string self = self_exe(), out = std::filesystem::absolute(a.output).string();
+  for (const std::string* s : {&self, &out, &a.emit_jobs, &a.emit_slurm, &a.mesh, &a.views, &a.camera})
+    if (std::any_of(s->begin(), s->end(), [](unsigned char ch) { return ch < 0x20 || ch == 0x7f; }))
+      throw InputError(*s, "", "a value with control characters cannot be written into a job script");
+  const std::string cmd = shell_word(self) + extract_command_line(a);
+  std::string join = fmt::format("{} join", shell_word(self));
+  for (std::size_t i = 0; i < a.shards; ++i) join += fmt::format(" {}", shell_word(shard_path(a.output, i, a.shards)));
+  join += fmt::format(" -o {}", shell_word(out));
+  if (!a.emit_jobs.empty())
+    write_file_atomic(a.emit_jobs, [&](std::ostream& o) {
+      for (std::size_t i = 0; i < a.shards; ++i)
+        o << cmd << " --shard " << i << "/" << a.shards << " -o " << shell_word(shard_path(a.output, i, a.shards))
+          << " -q\n";
+    });
+  if (!a.emit_slurm.empty()) {
+    write_file_atomic(a.emit_slurm, [&](std::ostream& o) {
+      o << "#!/bin/bash\n# vpbench extraction in " << a.shards << " shards as a Slurm job array. Submit with: sbatch "
+        << shell_word(a.emit_slurm) << "\n# then: " << join
+        << "\n#SBATCH --job-name=vpbench-extract\n#SBATCH --array=0-" << a.shards - 1
+        << "\n#SBATCH --cpus-per-task=2\n#SBATCH --output=" << shell_word(shard_stem(a.output) + ".slurm-%A_%a.out")
+        << "\nset -euo pipefail\nSTEM=" << shell_word(shard_stem(a.output)) << "\nI=$SLURM_ARRAY_TASK_ID\nexec " << cmd
+        << " --shard \"$I/" << a.shards << "\" -o \"$STEM.shard-$I-of-" << a.shards << ".vpb\" -q\n";
+    });
+    std::filesystem::permissions(a.emit_slurm, std::filesystem::perms::owner_exec, std::filesystem::perm_options::add);
+  }
+  if (!a.quiet)
+    fmt::print(stderr, "extract: wrote {} shard job(s){}{}; afterwards: {}\n", a.shards,
+               a.emit_jobs.empty() ? "" : " to " + a.emit_jobs,
+               a.emit_slurm.empty() ? "" : " and the Slurm array " + a.emit_slurm, join);
+  return kExitOk;
+}
+}  // namespace
+
 int extract(const ExtractArgs& a) {
+  if (!a.emit_jobs.empty() || !a.emit_slurm.empty()) return emit_extract_jobs(a);
+  if (a.shards != 0)
+    throw InputError("", "", "--shards N goes with --emit-jobs / --emit-slurm; one shard is --shard I/N");
+  const auto [shard, shards] =
+      a.shard.empty() ? std::pair<std::size_t, std::size_t>{0, 1} : parse_shard(a.shard, "--shard");
   const ExtractSpec spec{.mesh = a.mesh,
                          .scene = a.scene,
                          .detail = a.detail,
@@ -69,7 +146,9 @@ int extract(const ExtractArgs& a) {
                                      .min_hits = a.min_hits,
                                      .min_clearance = a.min_clearance,
                                      .threads = a.threads,
-                                     .drop_inside = !a.keep_inside}};
+                                     .drop_inside = !a.keep_inside},
+                         .shard = shard,
+                         .shards = shards};
   const std::string format = format_of_extension(a.output);
   if (format != "" && format != "vpi" && format != "vpb")
     throw InputError(a.output, "",
@@ -112,6 +191,24 @@ int extract(const ExtractArgs& a) {
                100.0 * inst.coverable_weight() / std::max(inst.total_weight(), 1e-300));
     fmt::print(stderr, "wrote {} (fingerprint {})\n", a.output, inst.fingerprint());
   }
+  return kExitOk;
+}
+
+int join(const JoinArgs& a) {
+  const std::string format = format_of_extension(a.output);
+  if (format != "" && format != "vpi" && format != "vpb")
+    throw InputError(a.output, "", "join writes .vpi (text) or .vpb (binary) instances");
+  check_output_path(a.output);
+  std::vector<Instance> parts;
+  for (const auto& p : a.parts) parts.push_back(read_instance(p));
+  Instance inst = join_shards(std::move(parts), a.parts);
+  if (format == "vpb")
+    write_vpb(inst, a.output);
+  else
+    write_vpi(inst, a.output);
+  if (!a.quiet)
+    fmt::print(stderr, "join: {} parts -> {} ({} views, {} nonzeros, fingerprint {})\n", a.parts.size(), a.output,
+               inst.num_views(), inst.nnz(), inst.fingerprint());
   return kExitOk;
 }
 

@@ -12,6 +12,8 @@ namespace vp::cli {
 // The version and the commit the binary was built from (version.cpp, stamped at build time).
 const char* vpbench_version();
 const char* vpbench_commit();
+// This very binary (/proc/self/exe): what emitted jobs and campaign runs execute.
+std::string self_exe();
 
 struct SceneArgs {
   std::string name, output;
@@ -39,8 +41,18 @@ struct ExtractArgs {
   int threads = 0;
   std::string output;
   bool quiet = false;
+  std::string shard;       // "I/N": only that share of the candidate views (a partial instance for join)
+  std::size_t shards = 0;  // with emit_jobs / emit_slurm: the shard jobs of a split extraction
+  std::string emit_jobs, emit_slurm;
 };
 int extract(const ExtractArgs& a);
+
+struct JoinArgs {
+  std::vector<std::string> parts;
+  std::string output;
+  bool quiet = false;
+};
+int join(const JoinArgs& a);
 
 struct InfoArgs {
   std::string instance, format = "auto";

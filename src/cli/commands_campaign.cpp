@@ -20,15 +20,12 @@ namespace vp::cli {
 
 namespace fs = std::filesystem;
 
-namespace {
-// The binary the runs execute: this very vpbench, so records and binary agree.
 std::string self_exe() {
   std::error_code ec;
   auto p = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw std::runtime_error("cannot find the vpbench binary (/proc/self/exe)");
   return p.string();
 }
-}  // namespace
 
 int compare(const CompareArgs& a) {
   Campaign c = read_campaign(a.campaign, a.max_runs);

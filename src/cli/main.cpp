@@ -184,10 +184,29 @@ std::vector<Verb> add_extract(CLI::App& app) {
   ex_c->add_flag("--keep-inside", a->keep_inside, "Keep views inside a closed mesh's solid");
   ex_c->add_option("-j,--threads", a->threads, "Threads (0 = all cores); output is identical for any count")
       ->capture_default_str();
-  ex_c->add_option("-o,--output", a->output, "Output instance file (.vpi)")->required();
-  ex_c->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
+  ex_c->add_option("-o,--output", a->output, "Output instance file: .vpi (text) or .vpb / .vpb.gz (binary)")
+      ->required();
+  ex_c->add_flag("-q,--quiet", a->quiet, "No summary and no progress on stderr");
+  ex_c->add_option("--shard", a->shard,
+                   "I/N: only the I-th of N equal ranges of the candidate views, a part for `vpbench join`");
+  ex_c->add_option("--shards", a->shards, "N: with --emit-jobs / --emit-slurm, split the extraction into N shard jobs");
+  ex_c->add_option("--emit-jobs", a->emit_jobs,
+                   "Write the --shards jobs, one shell command a line (GNU parallel), instead of extracting");
+  ex_c->add_option("--emit-slurm", a->emit_slurm,
+                   "Write the --shards jobs as a Slurm array script instead of extracting");
 
   return {{ex_c, [a] { return vp::cli::extract(*a); }}};
+}
+
+// vpbench join
+std::vector<Verb> add_join(CLI::App& app) {
+  auto a = std::make_shared<vp::cli::JoinArgs>();
+  auto* join_c = app.add_subcommand(
+      "join", "Join the shards of a split extraction (extract --shard I/N) into the instance one run writes");
+  join_c->add_option("parts", a->parts, "Every shard's file, in any order")->required();
+  join_c->add_option("-o,--output", a->output, "Output instance file: .vpi or .vpb")->required();
+  join_c->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
+  return {{join_c, [a] { return vp::cli::join(*a); }}};
 }
 
 // vpbench info
@@ -544,8 +563,8 @@ int main(int argc, char** argv) {
       "Formats and semantics: docs/formats.md, docs/cli.md.");
   std::vector<Verb> verbs;
   for (auto add :
-       {add_demo, add_scene, add_extract, add_info, add_convert, add_solvers, add_solve, add_verify, add_render,
-        add_tour, add_evaluate, add_explore, add_compare, add_merge, add_suite, add_report, add_export})
+       {add_demo, add_scene, add_extract, add_join, add_info, add_convert, add_solvers, add_solve, add_verify,
+        add_render, add_tour, add_evaluate, add_explore, add_compare, add_merge, add_suite, add_report, add_export})
     for (auto& v : add(app)) verbs.push_back(std::move(v));
   try {
     app.parse(argc, argv);

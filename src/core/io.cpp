@@ -76,6 +76,12 @@ std::string read_file(const std::string& path) {
   return out;
 }
 
+std::string shell_word(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
 FileBytes::FileBytes(const std::string& path) {
   const struct stat st = regular_file_stat(path);
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);

@@ -43,6 +43,11 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
 // nothing rather than the run.
 void check_output_path(const std::string& path);
 
+// s as one POSIX shell word (single-quoted), for job lines and scripts.
+// Control characters are the caller's to refuse: a line break ends a
+// comment or an #SBATCH line even inside quotes.
+std::string shell_word(const std::string& s);
+
 // 64-bit FNV-1a; stable across platforms and versions (docs/formats.md).
 class Fnv1a {
  public:

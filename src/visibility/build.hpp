@@ -4,6 +4,8 @@
 // spec's content hash), so both produce byte-identical instances.
 #pragma once
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "instance/instance.hpp"
 #include "mesh/mesh.hpp"
@@ -21,6 +23,10 @@ struct ExtractSpec {
   std::string camera;  // parse_camera text; empty = defaults
   ExtractOptions options;
   std::string name;  // instance name; empty = scene name / mesh file stem
+  // Shard `shard` of `shards`: only the candidate views [shard*N/shards,
+  // (shard+1)*N/shards) of the N generated; join_shards puts the parts back
+  // together into the instance one run writes.
+  std::size_t shard = 0, shards = 1;
 };
 
 struct BuildReport {
@@ -36,5 +42,14 @@ struct BuildReport {
 std::string spec_hash(const ExtractSpec& spec);
 
 Instance build_instance(const ExtractSpec& spec, BuildReport* report = nullptr, const ExtractHooks& hooks = {});
+
+// "I/N" with 0 <= I < N -> {I, N}; InputError naming `what` otherwise.
+std::pair<std::size_t, std::size_t> parse_shard(const std::string& text, const std::string& what);
+
+// The instance a single extraction writes, from every shard of it (in any
+// order): the views and their sets in candidate order, everything else from
+// the first part. InputError naming the part when one is missing, repeated,
+// from another extraction or not a shard.
+Instance join_shards(std::vector<Instance> parts, const std::vector<std::string>& names);
 
 }  // namespace vp

@@ -447,7 +447,7 @@ Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views_in
   RayScene scene(mesh);
   double clearance = opt.min_clearance < 0 ? cam.near : opt.min_clearance;
   std::vector<View> views = filter_views(scene, views_in, clearance, opt.drop_inside, stats);
-  if (views.empty())
+  if (views.empty() && !opt.allow_no_views)
     throw InputError("", "",
                      fmt::format("all {} candidate views were dropped ({} inside the solid, {} too close)",
                                  views_in.size(), stats.dropped_inside, stats.dropped_close));

@@ -32,6 +32,7 @@ struct ExtractOptions {
   // give the same instance (a test); Single is the default because packets
   // were slower on every mesh measured (docs/performance.md, "Extraction").
   RayScene::Cast cast = RayScene::Cast::Single;
+  bool allow_no_views = false;  // a shard of the candidates may keep none
 };
 
 struct ExtractStats {
