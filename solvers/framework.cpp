@@ -278,7 +278,7 @@ static SolverResult solve_components(const Instance& work, const Components& com
     const double share =
         term.remaining() * static_cast<double>(nnz[c]) / static_cast<double>(std::max<std::size_t>(nnz_left, 1));
     nnz_left -= nnz[c];
-    Problem q{sub, p.rcc, required_weight(sub.coverable_weight(), p.rcc), p.seed, false, p.load_model, p.save_model};
+    Problem q{sub, p.rcc, required_weight(sub.coverable_weight(), p.rcc), p.seed, false};
     SolverResult r;
     if (term.stop()) {
       // Out of time: the remaining components get pruned greedy.
@@ -351,7 +351,7 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   Reduction red = reduce ? reduce_instance(inst, opt.rcc) : identity_reduction(inst);
   const Instance& work = red.reduced ? *red.reduced : inst;
 
-  Problem p{work, opt.rcc, 0, opt.seed, opt.verbose, opt.load_model, opt.save_model};
+  Problem p{work, opt.rcc, 0, opt.seed, opt.verbose};
   p.required = required_weight(work.coverable_weight(), opt.rcc);
   Progress progress(term, opt.verbose);
   if (opt.verbose && red.reduced)

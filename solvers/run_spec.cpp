@@ -15,8 +15,6 @@ const std::vector<RunField>& run_fields() {
       {"--seed", "Random seed", &RunSpec::seed, false, false, true},
       {"--no-reduce", "Skip the exact instance reductions", &RunSpec::reduce, true},
       {"--improve", "Afterwards: remove redundant views, then 2-for-1 swaps (any solver)", &RunSpec::improve},
-      {"--load-model", "RL agents: start from these trained weights (resumes training)", &RunSpec::load_model},
-      {"--save-model", "RL agents: save the trained weights here", &RunSpec::save_model},
   };
   return fields;
 }

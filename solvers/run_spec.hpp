@@ -24,7 +24,6 @@ struct RunSpec {
   // The shared local-improvement pass after any solver: redundant views
   // removed, then 2-for-1 swaps (solvers/coverage.hpp).
   bool improve = false;
-  std::string load_model, save_model;  // RL agents' weights in / out
 };
 
 using RunMember = std::variant<std::string RunSpec::*, std::vector<std::string> RunSpec::*, double RunSpec::*,

@@ -27,12 +27,17 @@ namespace vp {
 enum class ParamType { Int, Real, Bool, String, RealList };
 std::string to_string(ParamType t);
 
+// A String parameter that names a file: the CLI checks an Output path can be
+// written before any work (a typo costs nothing), an Input one exists.
+enum class FileRole { None, Input, Output };
+
 struct ParamSpec {
   std::string name;
   ParamType type;
   std::string default_value;
   double min = -1e300, max = 1e300;  // for Int, Real, and every entry of RealList
   std::string help;
+  FileRole file = FileRole::None;
 };
 
 struct Capabilities {
@@ -41,7 +46,7 @@ struct Capabilities {
   bool anytime = false;     // improves with time; honours the time limit mid-run
   bool stochastic = false;  // the seed matters
   bool reduces = false;     // solved on the exactly reduced instance (solvers/reduce.hpp)
-  bool learns = false;      // trains (RL agents): a learning curve, model files (--load-model / --save-model)
+  bool learns = false;      // trains (RL agents): a learning curve, model files (load_model / save_model)
 };
 
 struct SolverInfo {
@@ -105,9 +110,7 @@ struct Problem {
   double rcc = 1.0;
   double required = 0;  // rcc * coverable weight, less the tolerance of verify
   std::uint64_t seed = 1;
-  bool verbose = false;    // progress lines on stderr
-  std::string load_model;  // RL agents: trained weights to start from
-  std::string save_model;  // RL agents: where to save the trained weights
+  bool verbose = false;  // progress lines on stderr
 };
 
 // Anytime progress: the (time, best objective, bound) trace and a progress table

@@ -131,8 +131,6 @@ TEST(Cli, EveryRunOptionIsOneRowOfTheRunTable) {
   all.seed = 42;
   all.reduce = false;
   all.improve = true;
-  all.load_model = "in.bin";
-  all.save_model = "out.bin";
   const std::vector<std::string> argv = to_argv(all);
   for (const auto& f : run_fields()) {
     EXPECT_NE(help.out.find(f.flag), std::string::npos) << f.flag << " missing from solve --help";
@@ -145,8 +143,6 @@ TEST(Cli, EveryRunOptionIsOneRowOfTheRunTable) {
 
   ASSERT_EQ(vpbench("extract --scene cube --detail 0.25 --views sphere:20 -o " + (d / "c.vpi").string(), d).status, 0);
   RunSpec spec = all;
-  spec.load_model.clear();
-  spec.save_model.clear();
   std::string cmd = "solve " + (d / "c.vpi").string() + " -o " + (d / "s.json").string();
   for (const auto& w : to_argv(spec)) cmd += " '" + w + "'";
   const auto r = vpbench(cmd, d);
@@ -156,15 +152,27 @@ TEST(Cli, EveryRunOptionIsOneRowOfTheRunTable) {
   EXPECT_EQ(sol["rcc"], 0.97);
   EXPECT_EQ(sol["seed"], 42);
   EXPECT_EQ(sol["params"]["lambda"], 1.0) << sol["params"].dump();
-  // The RL options of the table belong to solvers that learn (capability
-  // `learns`); for any other solver they are bad input, not ignored.
-  for (const char* flag : {"--save-model", "--load-model", "--learning-log"}) {
-    const auto bad = vpbench("solve " + (d / "c.vpi").string() + " --solver greedy " + flag + " " +
-                                 (d / "m.json").string() + " -o " + (d / "t.json").string(),
+  // Model files are parameters of the solvers that learn: for any other
+  // solver they are unknown parameters, and --learning-log is refused.
+  for (const auto& [flag, named] : {std::pair<std::string, std::string>{"--param save_model=", "save_model"},
+                                    {"--param load_model=", "load_model"},
+                                    {"--learning-log ", "--learning-log"}}) {
+    const auto bad = vpbench("solve " + (d / "c.vpi").string() + " --solver greedy " + flag + (d / "m.json").string() +
+                                 " -o " + (d / "t.json").string(),
                              d);
     EXPECT_EQ(bad.status, 2) << flag << "\n" << bad.out;
-    EXPECT_NE(bad.out.find(flag), std::string::npos) << bad.out;
+    EXPECT_NE(bad.out.find(named), std::string::npos) << bad.out;
     EXPECT_FALSE(std::filesystem::exists(d / "t.json"));
+  }
+  // A learning solver checks its file parameters before any work: an
+  // unwritable model path or a missing model file is exit 2, nothing written.
+  for (const std::string param :
+       {"save_model=" + (d / "no-such-dir" / "m.json").string(), "load_model=" + (d / "missing.json").string()}) {
+    const auto bad = vpbench("solve " + (d / "c.vpi").string() + " --solver rl-sarsa --param episodes=5 --param " +
+                                 param + " -o " + (d / "t.json").string(),
+                             d);
+    EXPECT_EQ(bad.status, 2) << param << "\n" << bad.out;
+    EXPECT_FALSE(std::filesystem::exists(d / "t.json")) << param;
   }
 }
 
@@ -173,9 +181,9 @@ TEST(Cli, EveryRunOptionIsOneRowOfTheRunTable) {
 TEST(Cli, SolversInChildProcessesKeepTheHeartbeat) {
   auto d = test::temp_dir();
   ASSERT_EQ(vpbench("extract --scene knot --views sphere:300 -o " + (d / "k.vpi").string(), d).status, 0);
-  const auto r = vpbench("solve " + (d / "k.vpi").string() + " --solver ilp-cbc --rcc 0.99 --time-limit 5 -o " +
-                             (d / "s.json").string(),
-                         d);
+  const auto r = vpbench(
+      "solve " + (d / "k.vpi").string() + " --solver ilp-cbc --rcc 0.99 --time-limit 5 -o " + (d / "s.json").string(),
+      d);
   ASSERT_EQ(r.status, 0) << r.out;
   if (r.out.find("status optimal") != std::string::npos) GTEST_SKIP() << "CBC proved the optimum before a heartbeat";
   EXPECT_NE(r.out.find("CBC: branch and cut"), std::string::npos) << r.out;
@@ -192,7 +200,8 @@ TEST(Cli, InterruptedRunSaysSo) {
   const std::string log = (d / "solve.log").string();
   const std::string cmd = "sh -c '" + std::string(VPBENCH_BINARY) + " solve " + k +
                           " --solver local-search --time-limit 120 -o " + s + " 2> " + log +
-                          " & pid=$!; i=0; while [ ! -s " + log + " ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i+1)); done;"
+                          " & pid=$!; i=0; while [ ! -s " + log +
+                          " ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i+1)); done;"
                           " sleep 1; kill -INT $pid; wait $pid'";
   const int rc = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << rc;
@@ -212,10 +221,9 @@ TEST(Cli, SplitExtractionJobsRunAndJoinToTheDirectRun) {
   auto d = test::temp_dir();
   const std::string k = (d / "k.vpb").string(), direct = (d / "direct.vpb").string();
   ASSERT_EQ(vpbench("extract --scene knot --views sphere:60 -q -o " + direct, d).status, 0);
-  const auto emitted =
-      vpbench("extract --scene knot --views sphere:60 --shards 3 --emit-jobs " + (d / "jobs.txt").string() +
-                  " --emit-slurm " + (d / "job.sh").string() + " -o " + k,
-              d);
+  const auto emitted = vpbench("extract --scene knot --views sphere:60 --shards 3 --emit-jobs " +
+                                   (d / "jobs.txt").string() + " --emit-slurm " + (d / "job.sh").string() + " -o " + k,
+                               d);
   ASSERT_EQ(emitted.status, 0) << emitted.out;
   EXPECT_FALSE(std::filesystem::exists(k)) << "emitting jobs extracts nothing";
   const std::string jobs = test::read_text(d / "jobs.txt");

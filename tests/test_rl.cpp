@@ -107,8 +107,8 @@ Solution run(const Instance& inst, const std::string& solver, std::vector<std::s
   o.time_limit = 120;
   o.params = std::move(params);
   o.seed = seed;
-  o.load_model = std::move(load);
-  o.save_model = std::move(save);
+  if (!load.empty()) o.params.push_back("load_model=" + load);
+  if (!save.empty()) o.params.push_back("save_model=" + save);
   return run_solver(inst, "test", o);
 }
 

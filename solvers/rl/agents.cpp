@@ -382,8 +382,8 @@ class RlSolver final : public Solver {
                             train_rcc > 0 ? required_weight(inst.coverable_weight(), train_rcc) : p.required, p.seed);
     env.set_overlap_at_zero(nbv0_is_paper(params));
     rl::Agent agent(kind_, env, cfg);
-    if (!p.load_model.empty())
-      agent.load(parse_json(read_file(p.load_model), p.load_model), p.load_model, inst.fingerprint(), lambdas);
+    if (const std::string& in = params.get_string("load_model"); !in.empty())
+      agent.load(parse_json(read_file(in), in), in, inst.fingerprint(), lambdas);
     const std::vector<std::int32_t> starts = start_views(inst);
     if (starts.empty()) {
       r.status = SolveStatus::Infeasible;
@@ -401,9 +401,9 @@ class RlSolver final : public Solver {
     const std::vector<std::int32_t> plan_seq = agent.rollout(start, nullptr);
     const auto [plan, plan_ok] = best.pruned(plan_seq);
     if (params.get_bool("value_analysis")) r.extra["value_analysis"] = value_analysis(agent, starts);
-    if (!p.save_model.empty()) {
+    if (const std::string& out_path = params.get_string("save_model"); !out_path.empty()) {
       const std::string text = agent.save(inst.fingerprint(), lambdas).dump() + "\n";
-      write_file_atomic(p.save_model, [&](std::ostream& out) { out << text; });
+      write_file_atomic(out_path, [&](std::ostream& out) { out << text; });
     }
     r.extra["learning_curve"] = {{"columns", {"episode", "mean_views"}}, {"points", curve.points()}};
     if (!best.best().empty())
@@ -501,6 +501,11 @@ SolverInfo rl_info(AgentKind k) {
       {"train_rcc", ParamType::Real, "0", 0, 1,
        "train at this rcc, plan at the run's (0 = the run's rcc, as in §6; Fig. 7 (ii)-(iii))"},
       nbv0_param(),
+      {"load_model", ParamType::String, "", 0, 0,
+       "start from these trained weights (a file save_model wrote for this instance; resumes training)",
+       FileRole::Input},
+      {"save_model", ParamType::String, "", 0, 0, "save the trained weights to this file (docs/formats.md)",
+       FileRole::Output},
   };
   const char* cite = k == AgentKind::WatkinsQ ? "Kaba et al. 2017, Alg. 2 (Watkins-Q)"
                      : k == AgentKind::Td     ? "Kaba et al. 2017, Alg. 3 (TD)"

@@ -97,16 +97,29 @@ int solvers(bool json) {
   return kExitOk;
 }
 
+namespace {
+// The solver's file parameters (FileRole), before any work: an output path
+// must be writable, an input file must exist.
+void check_file_params(const SolverInfo& info, const ParamSet& params) {
+  for (const ParamSpec& spec : info.params) {
+    if (spec.file == FileRole::None) continue;
+    const std::string& path = params.get_string(spec.name);
+    if (path.empty()) continue;
+    if (spec.file == FileRole::Output)
+      check_output_path(path);
+    else if (!std::filesystem::is_regular_file(path))
+      throw InputError(path, "--param " + spec.name, "no such file");
+  }
+}
+}  // namespace
+
 int solve(const SolveArgs& a) {
-  const bool learns = find_solver(a.run.solver).info.caps.learns;
-  for (const auto& [flag, value] : {std::pair<const char*, const std::string*>{"--load-model", &a.run.load_model},
-                                    {"--save-model", &a.run.save_model}})
-    if (!value->empty() && !learns)
-      throw InputError("", flag, "solver " + a.run.solver + " does not learn (RL agents only)");
-  if (!a.learning_log.empty() && !learns)
+  const SolverEntry& entry = find_solver(a.run.solver);
+  if (!a.learning_log.empty() && !entry.info.caps.learns)
     throw InputError("", "--learning-log", "solver " + a.run.solver + " has no learning curve (RL agents only)");
-  for (const std::string* out : {&a.output, &a.run.save_model, &a.learning_log})
+  for (const std::string* out : {&a.output, &a.learning_log})
     if (!out->empty()) check_output_path(*out);
+  check_file_params(entry.info, ParamSet::parse(entry.info, a.run.params));
   Instance inst = read_instance(a.instance, parse_instance_format(a.format));
   inject_fault(a.run.solver);
   RunOptions opt;
