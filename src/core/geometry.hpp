@@ -1,5 +1,6 @@
-// Geometry vocabulary: Eigen vectors; z is "up" everywhere in vpbench
-// (terrain heights, hemisphere views, ground maps).
+// Geometry vocabulary: Eigen vectors. z is "up" for the embedded scenes,
+// terrain heights and ground maps; a mesh with another up axis names it to
+// the view generators and renders (`--up`, views.hpp `with_up_axis`).
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
