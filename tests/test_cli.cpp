@@ -189,6 +189,18 @@ TEST(Cli, SolversInChildProcessesKeepTheHeartbeat) {
   EXPECT_NE(r.out.find("CBC: branch and cut"), std::string::npos) << r.out;
 }
 
+// An RL agent training into a log (not a terminal) prints the framework's
+// heartbeat line between its improvements: a long training is never silent.
+TEST(Cli, RlTrainingKeepsTheHeartbeatInALog) {
+  auto d = test::temp_dir();
+  ASSERT_EQ(vpbench("extract --scene knot --views sphere:300 -o " + (d / "k.vpi").string(), d).status, 0);
+  const auto r = vpbench("solve " + (d / "k.vpi").string() +
+                             " --solver rl-td --param episodes=1000000 --time-limit 5 -o " + (d / "s.json").string(),
+                         d);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("moving average"), std::string::npos) << r.out;
+}
+
 // Ctrl-C ends a run with its best cover so far, verified and written, and
 // says so: status "interrupted", not the "feasible" of a completed run.
 TEST(Cli, InterruptedRunSaysSo) {

@@ -469,6 +469,10 @@ class RlSolver final : public Solver {
         fmt::print(stderr, "\r{}: episode {}/{}  {:.0f} episodes/s  moving average {:.2f} views  best {}   ",
                    to_string(kind_), e + 1, first + episodes, done / std::max(term.elapsed(), 1e-9), curve.moving(),
                    best.cost());
+      } else if (!tty) {
+        // A log (not a terminal) gets the framework's heartbeat line instead.
+        progress.heartbeat(fmt::format("episode {}/{}, moving average {:.2f} views", e + 1, first + episodes,
+                                       curve.moving()));
       }
     }
     if (tty) fmt::print(stderr, "\n");
