@@ -14,8 +14,9 @@ namespace vp {
 Reduction identity_reduction(const Instance&) { return {}; }
 
 namespace {
-constexpr std::int64_t kDominanceBudget = 20'000'000;         // element comparisons per list-based pass
-constexpr std::size_t kBitsetBytes = std::size_t(512) << 20;  // complete passes up to this much bitset memory
+constexpr std::int64_t kDominanceBudget = 20'000'000;           // element comparisons per list-based pass
+constexpr std::int64_t kBitsetDominanceBudget = 4'000'000'000;  // membership tests per bitset pass
+constexpr std::size_t kBitsetBytes = std::size_t(512) << 20;    // bitset passes up to this much memory
 
 // A family of sorted integer lists in one array (CSR): rows of view ids, or
 // columns of row ids.
@@ -135,9 +136,12 @@ std::vector<char> dominated_rows(const Lists& rows, std::size_t n, ReductionStat
   std::vector<char> dead(rows.size(), 0);
   const bool bitsets = Bitsets::fits(rows.size(), n);
   const Bitsets bits = bitsets ? Bitsets(rows, n) : Bitsets(Lists{}, 0);
-  std::int64_t budget = kDominanceBudget;
+  // Bitset tests cost one membership test a view of row k (at most), list
+  // tests a merge of both rows: each has its budget, so a huge instance stops
+  // early (stats.complete = false) instead of spending minutes here.
+  std::int64_t budget = bitsets ? kBitsetDominanceBudget : kDominanceBudget;
   for (std::size_t k : order) {
-    if (!bitsets && budget <= 0) {
+    if (budget <= 0) {
       stats.complete = false;
       break;
     }
@@ -151,6 +155,7 @@ std::vector<char> dominated_rows(const Lists& rows, std::size_t n, ReductionStat
       if (ri == k || dead[ri] || rows.length(ri) <= rows.length(k)) continue;
       bool sub;
       if (bitsets) {
+        budget -= static_cast<std::int64_t>(rk.size());
         sub = bits.includes(ri, rk);
       } else {
         budget -= static_cast<std::int64_t>(rows.length(ri));
