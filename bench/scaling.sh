@@ -67,7 +67,7 @@ with open(os.path.join(out, "scaling.gp"), "w") as g:
             'set logscale xy\nset xlabel "nonzeros"\nset ylabel "seconds"\nset key left top\nset grid\n'
             f'set title "vpbench on the knot: time against instance size (2-core VM)"\n')
     cols = [n for k, n in measures if k != "extract_mb"]
-    g.write("plot " + ", ".join(f'"{os.path.join(out, "scaling.dat")}" using 1:{i + 2} with linespoints title "{n}"'
+    g.write("plot " + ", ".join(f'"{os.path.join(out, "scaling.dat")}" using 1:{i + 2} with points pointsize 1.5 title "{n}"'
                                 for i, n in enumerate(cols)) + "\n")
 os.system(f'gnuplot "{os.path.join(out, "scaling.gp")}"')
 PY
