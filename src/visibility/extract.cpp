@@ -261,13 +261,15 @@ static void faces_mode(const RayScene& scene, const FaceClusters& groups, const 
   // mark the faces seen, and list them in ascending order.
   thread_local std::vector<std::uint8_t> seen_face;
   seen_face.assign(groups.order.size(), 0);
+  std::size_t count = 0;
   for (std::size_t i = 0; i < rays.size();) {
     std::size_t j = i;
     int seen = 0;
     while (j < rays.size() && ray_face[j] == ray_face[i]) seen += blocked[j++] ? 0 : 1;
-    if (seen >= need) seen_face[ray_face[i]] = 1;
+    if (seen >= need) seen_face[ray_face[i]] = 1, ++count;
     i = j;
   }
+  out.reserve(count);  // exactly: the lists of all views are the extraction's largest part
   for (std::size_t f = 0; f < seen_face.size(); ++f)
     if (seen_face[f]) out.push_back(FaceId(static_cast<std::int32_t>(f)));
 }
@@ -299,6 +301,7 @@ static void pixels_mode(const RayScene& scene, const View& view, const Camera& c
     if (!(-n.dot(rays[r].direction) > test.cos_inc)) continue;
     ++count[h.face];
   }
+  out.reserve(count.size());
   for (const auto& [f, c] : count)
     if (c >= opt.min_hits) out.push_back(FaceId(f));
   std::sort(out.begin(), out.end());
