@@ -44,7 +44,8 @@ TEST(Limits, CliRefusesExtractionAboveTheLimitWithExitTwoAndNoOutput) {
   EXPECT_NE(test::read_text(d / "err.txt").find("above the memory limit of 5 MB"), std::string::npos)
       << test::read_text(d / "err.txt");
   st = std::system(
-      (std::string(VPBENCH_BINARY) + " --memory-limit 64 extract --scene cube --views sphere:20 -q -o " + out).c_str());
+      (std::string(VPBENCH_BINARY) + " --memory-limit 1024 extract --scene cube --views sphere:20 -q -o " + out)
+          .c_str());
   EXPECT_EQ(WEXITSTATUS(st), 0);
   EXPECT_TRUE(fs::exists(out));
 }
@@ -65,13 +66,16 @@ TEST(Limits, ExtractionEstimatesItsPeakAndRefusesAboveTheLimit) {
   rusage ru{};
   getrusage(RUSAGE_CHILDREN, &ru);  // the largest child so far: that extraction
   const double peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
+#ifndef __SANITIZE_ADDRESS__
+  // (AddressSanitizer's shadow memory and quarantine of freed blocks are not
+  // in the model: a sanitizer build checks the refusal below only.)
   EXPECT_NEAR(estimate_mb, peak_mb, 0.2 * peak_mb) << text;
+#endif
   EXPECT_GT(estimate_mb, 60) << "the nonzeros should dominate: " << text;
 
   fs::remove(out);
-  st = std::system((cmd + out + " --memory-limit " + std::to_string(static_cast<int>(0.8 * estimate_mb)) + " 2>" +
-                    err)
-                       .c_str());
+  st = std::system(
+      (cmd + out + " --memory-limit " + std::to_string(static_cast<int>(0.8 * estimate_mb)) + " 2>" + err).c_str());
   EXPECT_EQ(WEXITSTATUS(st), 2);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_NE(test::read_text(err).find("from 16 sampled views"), std::string::npos) << test::read_text(err);

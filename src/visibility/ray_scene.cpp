@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <memory>
 #include <limits>
 #include <stdexcept>
 
@@ -133,8 +134,16 @@ void RayScene::occluded(const std::vector<Ray>& rays, std::vector<std::uint8_t>&
 
 void RayScene::occluded_packets(const std::vector<Ray>& rays, std::vector<std::uint8_t>& blocked) const {
   constexpr std::size_t kLanes = 16;
-  RTCRay16 packet;
-  int valid[kLanes];
+  // rtcOccluded16 needs the packet and its valid mask 64-byte aligned; on
+  // the heap (aligned new) so that no stack layout, a sanitizer's included,
+  // can break that.
+  struct alignas(64) Buffers {
+    RTCRay16 packet;
+    alignas(64) int valid[kLanes];
+  };
+  const auto buffers = std::make_unique<Buffers>();
+  RTCRay16& packet = buffers->packet;
+  int* valid = buffers->valid;
   RTCIntersectContext ctx;
   for (std::size_t start = 0; start < rays.size(); start += kLanes) {
     std::size_t n = std::min(kLanes, rays.size() - start);
