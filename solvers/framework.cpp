@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "solution/verify.hpp"
 #include "solvers/components.hpp"
 #include "solvers/coverage.hpp"
@@ -347,7 +348,19 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   // Reductions keep the problem identical for the target (solvers/reduce.hpp).
   // Constructive baselines (greedy, lambda-greedy, RL) see the original, as
   // the papers run them (and use the adjacency for boundary lengths).
-  const bool reduce = opt.reduce && entry.info.caps.reduces;
+  // The reduced copy lives beside the original: where it would not fit in
+  // the memory limit the run goes on unreduced (said, and recorded) rather
+  // than die in the allocator or the kernel's OOM killer.
+  const bool wanted = opt.reduce && entry.info.caps.reduces;
+  const double need = wanted ? reduction_bytes(inst) : 0;
+  const bool reduce = wanted && need <= memory_limit_bytes();
+  const std::string skipped = wanted && !reduce
+                                  ? fmt::format(
+                                        "skipped: the reduced copy would need about {:.0f} MB, above the memory limit "
+                                        "of {:.0f} MB",
+                                        need / 1048576.0, memory_limit_bytes() / 1048576.0)
+                                  : "";
+  if (!skipped.empty() && opt.verbose) say("reduce: " + skipped + "\n");
   Reduction red = reduce ? reduce_instance(inst, opt.rcc) : identity_reduction(inst);
   const Instance& work = red.reduced ? *red.reduced : inst;
 
@@ -401,6 +414,7 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   sol.trace = progress.trace();
   sol.extra = r.extra;
   if (red.reduced) sol.extra["reduction"] = red.summary;
+  if (!skipped.empty()) sol.extra["reduction"] = skipped;
   if (opt.improve && !sol.selected.empty() && sol.status != SolveStatus::Error &&
       sol.status != SolveStatus::Infeasible) {
     CoverState cs(inst);

@@ -268,6 +268,10 @@ Reduction reduce_once(const Instance& inst, double rcc) {
 // removed row columns dominated: the passes repeat until a pass removes no
 // column (the reductions of CFT, Caprara, Fischetti & Toth 1999, to their
 // fixpoint). The maps of the passes compose.
+double reduction_bytes(const Instance& inst) {
+  return 16.0 * static_cast<double>(inst.nnz()) + 100.0 * static_cast<double>(inst.num_faces());
+}
+
 Reduction reduce_instance(const Instance& inst, double rcc) {
   const auto t0 = std::chrono::steady_clock::now();
   Reduction red = reduce_once(inst, rcc);

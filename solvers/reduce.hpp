@@ -47,4 +47,9 @@ struct Reduction {
 Reduction identity_reduction(const Instance& inst);
 Reduction reduce_instance(const Instance& inst, double rcc);
 
+// The most memory reduce_instance can take beside `inst`: a reduced copy as
+// large as the original (both directions and their 16-bit copies, 12 bytes
+// a nonzero, and ~100 bytes a face) and its row lists (4 bytes a nonzero).
+double reduction_bytes(const Instance& inst);
+
 }  // namespace vp

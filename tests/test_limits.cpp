@@ -9,6 +9,9 @@
 #include "core/error.hpp"
 #include "core/memory.hpp"
 #include "instance/formats.hpp"
+#include "solution/verify.hpp"
+#include "solvers/reduce.hpp"
+#include "solvers/solvers.hpp"
 #include "test_util.hpp"
 
 namespace vp {
@@ -31,6 +34,24 @@ TEST(Limits, InstancesAboveTheMemoryLimitAreRefusedFromTheirCounts) {
   EXPECT_EQ(read_instance(path).nnz(), 20259u);
   set_memory_limit_mb(0);
   EXPECT_GT(memory_limit_bytes(), 1e8);  // the machine's available memory
+}
+
+// A reduced copy that would not fit in the memory limit is not built: the
+// run goes on unreduced, says so in its solution, and is still verified.
+TEST(Limits, ReductionThatDoesNotFitIsSkippedAndRecorded) {
+  const Instance inst = read_instance(std::string(VPBENCH_SOURCE_DIR) + "/instances/knot-small-sphere40.vpi");
+  RunOptions opt;
+  opt.solver = "local-search";
+  opt.time_limit = 1;
+  set_memory_limit_mb(0.5 * reduction_bytes(inst) / 1048576.0);
+  const Solution skipped = run_solver(inst, "knot-small", opt);
+  set_memory_limit_mb(0);
+  ASSERT_TRUE(skipped.extra.contains("reduction"));
+  EXPECT_EQ(skipped.extra["reduction"].get<std::string>().rfind("skipped: the reduced copy would need", 0), 0u)
+      << skipped.extra["reduction"];
+  EXPECT_TRUE(verify(inst, skipped).ok);
+  const Solution reduced = run_solver(inst, "knot-small", opt);
+  EXPECT_EQ(reduced.extra.value("reduction", std::string()).rfind("skipped", 0), std::string::npos);
 }
 
 TEST(Limits, CliRefusesExtractionAboveTheLimitWithExitTwoAndNoOutput) {
