@@ -338,6 +338,18 @@ static std::pair<double, double> cost_and_coverage(const Instance& inst, const s
   return {cost, inst.coverable_weight() > 0 ? weight / inst.coverable_weight() : 1.0};
 }
 
+namespace {
+// The reduced copy lives beside the original: where it would not fit in the
+// memory limit the run goes on unreduced (said, and recorded) rather than
+// die in the allocator or the kernel's OOM killer. Empty when it fits.
+std::string reduction_skipped(const Instance& inst) {
+  const double need = reduction_bytes(inst), limit = memory_limit_bytes();
+  if (need <= limit) return "";
+  return fmt::format("skipped: the reduced copy would need about {:.0f} MB, above the memory limit of {:.0f} MB",
+                     need / 1048576.0, limit / 1048576.0);
+}
+}  // namespace
+
 Solution run_solver(const Instance& inst, const std::string& label, const RunOptions& opt) {
   if (!(opt.rcc > 0 && opt.rcc <= 1)) throw InputError("", "", fmt::format("--rcc {} must be in (0, 1]", opt.rcc));
   if (!(opt.time_limit > 0)) throw InputError("", "", fmt::format("--time-limit {} must be > 0", opt.time_limit));
@@ -348,19 +360,10 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   // Reductions keep the problem identical for the target (solvers/reduce.hpp).
   // Constructive baselines (greedy, lambda-greedy, RL) see the original, as
   // the papers run them (and use the adjacency for boundary lengths).
-  // The reduced copy lives beside the original: where it would not fit in
-  // the memory limit the run goes on unreduced (said, and recorded) rather
-  // than die in the allocator or the kernel's OOM killer.
   const bool wanted = opt.reduce && entry.info.caps.reduces;
-  const double need = wanted ? reduction_bytes(inst) : 0;
-  const bool reduce = wanted && need <= memory_limit_bytes();
-  const std::string skipped = wanted && !reduce
-                                  ? fmt::format(
-                                        "skipped: the reduced copy would need about {:.0f} MB, above the memory limit "
-                                        "of {:.0f} MB",
-                                        need / 1048576.0, memory_limit_bytes() / 1048576.0)
-                                  : "";
+  const std::string skipped = wanted ? reduction_skipped(inst) : "";
   if (!skipped.empty() && opt.verbose) say("reduce: " + skipped + "\n");
+  const bool reduce = wanted && skipped.empty();
   Reduction red = reduce ? reduce_instance(inst, opt.rcc) : identity_reduction(inst);
   const Instance& work = red.reduced ? *red.reduced : inst;
 

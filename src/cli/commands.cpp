@@ -95,9 +95,7 @@ std::string shard_path(const std::string& output, std::size_t i, std::size_t n) 
 int emit_extract_jobs(const ExtractArgs& a) {
   if (a.shards < 1) throw InputError("", "", "--emit-jobs / --emit-slurm need --shards N (N >= 1)");
   const std::string self = self_exe(), out = std::filesystem::absolute(a.output).string();
-  for (const std::string* s : {&self, &out, &a.emit_jobs, &a.emit_slurm, &a.mesh, &a.views, &a.camera})
-    if (std::any_of(s->begin(), s->end(), [](unsigned char ch) { return ch < 0x20 || ch == 0x7f; }))
-      throw InputError(*s, "", "a value with control characters cannot be written into a job script");
+  refuse_control_characters({&self, &out, &a.emit_jobs, &a.emit_slurm, &a.mesh, &a.views, &a.camera});
   const std::string cmd = shell_word(self) + extract_command_line(a);
   std::string join = fmt::format("{} join", shell_word(self));
   for (std::size_t i = 0; i < a.shards; ++i) join += fmt::format(" {}", shell_word(shard_path(a.output, i, a.shards)));

@@ -9,6 +9,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <bit>
 #include <iostream>
 #include <cerrno>
@@ -80,6 +81,12 @@ std::string shell_word(const std::string& s) {
   std::string q = "'";
   for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return q + "'";
+}
+
+void refuse_control_characters(const std::vector<const std::string*>& values) {
+  for (const std::string* s : values)
+    if (std::any_of(s->begin(), s->end(), [](unsigned char ch) { return ch < 0x20 || ch == 0x7f; }))
+      throw InputError(*s, "", "a value with control characters cannot be written into a job script");
 }
 
 FileBytes::FileBytes(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace vp {
 
@@ -44,9 +45,10 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
 void check_output_path(const std::string& path);
 
 // s as one POSIX shell word (single-quoted), for job lines and scripts.
-// Control characters are the caller's to refuse: a line break ends a
-// comment or an #SBATCH line even inside quotes.
 std::string shell_word(const std::string& s);
+// InputError naming the value when one holds a control character: a line
+// break would end a comment or an #SBATCH line even inside quotes.
+void refuse_control_characters(const std::vector<const std::string*>& values);
 
 // 64-bit FNV-1a; stable across platforms and versions (docs/formats.md).
 class Fnv1a {

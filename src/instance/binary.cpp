@@ -343,7 +343,7 @@ Instance parse_vpb(std::string_view bytes, const std::string& source) {
   read_camera_and_views(r, c, source, inst);
   read_sets_edges_mesh(r, c, inst);
   if (!r.at_end()) r.fail("unexpected bytes after the last section");
-  inst.finalize(source, Instance::Fingerprint::Now);
+  inst.finalize(source);
   if (fingerprint_bits(inst.fingerprint()) != fingerprint)
     throw InputError(source, "header",
                      fmt::format("the header's fingerprint {:016x} is not the content's {}: the file is corrupt",

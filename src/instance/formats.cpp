@@ -306,7 +306,7 @@ Instance parse_vpi(std::string_view text, const std::string& source) {
   read_vpi_mesh(r, c, inst);
   r.expect("end");
   if (!r.at_end()) r.fail("unexpected content after 'end'");
-  inst.finalize(source, Instance::Fingerprint::Now);
+  inst.finalize(source);
   return inst;
 }
 
@@ -386,7 +386,7 @@ Instance parse_orlib_scp(std::string_view text, const std::string& source) {
   if (!r.at_end()) r.fail("unexpected content after the last row");
   Instance inst = from_rows(rows, std::move(costs));
   inst.meta.emplace_back("source_format", "orlib-scp");
-  inst.finalize(source, Instance::Fingerprint::Now);
+  inst.finalize(source);
   return inst;
 }
 
@@ -405,7 +405,7 @@ Instance parse_orlib_rail(std::string_view text, const std::string& source) {
   if (!r.at_end()) r.fail("unexpected content after the last column");
   Instance inst = from_rows(rows, std::move(costs));
   inst.meta.emplace_back("source_format", "orlib-rail");
-  inst.finalize(source, Instance::Fingerprint::Now);
+  inst.finalize(source);
   return inst;
 }
 

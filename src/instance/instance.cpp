@@ -126,25 +126,14 @@ void Instance::build_derived(const std::string& source) {
   if (!std::isfinite(cost_sum)) throw InputError(source, "views", "the view costs sum to more than the largest double");
 }
 
-void Instance::finalize(const std::string& source, Fingerprint when) {
+void Instance::finalize(const std::string& source) {
   validate(source);
-  fingerprint_ = LazyFingerprint{};
-  if (when == Fingerprint::Lazy) {
-    build_derived(source);
-    return;
-  }
   // The fingerprint reads only the public lists, the transposes write only
   // the derived ones: the two passes run side by side.
-  std::string fp;
-  tbb::parallel_invoke([&] { build_derived(source); }, [&] { fp = compute_fingerprint(); });
-  std::call_once(fingerprint_.state->once, [&] { fingerprint_.state->value = std::move(fp); });
+  tbb::parallel_invoke([&] { build_derived(source); }, [&] { fingerprint_ = compute_fingerprint(); });
 }
 
-std::string Instance::fingerprint() const {
-  if (!fingerprint_.state) return compute_fingerprint();
-  std::call_once(fingerprint_.state->once, [&] { fingerprint_.state->value = compute_fingerprint(); });
-  return fingerprint_.state->value;
-}
+std::string Instance::fingerprint() const { return fingerprint_.empty() ? compute_fingerprint() : fingerprint_; }
 
 std::string Instance::compute_fingerprint() const {
   Fnv1a h;

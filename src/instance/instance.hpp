@@ -11,8 +11,6 @@
 // lengths and adjacent faces) for the boundary length of Kaba eq. 3-4.
 #pragma once
 #include <cstdint>
-#include <memory>
-#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -93,19 +91,16 @@ class Instance {
   std::size_t num_coverable() const { return num_coverable_; }
 
   // Checks every invariant (ids in range, sorted unique sets, finite positive
-  // weights and costs, sizes of optional parts) and builds the transposes and
-  // totals. Throws InputError(source, ...) on a violation. With
-  // Fingerprint::Now it also computes the fingerprint, beside the transposes
-  // on a second thread (readers and extraction, whose callers all ask for
-  // it); otherwise the first fingerprint() call does. An instance changed
-  // after finalize must be finalized again.
-  enum class Fingerprint { Lazy, Now };
-  void finalize(const std::string& source = "", Fingerprint when = Fingerprint::Lazy);
+  // weights and costs, sizes of optional parts), builds the transposes and
+  // totals and, beside them on a second thread, the fingerprint. Throws
+  // InputError(source, ...) on a violation. An instance changed after
+  // finalize must be finalized again.
+  void finalize(const std::string& source = "");
 
   // Identity of the optimisation problem: 64-bit FNV-1a over counts, costs,
   // weights, sets and adjacency (docs/formats.md). Geometry and names are
-  // excluded: they do not change which solutions are valid. Computed once
-  // per finalize (thread-safe), then remembered.
+  // excluded: they do not change which solutions are valid. The one
+  // finalize computed (computed here for an instance never finalized).
   std::string fingerprint() const;
 
   std::string meta_value(const std::string& key) const;
@@ -115,24 +110,7 @@ class Instance {
   void build_derived(const std::string& source);
   std::string compute_fingerprint() const;
 
-  // The remembered fingerprint. A copied instance starts without one (it may
-  // be changed and finalized), a moved-from one computes it on every call.
-  struct LazyFingerprint {
-    struct State {
-      std::once_flag once;
-      std::string value;
-    };
-    std::unique_ptr<State> state = std::make_unique<State>();
-    LazyFingerprint() = default;
-    LazyFingerprint(const LazyFingerprint&) : state(std::make_unique<State>()) {}
-    LazyFingerprint& operator=(const LazyFingerprint&) {
-      state = std::make_unique<State>();
-      return *this;
-    }
-    LazyFingerprint(LazyFingerprint&&) noexcept = default;
-    LazyFingerprint& operator=(LazyFingerprint&&) noexcept = default;
-  };
-  LazyFingerprint fingerprint_;
+  std::string fingerprint_;  // set by finalize
 
   std::vector<std::int64_t> face_offsets_;
   std::vector<ViewId> face_views_;

@@ -183,7 +183,7 @@ Instance join_shards(std::vector<Instance> parts, const std::vector<std::string>
   std::erase_if(out.meta, [](const auto& kv) { return kv.first == kShardKey; });
   for (auto& [k, v] : out.meta)
     if (k == "views_dropped") v = drops;
-  out.finalize("join", Instance::Fingerprint::Now);
+  out.finalize("join");
   return out;
 }
 

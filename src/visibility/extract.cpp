@@ -485,7 +485,7 @@ Instance extract_instance(const TriMesh& mesh, const std::vector<View>& views_in
     inst.meta.emplace_back("pixels", fmt::format("{}x{} min_hits={}", cam.width, cam.height, opt.min_hits));
   inst.meta.emplace_back("views_dropped",
                          fmt::format("inside={} too_close={}", stats.dropped_inside, stats.dropped_close));
-  inst.finalize("extraction", Instance::Fingerprint::Now);
+  inst.finalize("extraction");
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (stats_out) *stats_out = stats;
   return inst;
