@@ -4,14 +4,21 @@
 // pays), measured in the same binary; lambda-greedy split into its
 // per-instance set-up and its selection loop; the LP relaxation (Ipopt) and
 // the exact ILP (CBC, time to proven optimum within 60 s), also on the
-// shipped 40-view knot (arg 2), where CBC does prove it.
+// shipped 40-view knot (arg 2), where CBC does prove it. And one question
+// of exact's branch and bound at partial cover ("a cover of at most k
+// views?") with the multipliers re-optimised at nodes up to a depth or not.
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
+#include <map>
 #include <memory>
 
 #include "bench_common.hpp"
 #include "instance/formats.hpp"
+#include "solution/verify.hpp"
 #include "solvers/boundary.hpp"
+#include "solvers/partial_bnb.hpp"
+#include "solvers/reduce.hpp"
 #include "solvers/quantize.hpp"
 #include "solvers/solvers.hpp"
 
@@ -155,6 +162,50 @@ void solver_run(benchmark::State& state, const char* solver) {
   label(state, inst);
 }
 
+// The knot with 100 sphere views at rcc 0.99 (bench/suite: knot-s100),
+// reduced as run_solver reduces it, and its LP duals, computed once.
+struct PartialQuestion {
+  Instance inst;
+  Reduction reduction;
+  std::vector<double> duals;
+};
+
+const PartialQuestion& knot100_partial() {
+  static std::unique_ptr<PartialQuestion> q;
+  if (q) return *q;
+  q = std::make_unique<PartialQuestion>();
+  const TriMesh m = make_scene("knot");
+  Camera c;
+  c.near = -1;
+  resolve_camera_limits(c, m.bounds());
+  q->inst = extract_instance(m, generate_views("sphere:100", m), c, {});
+  q->inst.name = "knot-s100";
+  q->reduction = reduce_instance(q->inst, 0.99);
+  const Termination lp_term(600);
+  q->duals = lp_bound(*q->reduction.reduced, 0.99, lp_term)->multipliers;
+  return *q;
+}
+
+// Args: k, the subgradient depth (0: the root's duals throughout), the
+// steps at each node.
+void BM_PartialBnbQuestion(benchmark::State& state) {
+  const PartialQuestion& q = knot100_partial();
+  const Instance& inst = *q.reduction.reduced;
+  const int k = static_cast<int>(state.range(0));
+  const Problem p{inst, 0.99, required_weight(inst.coverable_weight(), 0.99)};
+  const Termination term(600);
+  Progress quiet(term, false);
+  const auto excluded = excluded_by_reduced_cost(inst, 0.99, q.duals, k);
+  BnbAnswer a;
+  for (auto _ : state)
+    a = partial_cover_bnb(
+        p, k, excluded, q.duals, term, quiet,
+        {.subgradient_depth = static_cast<int>(state.range(1)), .subgradient_steps = static_cast<int>(state.range(2))});
+  state.counters["nodes"] = static_cast<double>(a.nodes);
+  state.counters["cover"] = a.kind == BnbAnswer::Kind::Cover ? 1 : a.kind == BnbAnswer::Kind::None ? 0 : -1;
+  state.SetLabel(fmt::format("knot-s100 rcc 0.99, {} rows, at most {} views?", inst.num_faces(), k));
+}
+
 void BM_LpIpopt(benchmark::State& state) { solver_run(state, "lp-ipopt"); }
 void BM_IlpCbc(benchmark::State& state) { solver_run(state, "ilp-cbc"); }
 
@@ -166,6 +217,15 @@ BENCHMARK(BM_LambdaGreedy)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kM
 BENCHMARK(BM_LambdaGreedySetup)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LambdaGreedyLoop)->ArgsProduct({{0, 1}, {100, 99}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LpIpopt)->ArgsProduct({{0, 1, 2}, {100, 99}})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_PartialBnbQuestion)
+    ->ArgsProduct({{7}, {0, 2, 4}, {30}})
+    ->Args({7, 4, 10})
+    ->Args({7, 6, 5})
+    ->Args({7, 8, 5})
+    ->Args({7, 12, 3})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 BENCHMARK(BM_IlpCbc)->ArgsProduct({{0, 1, 2}, {100, 99}})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 }  // namespace
 

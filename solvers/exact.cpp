@@ -225,7 +225,10 @@ class Exact final : public Solver {
       local_search(p, params.get_real("warm_share"), lb, term, progress, best);
     if (method == "cbc") return with_cbc(p, params, term, progress, best, std::move(r));
     if (method == "bnb")
-      return with_bnb(p, static_cast<int>(params.get_int("threads")), term, progress, best, lb, std::move(r));
+      return with_bnb(p,
+                      {.workers = static_cast<int>(params.get_int("threads")),
+                       .subgradient_depth = static_cast<int>(params.get_int("node_subgradient"))},
+                      term, progress, best, lb, std::move(r));
     return with_sat(p, term, progress, best, lb, std::move(r));
   }
 
@@ -301,7 +304,7 @@ class Exact final : public Solver {
 
   // Linear search from below as in with_sat, each "at most k views?"
   // answered by the branch and bound of solvers/partial_bnb.hpp.
-  static SolverResult with_bnb(const Problem& p, int threads, const Termination& term, Progress& progress,
+  static SolverResult with_bnb(const Problem& p, const BnbOptions& options, const Termination& term, Progress& progress,
                                const CoverState& best, double lb, SolverResult r) {
     const double unit = p.inst.view_cost.empty() ? 1.0 : p.inst.view_cost[0];
     const int upper = static_cast<int>(std::llround(best.cost() / unit));
@@ -311,7 +314,7 @@ class Exact final : public Solver {
     std::int64_t nodes = 0;
     while (!proven && k < upper && !term.stop()) {
       const auto excluded = excluded_by_reduced_cost(p.inst, p.rcc, r.multipliers, k * unit);
-      const BnbAnswer a = partial_cover_bnb(p, k, excluded, r.multipliers, term, progress, threads);
+      const BnbAnswer a = partial_cover_bnb(p, k, excluded, r.multipliers, term, progress, options);
       nodes += a.nodes;
       if (a.kind == BnbAnswer::Kind::None) {
         ++k;
@@ -420,7 +423,10 @@ SolverEntry exact_entry() {
        {"warm_share", ParamType::Real, "0.05", 0, 0.9,
         "methods sat and bnb, and partial cover: share of the time for the local-search cover before the "
         "proof"},
-       {"threads", ParamType::Int, "1", 1, 64, "CBC threads (method cbc), branch-and-bound workers (method bnb)"}},
+       {"threads", ParamType::Int, "1", 1, 64, "CBC threads (method cbc), branch-and-bound workers (method bnb)"},
+       {"node_subgradient", ParamType::Int, "2", 0, 64,
+        "method bnb: nodes at most this deep re-optimise the multipliers by subgradient steps (Beasley "
+        "1987 does so at every node; 0 keeps the root LP's duals throughout)"}},
       {.proves_optimality = true, .lower_bound = true, .anytime = true, .reduces = true}};
   return {info, [] { return std::make_unique<Exact>(); }};
 }

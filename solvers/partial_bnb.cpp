@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -28,16 +29,20 @@ struct Shared {
   const int k;
   const Termination& term;
   Progress& progress;
+  const BnbOptions& options;
   std::mutex beat;
   std::atomic<std::int64_t> nodes{0};
   std::atomic<std::size_t> first_cover{std::numeric_limits<std::size_t>::max()};
 };
 
-// A subtree of the search: the views selected on its path from the root and
-// every view excluded there (words of a bitset).
+// A subtree of the search: the views selected on its path from the root,
+// every view excluded there (words of a bitset), its depth, and the
+// multipliers its path re-optimised (empty: the root's).
 struct Subtree {
   std::vector<int> chosen;
   std::vector<std::uint64_t> excluded;
+  int depth = 0;
+  std::vector<double> u;
 };
 
 struct SubtreeAnswer {
@@ -56,6 +61,8 @@ class Search {
   Search(Shared& sh, const std::vector<double>& u)
       : sh_(sh), p_(sh.p), k_(sh.k), term_(sh.term), n_(static_cast<int>(p_.inst.num_views())), words_((n_ + 63) / 64) {
     build_rows(u);
+    root_u_ = u_;
+    reoptimise_ = !u.empty() && sh.options.subgradient_depth > 0;
     budget_ = p_.inst.coverable_weight() - p_.required;
     excluded_.assign(words_, 0);
     selected_.assign(words_, 0);
@@ -92,6 +99,8 @@ class Search {
   SubtreeAnswer search(const Subtree& t, std::size_t index) {
     index_ = index;
     const std::int64_t before = nodes_;
+    set_multipliers(t.u.empty() ? root_u_ : t.u);
+    depth_ = t.depth;
     for (int j : t.chosen) select(j);
     std::vector<int> excluded;
     for (int j = 0; j < n_; ++j)
@@ -132,15 +141,34 @@ class Search {
       for (ViewId v : inst.views_of(f)) score_[v.index()] += u_.back();
     }
     by_ratio_.resize(weight_.size());
-    std::iota(by_ratio_.begin(), by_ratio_.end(), 0);
-    std::stable_sort(by_ratio_.begin(), by_ratio_.end(),
-                     [&](int a, int b) { return u_[a] / weight_[a] < u_[b] / weight_[b]; });
+    sort_by_ratio();
     sel_.assign(weight_.size(), 0);
     order_.resize(weight_.size());
     std::iota(order_.begin(), order_.end(), 0);
     std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) {
       return free_[a] != free_[b] ? free_[a] < free_[b] : weight_[a] > weight_[b];
     });
+  }
+
+  // The open rows by u / weight, the order of the knapsack in lagrangian().
+  void sort_by_ratio() {
+    std::iota(by_ratio_.begin(), by_ratio_.end(), 0);
+    std::stable_sort(by_ratio_.begin(), by_ratio_.end(),
+                     [&](int a, int b) { return u_[a] / weight_[a] < u_[b] / weight_[b]; });
+  }
+
+  // New multipliers for the current state: the views' scores summed afresh
+  // over the open rows, and (`sort`) the knapsack's order.
+  void set_multipliers(const std::vector<double>& u, bool sort = true) {
+    u_ = u;
+    std::fill(score_.begin(), score_.end(), 0.0);
+    for (int r = 0; r < static_cast<int>(weight_.size()); ++r)
+      if (open(r) && u_[r] != 0) {
+        const std::uint64_t* b = bits_.data() + static_cast<std::size_t>(r) * words_;
+        for (int w = 0; w < words_; ++w)
+          for (std::uint64_t x = b[w]; x; x &= x - 1) score_[w * 64 + std::countr_zero(x)] += u_[r];
+      }
+    if (sort) sort_by_ratio();
   }
 
   // Dead weight above this leaves less than R covered (with a relative
@@ -230,6 +258,100 @@ class Search {
     return need > 1e-12 * p_.inst.coverable_weight() ? std::numeric_limits<double>::infinity() : bound;
   }
 
+  // lagrangian() with its subgradient on the open rows into g (zero
+  // elsewhere): g_r = y_r - |X and V(r)| for the views X (the most negative
+  // reduced costs) and the knapsack's y that attain the bound.
+  double lagrangian_subgradient(std::vector<double>& g) {
+    std::fill(g.begin(), g.end(), 0.0);
+    double bound = static_cast<double>(chosen_.size());
+    reduced_.clear();
+    for (int j = 0; j < n_; ++j)
+      if (is_free(j) && score_[j] > 1.0) reduced_.push_back({1.0 - score_[j], j});
+    const std::size_t room = static_cast<std::size_t>(k_) - chosen_.size();
+    if (reduced_.size() > room) std::nth_element(reduced_.begin(), reduced_.begin() + room, reduced_.end());
+    for (std::size_t q = 0; q < std::min(room, reduced_.size()); ++q) {
+      bound += reduced_[q].first;
+      for (int r : view_rows_[reduced_[q].second])
+        if (open(r)) g[r] -= 1.0;
+    }
+    const double need = p_.required - covered_;
+    const double missing = need - knapsack_by_selection(need, bound, g);
+    return missing > 1e-12 * p_.inst.coverable_weight() ? std::numeric_limits<double>::infinity() : bound;
+  }
+
+  // The fractional knapsack of lagrangian() without by_ratio_ (stale while
+  // the multipliers move): the open rows of lowest u / weight that weigh
+  // `need`, found by weighted quickselect; their u y added to `bound`,
+  // their y to g. Returns the weight taken.
+  double knapsack_by_selection(double need, double& bound, std::vector<double>& g) {
+    ratio_.clear();
+    for (int r = 0; r < static_cast<int>(weight_.size()); ++r)
+      if (open(r)) ratio_.push_back({u_[r] / weight_[r], r});
+    const auto take = [&](std::size_t from, std::size_t to) {
+      double w = 0;
+      for (std::size_t q = from; q < to; ++q) {
+        const int r = ratio_[q].second;
+        w += weight_[r];
+        bound += u_[r];
+        g[r] += 1.0;
+      }
+      return w;
+    };
+    std::size_t lo = 0, hi = ratio_.size();
+    double taken = 0;
+    while (hi > lo && need - taken > 0) {
+      if (hi - lo == 1) {
+        const int r = ratio_[lo].second;
+        const double y = std::min(1.0, (need - taken) / weight_[r]);
+        bound += u_[r] * y;
+        g[r] += y;
+        return taken + weight_[r] * y;
+      }
+      const std::size_t mid = lo + (hi - lo) / 2;
+      std::nth_element(ratio_.begin() + lo, ratio_.begin() + mid, ratio_.begin() + hi);
+      double left = 0;
+      for (std::size_t q = lo; q < mid; ++q) left += weight_[ratio_[q].second];
+      if (left >= need - taken) {
+        hi = mid;
+      } else {
+        taken += take(lo, mid);
+        lo = mid;
+      }
+    }
+    return taken;
+  }
+
+  // Subgradient steps on the node's multipliers, from the parent's, towards
+  // the bound k + 1 (Polyak's step, halved after two steps without a better
+  // bound); u_ is left holding the best multipliers seen. Any u >= 0 gives a
+  // valid bound, so this changes only how much the node prunes.
+  void improve_multipliers() {
+    std::vector<double> g(weight_.size());
+    std::vector<double> best_u = u_;
+    double best = -std::numeric_limits<double>::infinity(), lambda = 1.0;
+    for (int step = 0, failures = 0;; ++step) {
+      const double bound = lagrangian_subgradient(g);
+      if (bound > best + 1e-9) {
+        best = bound;
+        best_u = u_;
+        failures = 0;
+      } else if (++failures == 2) {
+        lambda *= 0.5;
+        failures = 0;
+      }
+      if (!std::isfinite(bound) || best > k_ + 1e-6 || step == sh_.options.subgradient_steps) break;
+      double norm = 0;
+      for (double x : g) norm += x * x;
+      if (norm == 0) break;
+      const double t = lambda * (k_ + 1.0 - bound) / norm;
+      std::vector<double> next = u_;
+      for (std::size_t r = 0; r < next.size(); ++r)
+        if (g[r] != 0) next[r] = std::max(0.0, next[r] + t * g[r]);
+      set_multipliers(next, false);
+    }
+    set_multipliers(best_u);
+  }
+
   void beat() {
     const std::int64_t total = sh_.nodes.fetch_add(64, std::memory_order_relaxed) + 64;
     if (std::unique_lock lock(sh_.beat, std::try_to_lock); lock)
@@ -277,7 +399,7 @@ class Search {
     // A node of a large instance reads thousands of rows: the clock is
     // checked at every one, so that a run ends at its limit.
     if (frontier_out_ && (static_cast<int>(chosen_.size()) == frontier_ || covered_ >= p_.required)) {
-      frontier_out_->push_back({chosen_, excluded_});
+      frontier_out_->push_back({chosen_, excluded_, depth_, reoptimise_ ? u_ : std::vector<double>{}});
       return 0;
     }
     if (term_.stop() || sh_.first_cover.load(std::memory_order_relaxed) < index_) return -1;
@@ -285,6 +407,14 @@ class Search {
     if (covered_ >= p_.required) return 1;
     if (static_cast<int>(chosen_.size()) >= k_) return 0;
     std::vector<int> excluded;
+    std::vector<double> parent_u, parent_score;
+    std::vector<int> parent_order;
+    if (reoptimise_ && depth_ <= sh_.options.subgradient_depth) {
+      parent_u = u_;
+      parent_score = score_;
+      parent_order = by_ratio_;
+      improve_multipliers();
+    }
     int branch = -1;
     int res = bounds_hold(excluded, branch) ? 0 : 2;
     if (res == 0) {
@@ -294,7 +424,7 @@ class Search {
         for (std::uint64_t b = f[w]; b && res == 0; b &= b - 1) {
           const int j = w * 64 + std::countr_zero(b);
           select(j);
-          res = node();
+          res = child();
           if (res == 1) return 1;
           unselect(j);
           exclude(j);
@@ -302,11 +432,23 @@ class Search {
           if (dead_ > slack_budget()) res = 2;
         }
       // Every view of the branching row excluded: it stays uncovered.
-      if (res == 0) res = node();
+      if (res == 0) res = child();
       if (res == 1) return 1;
     }
     for (auto it = excluded.rbegin(); it != excluded.rend(); ++it) unexclude(*it);
+    if (!parent_u.empty()) {
+      u_.swap(parent_u);
+      score_.swap(parent_score);
+      by_ratio_.swap(parent_order);
+    }
     return res == 2 ? 0 : res;
+  }
+
+  int child() {
+    ++depth_;
+    const int res = node();
+    --depth_;
+    return res;
   }
 
   Shared& sh_;
@@ -314,10 +456,13 @@ class Search {
   const int k_;
   const Termination& term_;
   const int n_, words_;
-  int frontier_ = -1;  // collect(): the depth of the subtrees
+  int frontier_ = -1;  // collect(): the number of views selected in the subtrees
+  int depth_ = 0;      // the current node's depth
+  bool reoptimise_ = false;
   std::vector<Subtree>* frontier_out_ = nullptr;
   std::size_t index_ = 0;  // search(): the subtree's number
-  std::vector<double> weight_, u_, score_, negative_;
+  std::vector<double> weight_, u_, root_u_, score_, negative_;
+  std::vector<std::pair<double, int>> reduced_, ratio_;
   std::vector<int> by_ratio_;
   std::vector<std::uint64_t> bits_;  // row r's views: words_ words from r * words_
   std::vector<std::vector<int>> view_rows_;
@@ -383,7 +528,8 @@ BnbAnswer parallel(Shared& sh, const std::vector<double>& u, const std::vector<S
 }
 
 template <class Count>
-BnbAnswer answer(Shared& sh, const std::vector<ViewId>& excluded, const std::vector<double>& u, int workers) {
+BnbAnswer answer(Shared& sh, const std::vector<ViewId>& excluded, const std::vector<double>& u) {
+  const int workers = sh.options.workers;
   Search<Count> lead(sh, u);
   if (workers <= 1 || sh.k < 2) return lead.run(excluded);
   std::vector<Subtree> subtrees;
@@ -395,11 +541,11 @@ BnbAnswer answer(Shared& sh, const std::vector<ViewId>& excluded, const std::vec
 }  // namespace
 
 BnbAnswer partial_cover_bnb(const Problem& p, int k, const std::vector<ViewId>& excluded, const std::vector<double>& u,
-                            const Termination& term, Progress& progress, int workers) {
-  Shared sh{p, k, term, progress};
+                            const Termination& term, Progress& progress, const BnbOptions& options) {
+  Shared sh{p, k, term, progress, options};
   if (p.inst.num_views() <= static_cast<std::size_t>(std::numeric_limits<std::int16_t>::max()))
-    return answer<std::int16_t>(sh, excluded, u, workers);
-  return answer<std::int32_t>(sh, excluded, u, workers);
+    return answer<std::int16_t>(sh, excluded, u);
+  return answer<std::int32_t>(sh, excluded, u);
 }
 
 }  // namespace vp

@@ -13,6 +13,10 @@
 //  - the Lagrangian bound of multipliers u (the root LP's duals), restricted
 //    to the faces still open, with reduced-cost fixing of the free views
 //    (a view whose selection would lift the bound above k is excluded);
+//    at the nodes of depth at most `BnbOptions::subgradient_depth` the
+//    multipliers are first re-optimised for the node's own question by a
+//    few subgradient steps from the parent's (Beasley 1987, section 3, does
+//    so at every node), and the node's subtree inherits them;
 //  - dead weight: faces with no selected and no free view stay uncovered;
 //    more than B of them ends the branch.
 // With `workers` > 1 the subtrees below the first levels are searched by
@@ -39,11 +43,19 @@ struct BnbAnswer {
   std::int64_t nodes = 0;
 };
 
+struct BnbOptions {
+  int workers = 1;
+  // Nodes at most this deep re-optimise their multipliers (0: the root's
+  // multipliers throughout); `subgradient_steps` steps at each.
+  int subgradient_depth = 0;
+  int subgradient_steps = 30;
+};
+
 // `excluded`: views no cover of at most k views contains (reduced-cost
 // fixing), left out of the search.
 // `u`: multipliers by face (the root LP's duals) for the Lagrangian bound
-// at each node; empty for none.
+// at each node; empty for none (and then none are re-optimised).
 BnbAnswer partial_cover_bnb(const Problem& p, int k, const std::vector<ViewId>& excluded, const std::vector<double>& u,
-                            const Termination& term, Progress& progress, int workers = 1);
+                            const Termination& term, Progress& progress, const BnbOptions& options = {});
 
 }  // namespace vp

@@ -152,9 +152,11 @@ TEST(Exact, EqualsEnumerationOnRandomInstances) {
 }
 
 // The branch and bound's answer to "a cover of at most k views?" at every k
-// and several covers, with and without LP multipliers, equals enumeration's,
-// with one worker or two; a cover it returns meets the target within k views. Faces seen by up to
-// six views, so that the bounds and both kinds of branch are exercised.
+// and several covers, with and without LP multipliers, and with the
+// multipliers re-optimised at shallow nodes, equals enumeration's, with one
+// worker or two; a cover it returns meets the target within k views. Faces
+// seen by up to six views, so that the bounds and both kinds of branch are
+// exercised.
 TEST(PartialBnb, AnswersEqualEnumeration) {
   std::mt19937 rng(29);
   for (int trial = 0; trial < 16; ++trial) {
@@ -183,23 +185,27 @@ TEST(PartialBnb, AnswersEqualEnumeration) {
       const auto lp = lp_bound(dense, rcc, term);
       ASSERT_TRUE(lp);
       for (const std::vector<double>& u : {std::vector<double>{}, lp->multipliers})
-        for (int k = 1; k <= n; ++k) {
-          const BnbAnswer a = partial_cover_bnb(p, k, {}, u, term, progress);
-          ASSERT_NE(a.kind, BnbAnswer::Kind::Stopped);
-          EXPECT_EQ(a.kind == BnbAnswer::Kind::Cover, opt <= k)
-              << "trial " << trial << " rcc " << rcc << " k " << k << " optimum " << opt << " duals " << !u.empty();
-          // Two workers give the single thread's answer, and the same
-          // node count on every run.
-          const BnbAnswer two = partial_cover_bnb(p, k, {}, u, term, progress, 2);
-          EXPECT_EQ(two.kind, a.kind) << "trial " << trial << " rcc " << rcc << " k " << k;
-          EXPECT_EQ(two.cover, a.cover) << "trial " << trial << " rcc " << rcc << " k " << k;
-          EXPECT_EQ(partial_cover_bnb(p, k, {}, u, term, progress, 2).nodes, two.nodes);
-          if (a.kind != BnbAnswer::Kind::Cover) continue;
-          EXPECT_LE(a.cover.size(), static_cast<std::size_t>(k));
-          CoverState st(dense);
-          for (ViewId v : a.cover) st.select(v);
-          EXPECT_GE(st.covered(), p.required) << "trial " << trial << " rcc " << rcc << " k " << k;
-        }
+        for (int depth : {0, 3})
+          for (int k = 1; k <= n; ++k) {
+            const BnbOptions one{.subgradient_depth = depth};
+            const BnbAnswer a = partial_cover_bnb(p, k, {}, u, term, progress, one);
+            ASSERT_NE(a.kind, BnbAnswer::Kind::Stopped);
+            EXPECT_EQ(a.kind == BnbAnswer::Kind::Cover, opt <= k)
+                << "trial " << trial << " rcc " << rcc << " k " << k << " optimum " << opt << " duals " << !u.empty()
+                << " subgradient depth " << depth;
+            // Two workers give the single thread's answer, and the same
+            // node count on every run.
+            const BnbOptions two_workers{.workers = 2, .subgradient_depth = depth};
+            const BnbAnswer two = partial_cover_bnb(p, k, {}, u, term, progress, two_workers);
+            EXPECT_EQ(two.kind, a.kind) << "trial " << trial << " rcc " << rcc << " k " << k;
+            EXPECT_EQ(two.cover, a.cover) << "trial " << trial << " rcc " << rcc << " k " << k;
+            EXPECT_EQ(partial_cover_bnb(p, k, {}, u, term, progress, two_workers).nodes, two.nodes);
+            if (a.kind != BnbAnswer::Kind::Cover) continue;
+            EXPECT_LE(a.cover.size(), static_cast<std::size_t>(k));
+            CoverState st(dense);
+            for (ViewId v : a.cover) st.select(v);
+            EXPECT_GE(st.covered(), p.required) << "trial " << trial << " rcc " << rcc << " k " << k;
+          }
     }
   }
 }
