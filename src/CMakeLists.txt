@@ -8,7 +8,7 @@ add_library(vpcore STATIC
   visibility/ray_scene.cpp visibility/extract.cpp visibility/build.cpp
   instance/instance.cpp instance/formats.cpp instance/binary.cpp
   solution/solution.cpp solution/verify.cpp
-  report/render.cpp
+  report/render.cpp report/annotate.cpp
 )
 target_include_directories(vpcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vpcore

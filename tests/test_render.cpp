@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 #include "instance/formats.hpp"
 #include "mesh/scenes.hpp"
+#include "report/annotate.hpp"
 #include "report/render.hpp"
 #include "solvers/solver.hpp"
 #include "test_util.hpp"
@@ -71,6 +72,43 @@ TEST(Render, PixelsShowTheColoursOfTheCoveringViews) {
   bare.set_offsets = {0, 1};
   bare.finalize("bare");
   EXPECT_THROW(render_coverage(bare, sol, ro), InputError);
+
+  // With the caption: the same picture, and under it a band holding text
+  // (black) and the first view's swatch, also for a name outside ASCII.
+  ro.width = 500;
+  ro.height = 300;
+  ro.eye.reset();
+  const Image plain = render_coverage(inst, sol, ro);
+  ro.caption = true;
+  inst.name = "w\xc3\xbcrfel\n";
+  const Image captioned = render_coverage(inst, sol, ro);
+  ASSERT_EQ(captioned.width, 500);
+  ASSERT_GT(captioned.height, 300 + 2 * text_height(2));
+  EXPECT_TRUE(std::equal(plain.rgb.begin(), plain.rgb.end(), captioned.rgb.begin()));
+  int black = 0, swatch = 0;
+  for (int y = 301; y < captioned.height; ++y)
+    for (int x = 0; x < captioned.width; ++x) {
+      black += captioned.at(x, y) == std::array<std::uint8_t, 3>{0, 0, 0};
+      swatch += captioned.at(x, y) == view_colour(0);
+    }
+  EXPECT_GT(black, 200);
+  EXPECT_GT(swatch, 50);
+}
+
+// A scale bar of a round length no longer than a fifth of the width, and
+// metre ticks along the edges of a top-down picture.
+TEST(Render, ScaleBarHasARoundLengthAndTheAxesTicks) {
+  Image img{500, 200, std::vector<std::uint8_t>(3 * 500 * 200, 255)};
+  draw_scale_bar(img, 20, 100, 7.0, "m");  // at most 100 px = 14.3 m: a 10-m bar of 70 px
+  const std::array<std::uint8_t, 3> ink{0, 0, 0}, paper{255, 255, 255};
+  EXPECT_EQ(img.at(20 + 35, 100), ink);
+  EXPECT_EQ(img.at(20 + 69, 100), ink);
+  EXPECT_EQ(img.at(20 + 75, 100), paper);
+  Image map{500, 200, std::vector<std::uint8_t>(3 * 500 * 200, 255)};
+  draw_metre_axes(map, -3.0, 0.0, 10.0);  // a tick every 20 m: x = 0 m at 30 px, 20 m at 230 px
+  EXPECT_EQ(map.at(30, 199), ink);
+  EXPECT_EQ(map.at(230, 199), ink);
+  EXPECT_EQ(map.at(130, 199), paper);
 }
 
 }  // namespace

@@ -375,6 +375,7 @@ int render(const RenderArgs& a) {
   opt.height = a.height;
   opt.overlap = a.overlap;
   opt.draw_cameras = !a.no_cameras;
+  opt.caption = !a.no_caption;
   opt.up = a.up.empty() ? up_axis_of(inst.meta_value("views")) : a.up;
   if (!a.eye.empty()) {
     std::vector<View> v = parse_views(a.eye + "\n", false, "--eye");

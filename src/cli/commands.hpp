@@ -88,7 +88,7 @@ int verify(const VerifyArgs& a);
 struct RenderArgs {
   std::string instance, solution, output, ply, eye, tour, format = "auto", up;
   int width = 800, height = 600;
-  bool overlap = false, no_cameras = false;
+  bool overlap = false, no_cameras = false, no_caption = false;
 };
 int render(const RenderArgs& a);
 

@@ -235,6 +235,7 @@ int tune_utility_cmd(const ExploreArgs& a) {
 int render_map_cmd(const RenderMapArgs& a) {
   std::vector<ExploreResult> runs;
   std::optional<ExploreScene> scene;
+  double metres_per_unit = 1;
   for (const auto& path : a.runs) {
     json j = parse_json(read_file(path), path);
     if (j.value("format", "") != "vpbench-explore/1") throw InputError(path, "format", "not a vpbench-explore/1 file");
@@ -249,7 +250,10 @@ int render_map_cmd(const RenderMapArgs& a) {
     s.camera.near = st["near_m"];
     s.camera.far = st["far_m"];
     s.camera.occluder_points = st["occluder_points"];
-    if (!scene) scene.emplace(load_scene(j["source_spec"], s, true));
+    if (!scene) {
+      scene.emplace(load_scene(j["source_spec"], s, true));
+      metres_per_unit = s.metres_per_unit;
+    }
     ExploreResult r;
     for (const auto& rb : j["per_robot"]) {
       RobotRun rr;
@@ -263,7 +267,7 @@ int render_map_cmd(const RenderMapArgs& a) {
     }
     runs.push_back(std::move(r));
   }
-  render_map_png(*scene, runs, a.output, a.width);
+  render_map_png(*scene, runs, a.output, a.width, metres_per_unit);
   fmt::print(stderr, "render-map: {} run(s) -> {}\n", runs.size(), a.output);
   return kExitOk;
 }

@@ -309,6 +309,9 @@ std::vector<Verb> add_render(CLI::App& app) {
       ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}));
   render_c->add_flag("--overlap", a->overlap, "Green = seen by one chosen view, red = by several (Kaba Fig. 2)");
   render_c->add_flag("--no-cameras", a->no_cameras, "Do not draw the chosen cameras");
+  render_c->add_flag("--no-caption", a->no_caption,
+                     "No band under the picture (instance, solver, views, coverage, colour key; with --tour a scale "
+                     "bar)");
   render_c->add_option("--tour", a->tour, "Draw the paths of this tour file (vpbench tour)");
   render_c->add_option("--ply", a->ply, "Also write the mesh with per-face colours and camera frusta as PLY");
 

@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <random>
 #include <set>
 
 #include "core/error.hpp"
+#include "report/annotate.hpp"
 #include "report/render.hpp"
 #include "tours/planner.hpp"
 
@@ -597,60 +599,99 @@ json result_json(const ExploreScene& sc, const ExploreSettings& s, const Explore
           {"observed_fraction", r.observed_fraction}};
 }
 
-void render_map_png(const ExploreScene& sc, const std::vector<ExploreResult>& runs, const std::string& path,
-                    int width) {
-  const NavMap& m = *sc.map;
-  const double sx = static_cast<double>(width) / (m.nx() * m.cell());
-  const int height = std::max(1, static_cast<int>(std::lround(m.ny() * m.cell() * sx)));
-  Image img{width, height, std::vector<std::uint8_t>(3 * static_cast<std::size_t>(width) * height, 255)};
-  auto put = [&](int x, int y, std::array<std::uint8_t, 3> c) {
-    if (x < 0 || y < 0 || x >= width || y >= height) return;
-    auto* p = &img.rgb[3 * (static_cast<std::size_t>(height - 1 - y) * width + x)];  // north up
+namespace {
+
+// The map's pixels: obstacles grey, points green when observed and red
+// otherwise, robot paths in colours with black start squares.
+struct MapPicture {
+  Image img;
+  double sx;  // pixels a scene unit
+  const NavMap& m;
+  void put(int x, int y, Rgb c) {
+    if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
+    auto* p = &img.rgb[3 * (static_cast<std::size_t>(img.height - 1 - y) * img.width + x)];  // north up
     p[0] = c[0], p[1] = c[1], p[2] = c[2];
-  };
-  auto px = [&](const Vec3& p, int& x, int& y) {
+  }
+  void at(const Vec3& p, int& x, int& y) const {
     x = static_cast<int>((p.x() - m.x0()) * sx);
     y = static_cast<int>((p.y() - m.y0()) * sx);
-  };
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      int ix = static_cast<int>(x / sx / m.cell()), iy = static_cast<int>(y / sx / m.cell());
-      if (ix < m.nx() && iy < m.ny() && m.obstacle_cell(ix, iy)) put(x, y, {185, 185, 185});
+  }
+};
+
+constexpr Rgb kObstacle{185, 185, 185}, kObserved{0, 160, 60}, kUnobserved{230, 90, 90};
+constexpr std::array<Rgb, 5> kRobotColours{{{20, 40, 200}, {230, 120, 0}, {150, 0, 160}, {0, 150, 160}, {120, 80, 20}}};
+
+void draw_cells_and_points(MapPicture& pic, const ExploreScene& sc, const std::vector<ExploreResult>& runs) {
+  for (int y = 0; y < pic.img.height; ++y)
+    for (int x = 0; x < pic.img.width; ++x) {
+      int ix = static_cast<int>(x / pic.sx / pic.m.cell()), iy = static_cast<int>(y / pic.sx / pic.m.cell());
+      if (ix < pic.m.nx() && iy < pic.m.ny() && pic.m.obstacle_cell(ix, iy)) pic.put(x, y, kObstacle);
     }
   std::vector<std::uint8_t> observed(sc.cloud.points.size(), 0);
   for (const auto& r : runs)
     for (auto i : r.observed) observed[i] = 1;
   for (std::size_t i = 0; i < sc.cloud.points.size(); ++i) {
     int x, y;
-    px(sc.cloud.points[i], x, y);
-    put(x, y, observed[i] ? std::array<std::uint8_t, 3>{0, 160, 60} : std::array<std::uint8_t, 3>{230, 90, 90});
+    pic.at(sc.cloud.points[i], x, y);
+    pic.put(x, y, observed[i] ? kObserved : kUnobserved);
   }
-  static constexpr std::array<std::array<std::uint8_t, 3>, 5> kColours{
-      {{20, 40, 200}, {230, 120, 0}, {150, 0, 160}, {0, 150, 160}, {120, 80, 20}}};
+}
+
+// The paths, one colour a robot across all runs; the key's entries for them.
+std::vector<KeyEntry> draw_paths(MapPicture& pic, const std::vector<ExploreResult>& runs) {
+  std::vector<KeyEntry> key;
   std::size_t colour = 0;
-  for (const auto& r : runs)
-    for (const auto& robot : r.robots) {
-      auto c = kColours[colour++ % kColours.size()];
-      for (std::size_t k = 1; k < robot.path.size(); ++k) {
+  for (std::size_t run = 0; run < runs.size(); ++run)
+    for (std::size_t k = 0; k < runs[run].robots.size(); ++k) {
+      const auto& robot = runs[run].robots[k];
+      const Rgb c = kRobotColours[colour++ % kRobotColours.size()];
+      key.push_back({c,
+                     runs.size() > 1 ? fmt::format("run {} robot {}", run + 1, k + 1) : fmt::format("robot {}", k + 1),
+                     KeyEntry::Mark::Line});
+      for (std::size_t q = 1; q < robot.path.size(); ++q) {
         int ax, ay, bx, by;
-        px(robot.path[k - 1], ax, ay);
-        px(robot.path[k], bx, by);
+        pic.at(robot.path[q - 1], ax, ay);
+        pic.at(robot.path[q], bx, by);
         int steps = std::max({1, std::abs(bx - ax), std::abs(by - ay)});
         for (int s = 0; s <= steps; ++s) {
           int x = ax + (bx - ax) * s / steps, y = ay + (by - ay) * s / steps;
-          put(x, y, c);
-          put(x + 1, y, c);
-          put(x, y + 1, c);
+          pic.put(x, y, c);
+          pic.put(x + 1, y, c);
+          pic.put(x, y + 1, c);
         }
       }
       if (!robot.path.empty()) {
         int x, y;
-        px(robot.path.front(), x, y);
+        pic.at(robot.path.front(), x, y);
         for (int dy = -3; dy <= 3; ++dy)
-          for (int dx = -3; dx <= 3; ++dx) put(x + dx, y + dy, {0, 0, 0});
+          for (int dx = -3; dx <= 3; ++dx) pic.put(x + dx, y + dy, {0, 0, 0});
       }
     }
-  write_png(img, path);
+  return key;
+}
+
+}  // namespace
+
+void render_map_png(const ExploreScene& sc, const std::vector<ExploreResult>& runs, const std::string& path, int width,
+                    double metres_per_unit) {
+  const NavMap& m = *sc.map;
+  const double sx = static_cast<double>(width) / (m.nx() * m.cell());
+  const int height = std::max(1, static_cast<int>(std::lround(m.ny() * m.cell() * sx)));
+  MapPicture pic{Image{width, height, std::vector<std::uint8_t>(3 * static_cast<std::size_t>(width) * height, 255)}, sx,
+                 m};
+  draw_cells_and_points(pic, sc, runs);
+  std::vector<KeyEntry> key{{kObstacle, "obstacle"},
+                            {kObserved, "point observed", KeyEntry::Mark::Dot},
+                            {kUnobserved, "not observed", KeyEntry::Mark::Dot}};
+  for (KeyEntry& e : draw_paths(pic, runs)) key.push_back(std::move(e));
+  key.push_back({{0, 0, 0}, "start", KeyEntry::Mark::Dot});
+  const double pixels_per_metre = sx / metres_per_unit;
+  draw_metre_axes(pic.img, m.x0() * metres_per_unit, m.y0() * metres_per_unit, pixels_per_metre);
+  draw_scale_bar(pic.img, width - width / 4 - 16, 16, pixels_per_metre, "m");
+  const std::string source = std::filesystem::path(sc.source).filename().string();
+  write_png(with_caption(pic.img,
+                         {fmt::format("{}: {} run(s), top view, north up, axes in metres", source, runs.size())}, key),
+            path);
 }
 
 }  // namespace vp

@@ -110,8 +110,9 @@ nlohmann::json result_json(const ExploreScene& scene, const ExploreSettings& s, 
 nlohmann::json settings_json(const ExploreSettings& s);
 
 // Top-down map (Fig. 6/7): obstacles grey, points green when observed and
-// red otherwise, robot paths in colours, starts black.
+// red otherwise, robot paths in colours, starts black; axes and a scale bar
+// in metres, and a caption band with the key.
 void render_map_png(const ExploreScene& scene, const std::vector<ExploreResult>& runs, const std::string& path,
-                    int width);
+                    int width, double metres_per_unit);
 
 }  // namespace vp

@@ -11,6 +11,7 @@
 #include <stb_image_write.h>
 
 #include "core/error.hpp"
+#include "report/annotate.hpp"
 #include "core/io.hpp"
 #include "visibility/ray_scene.hpp"
 
@@ -44,6 +45,14 @@ std::array<std::uint8_t, 3> view_colour(std::size_t k) {
   return {c(r), c(g), c(b)};
 }
 
+std::array<std::uint8_t, 3> tour_colour(std::size_t r) {
+  static constexpr std::array<std::array<std::uint8_t, 3>, 4> kTourColours{
+      {{20, 40, 200}, {230, 120, 0}, {0, 150, 60}, {160, 0, 160}}};
+  return kTourColours[r % kTourColours.size()];
+}
+
+constexpr std::array<std::uint8_t, 3> kSeenOnce{60, 190, 60}, kSeenTwice{210, 50, 50};
+
 std::vector<std::array<std::uint8_t, 3>> face_colours(const Instance& inst, const Solution& sol, bool overlap) {
   std::vector<std::array<std::uint8_t, 3>> col(inst.num_faces(), kUncovered);
   std::vector<int> count(inst.num_faces(), 0);
@@ -57,9 +66,9 @@ std::vector<std::array<std::uint8_t, 3>> face_colours(const Instance& inst, cons
   if (overlap) {
     for (std::size_t i = 0; i < inst.num_faces(); ++i) {
       if (count[i] == 1)
-        col[i] = {60, 190, 60};
+        col[i] = kSeenOnce;
       else if (count[i] > 1)
-        col[i] = {210, 50, 50};
+        col[i] = kSeenTwice;
     }
   }
   return col;
@@ -86,6 +95,39 @@ void put(Image& img, int x, int y, const std::array<std::uint8_t, 3>& c) {
   if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
   auto* p = &img.rgb[3 * (static_cast<std::size_t>(y) * img.width + x)];
   p[0] = c[0], p[1] = c[1], p[2] = c[2];
+}
+
+// The covered share of the coverable weight, computed from the instance
+// (not the solution's own claim).
+double covered_share(const Instance& inst, const Solution& sol) {
+  std::vector<char> seen(inst.num_faces(), 0);
+  for (ViewId v : sol.selected)
+    for (FaceId f : inst.faces_of(v)) seen[f.index()] = 1;
+  double covered = 0;
+  for (std::size_t i = 0; i < inst.num_faces(); ++i)
+    if (seen[i]) covered += inst.face_weight[i];
+  return inst.coverable_weight() > 0 ? covered / inst.coverable_weight() : 0;
+}
+
+// The caption's key: the first views' colours (or the overlap classes),
+// uncovered grey, and the robots' tours with their start markers.
+std::vector<KeyEntry> coverage_key(const Solution& sol, const RenderOptions& opt) {
+  std::vector<KeyEntry> key;
+  constexpr std::size_t kShown = 8;
+  if (opt.overlap) {
+    key.push_back({kSeenOnce, "seen by one chosen view"});
+    key.push_back({kSeenTwice, "seen by several"});
+  } else {
+    for (std::size_t k = 0; k < std::min(kShown, sol.selected.size()); ++k)
+      key.push_back({view_colour(k), fmt::format("{}. view {}", k + 1, sol.selected[k].value())});
+    if (sol.selected.size() > kShown)
+      key.push_back({{0, 0, 0}, fmt::format("... {} more", sol.selected.size() - kShown), KeyEntry::Mark::None});
+  }
+  key.push_back({kUncovered, opt.overlap ? "not seen" : "uncovered"});
+  for (std::size_t r = 0; r < opt.paths.size(); ++r)
+    key.push_back({tour_colour(r), fmt::format("robot {}", r + 1), KeyEntry::Mark::Line});
+  if (!opt.paths.empty()) key.push_back({{0, 0, 0}, "start", KeyEntry::Mark::Dot});
+  return key;
 }
 }  // namespace
 
@@ -131,9 +173,8 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
     py = static_cast<int>(std::lround((1 - d.dot(f.up) / (z * t)) * 0.5 * opt.height - 0.5));
     return true;
   };
-  // Tours: each segment sampled densely enough to draw a connected 2-pixel line.
-  static constexpr std::array<std::array<std::uint8_t, 3>, 4> kTourColours{
-      {{20, 40, 200}, {230, 120, 0}, {0, 150, 60}, {160, 0, 160}}};
+  // Tours: each segment sampled densely enough to draw a connected 2-pixel
+  // line, a black square at the start.
   for (std::size_t r = 0; r < opt.paths.size(); ++r) {
     const auto& path = opt.paths[r];
     for (std::size_t k = 1; k < path.size(); ++k) {
@@ -146,9 +187,13 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
         int qx, qy;
         if (!project(q, qx, qy)) continue;
         for (int dy = 0; dy <= 1; ++dy)
-          for (int dx = 0; dx <= 1; ++dx) put(img, qx + dx, qy + dy, kTourColours[r % kTourColours.size()]);
+          for (int dx = 0; dx <= 1; ++dx) put(img, qx + dx, qy + dy, tour_colour(r));
       }
     }
+    int sx, sy;
+    if (!path.empty() && project(path.front(), sx, sy))
+      for (int dy = -3; dy <= 3; ++dy)
+        for (int dx = -3; dx <= 3; ++dx) put(img, sx + dx, sy + dy, {0, 0, 0});
   }
   if (opt.draw_cameras && inst.has_geometry()) {
     const double r = 0.5 * inst.mesh.bounds().diagonal();
@@ -168,7 +213,16 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
       }
     }
   }
-  return img;
+  if (!opt.caption) return img;
+  std::vector<std::string> lines{fmt::format("{}: {}, {} views, coverage {:.2f} % (rcc {:g})", inst.name, sol.solver,
+                                             sol.selected.size(), 100 * covered_share(inst, sol), sol.rcc)};
+  if (!opt.paths.empty())
+    lines.push_back(fmt::format("{} tour(s); scale bar at the depth of the scene centre", opt.paths.size()));
+  Image out = with_caption(img, lines, coverage_key(sol, opt));
+  const double depth = (inst.mesh.bounds().centre() - eye.position).dot(f.forward);
+  if (!opt.paths.empty() && depth > 0)
+    draw_scale_bar(out, 16, opt.height - 36, opt.width / (2 * depth * t * aspect), "units");
+  return out;
 }
 
 void write_png(const Image& img, const std::string& path) {

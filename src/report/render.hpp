@@ -25,6 +25,10 @@ struct RenderOptions {
   bool overlap = false;  // Kaba Fig. 2: green = seen by one chosen view, red = by several
   bool draw_cameras = true;
   std::vector<std::vector<Vec3>> paths;  // tours to draw as polylines, one colour per robot
+  // A band under the picture: instance, solver, views and coverage, the
+  // colour key (views, uncovered; robots with their start markers), and with
+  // tours a scale bar in scene units at the depth of the scene's centre.
+  bool caption = false;
 };
 
 struct Image {
@@ -38,6 +42,8 @@ struct Image {
 
 // Colour of the k-th selected view (golden-ratio hues, fully saturated).
 std::array<std::uint8_t, 3> view_colour(std::size_t k);
+// Colour of the r-th robot's tour.
+std::array<std::uint8_t, 3> tour_colour(std::size_t r);
 inline constexpr std::array<std::uint8_t, 3> kUncovered{150, 150, 150};
 inline constexpr std::array<std::uint8_t, 3> kBackground{255, 255, 255};
 
