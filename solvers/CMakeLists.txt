@@ -1,10 +1,11 @@
-# vpsolvers: solver framework and solver families. Depends on vpcore's instance,
-# solution and verification only (never on mesh/visibility/Embree).
+# vpsolvers: solver framework and solver families. Depends on the instance,
+# solution and verification stages only (never on visibility or Embree;
+# tests/test_architecture.cpp checks the includes).
 add_library(vpsolvers STATIC
   framework.cpp run_spec.cpp registry.cpp bounds.cpp cover_model.cpp exact.cpp partial_bnb.cpp coverage.cpp quantize.cpp reduce.cpp boundary.cpp thread_sums.cpp
   child.cpp components.cpp greedy.cpp lambda_greedy.cpp ilp_cbc.cpp lp_ipopt.cpp lagrangian.cpp local_search.cpp annealing.cpp
   rl/network.cpp rl/environment.cpp rl/agents.cpp
 )
 target_include_directories(vpsolvers PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(vpsolvers PUBLIC vpcore PRIVATE PkgConfig::CBC vpbench_cadical PkgConfig::IPOPT vpbench_suitesparse TBB::tbb)
+target_link_libraries(vpsolvers PUBLIC vpsolution PRIVATE PkgConfig::CBC vpbench_cadical PkgConfig::IPOPT vpbench_suitesparse TBB::tbb)
 target_compile_options(vpsolvers PRIVATE ${VPBENCH_WARNINGS})

@@ -3,5 +3,5 @@
 # processes; the solver registry is linked only to validate campaign files.
 add_library(vpcampaign STATIC campaign.cpp records.cpp runner.cpp outcome.cpp jobs.cpp reference.cpp ../report/report.cpp ../report/plots.cpp ../report/export.cpp ../report/tables.cpp)
 target_include_directories(vpcampaign PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(vpcampaign PUBLIC vptours vpsolvers vpcore PRIVATE SQLite::SQLite3)
+target_link_libraries(vpcampaign PUBLIC vptours vpsolvers vpvisibility PRIVATE SQLite::SQLite3)
 target_compile_options(vpcampaign PRIVATE ${VPBENCH_WARNINGS})

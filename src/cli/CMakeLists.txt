@@ -1,5 +1,5 @@
 add_executable(vpbench main.cpp commands.cpp commands_solve.cpp commands_campaign.cpp commands_tour.cpp commands_explore.cpp commands_suite.cpp version.cpp)
-target_link_libraries(vpbench PRIVATE vpexplore vpcampaign vptours vpsolvers vpcore CLI11::CLI11)
+target_link_libraries(vpbench PRIVATE vpexplore vpcampaign vprender CLI11::CLI11)
 target_include_directories(vpbench PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(vpbench vpbench_version)
 target_compile_options(vpbench PRIVATE ${VPBENCH_WARNINGS})
