@@ -9,3 +9,8 @@ add_library(vpsolvers STATIC
 target_include_directories(vpsolvers PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(vpsolvers PUBLIC vpsolution PRIVATE PkgConfig::CBC vpbench_cadical PkgConfig::IPOPT vpbench_suitesparse TBB::tbb)
 target_compile_options(vpsolvers PRIVATE ${VPBENCH_WARNINGS})
+# The sanitizer build also checks BoundaryCover's state after every operation
+# on small instances (solvers/boundary.hpp, check).
+if(VPBENCH_SANITIZE)
+  target_compile_definitions(vpsolvers PRIVATE VPBENCH_CHECK_STATE)
+endif()

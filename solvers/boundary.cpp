@@ -5,7 +5,9 @@
 #include <cmath>
 #include <iterator>
 #include <memory>
+#include <stdexcept>
 
+#include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -275,6 +277,7 @@ void BoundaryCover::reset() {
   bounds_ = false;
   order_.clear();
   area_ = boundary_ = 0;
+  check_after("reset");
 }
 
 void BoundaryCover::apply_edge(std::size_t e, double sign) {
@@ -368,15 +371,82 @@ void BoundaryCover::cover_faces(std::size_t begin, std::size_t end, std::int64_t
 
 bool BoundaryCover::meets(double required) const { return area_ >= q_.required(required, inst_.num_faces()); }
 
-double BoundaryCover::boundary() {
-  if (stale_) refresh();
+void BoundaryCover::require(Level wanted, const char* what) const {
+  if (level() < wanted)
+    throw std::logic_error(
+        fmt::format("BoundaryCover::{} needs the boundary gains: recompute(Level::Boundary) after "
+                    "select_lazy",
+                    what));
+}
+
+void BoundaryCover::recompute(Level wanted) {
+  if (wanted != Level::Covered && stale_) refresh();
+  if (wanted == Level::Exact && bounds_) {
+    for (std::size_t j = 0; j < inst_.num_views(); ++j) exact_gain(j);
+    bounds_ = false;
+  }
+  check_after("recompute");
+}
+
+void BoundaryCover::check_after(const char* operation) const {
+#ifdef VPBENCH_CHECK_STATE
+  // The check reads every edge for every view: small instances only.
+  constexpr std::size_t kCheckedFaces = 2000;
+  if (inst_.num_faces() > kCheckedFaces) return;
+  const std::vector<std::string> problems = check(level());
+  if (!problems.empty()) throw std::logic_error(fmt::format("BoundaryCover after {}: {}", operation, problems.front()));
+#else
+  (void)operation;
+#endif
+}
+
+std::vector<std::string> BoundaryCover::check(Level upto) const {
+  std::vector<std::string> out;
+  if (level() < upto) return {"the state is below the level checked"};
+  std::vector<char> covered(inst_.num_faces(), 0);
+  std::size_t selected = 0;
+  for (ViewId v : order_) {
+    if (!selected_[v.index()]) out.push_back(fmt::format("view {} in the order but not flagged", v.value()));
+    for (FaceId f : inst_.faces_of(v)) covered[f.index()] = 1;
+  }
+  for (char c : selected_) selected += c != 0;
+  if (selected != order_.size()) out.push_back("selected flags and the order disagree");
+  double area = 0;
+  for (std::size_t f = 0; f < inst_.num_faces(); ++f) {
+    const bool bit = covered_bits_[f / 64] >> (f % 64) & 1;
+    if ((covered_[f] == 1) != (covered[f] == 1) || bit != (covered[f] == 1))
+      out.push_back(fmt::format("face {}: covered flag or bit differs from the selection", f));
+    if (covered[f]) area += q_.weight[f];
+  }
+  if (area != area_) out.push_back(fmt::format("A(X) {} in quanta, from the faces {}", area_, area));
+  if (upto == Level::Covered) return out;
+  if (boundary_ * q_.length_quantum != boundary_from_scratch())
+    out.push_back(fmt::format("L(X) {} against {} from the edges", boundary(), boundary_from_scratch()));
+  for (std::size_t j = 0; j < inst_.num_views(); ++j) {
+    const ViewId v(static_cast<std::int32_t>(j));
+    if (selected_[j]) continue;
+    if (delta_boundary(v) != delta_boundary_from_scratch(v))
+      out.push_back(fmt::format("view {}: boundary change {} against {} from the edges", j, delta_boundary(v),
+                                delta_boundary_from_scratch(v)));
+    if (upto != Level::Exact) continue;
+    std::int64_t gain = 0;
+    for (FaceId f : inst_.faces_of(v))
+      if (!covered[f.index()]) gain += static_cast<std::int64_t>(q_.weight[f.index()]);
+    if (gain != gain_[j])
+      out.push_back(fmt::format("view {}: area gain {} against {} from the faces", j, gain_[j], gain));
+  }
+  return out;
+}
+
+double BoundaryCover::boundary() const {
+  require(Level::Boundary, "boundary()");
   return boundary_ * q_.length_quantum;
 }
 
 double BoundaryCover::delta_area(ViewId v) { return exact_gain(v.index()) * q_.area_quantum; }
 
-double BoundaryCover::delta_boundary(ViewId v) {
-  if (stale_) refresh();
+double BoundaryCover::delta_boundary(ViewId v) const {
+  require(Level::Boundary, "delta_boundary()");
   return static_cast<double>(d_bnd_[v.index()]) * q_.length_quantum;
 }
 
@@ -427,11 +497,12 @@ void BoundaryCover::select_lazy(ViewId v) {
   ++cover_epoch_;
   stale_ = true;
   bounds_ = true;
+  check_after("select_lazy");
 }
 
 void BoundaryCover::select(ViewId v) {
   if (selected_[v.index()]) return;
-  if (stale_) refresh();
+  recompute(Level::Boundary);
   area_ += exact_gain(v.index());
   boundary_ += static_cast<double>(d_bnd_[v.index()]);
   selected_[v.index()] = 1;
@@ -500,6 +571,7 @@ void BoundaryCover::select(ViewId v) {
     covered_bits_[static_cast<std::size_t>(f) / 64] |= std::uint64_t{1} << (f % 64);
   }
   ++cover_epoch_;
+  check_after("select");
 }
 
 double BoundaryCover::score_with(std::size_t j, double gain, double lambda) const {
@@ -514,12 +586,12 @@ double BoundaryCover::score_with(std::size_t j, double gain, double lambda) cons
 }
 
 double BoundaryCover::score(ViewId v, double lambda) {
-  if (stale_) refresh();
+  require(Level::Boundary, "score()");
   return score_with(v.index(), exact_gain(v.index()), lambda);
 }
 
 ViewId BoundaryCover::nbv(double lambda) {
-  if (stale_) refresh();
+  require(Level::Boundary, "nbv()");
   const std::size_t n = inst_.num_views();
   const bool restrict = (lambda != 0 || overlap_at_zero_) && !order_.empty();
   // Where some gains are bounds (after select_lazy), lazy evaluation
@@ -581,7 +653,7 @@ double BoundaryCover::boundary_from_scratch() const {
   return l * q_.length_quantum;
 }
 
-double BoundaryCover::delta_boundary_from_scratch(ViewId v) {
+double BoundaryCover::delta_boundary_from_scratch(ViewId v) const {
   // Every edge around an uncovered face of v, its covered count before and
   // after adding v, straight from the boundary rule.
   std::vector<char> in_v(inst_.num_faces(), 0);

@@ -29,6 +29,7 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -40,31 +41,54 @@ namespace vp {
 
 class BoundaryCover {
  public:
+  // What the state keeps current, each level including the ones before it
+  // (in the manner of OR-tools' SetCoverInvariant consistency levels):
+  //  - Covered: the selection, the covered faces and A(X);
+  //  - Boundary: L(X) and every view's boundary change;
+  //  - Exact: every view's area gain exact (below it, a gain may be an upper
+  //    bound: the last exact value, since gains only shrink).
+  // reset and select leave Exact; select_lazy leaves Covered (one recompute
+  // for a batch of selections), and nbv, reading gains only where a bound
+  // could win, makes those it reads exact without raising the level.
+  enum class Level { Covered, Boundary, Exact };
+
   explicit BoundaryCover(const Instance& inst);
   const Instance& instance() const { return inst_; }
+
+  Level level() const { return stale_ ? Level::Covered : bounds_ ? Level::Boundary : Level::Exact; }
+  // Brings the state up to `wanted` (nothing when it is there already).
+  void recompute(Level wanted);
+  // Where the maintained values up to `upto` differ from their definition,
+  // recomputed from the covered faces alone (empty: consistent); the level
+  // must be at least `upto`. Costs a pass over all edges per view: for tests,
+  // and after every operation on small instances in builds with
+  // VPBENCH_CHECK_STATE (the sanitizer build).
+  std::vector<std::string> check(Level upto) const;
 
   void reset();
   // True when the covered area meets `required` (true weight units), decided
   // exactly on the quantized weights (solvers/quantize.hpp).
   bool meets(double required) const;
+  // Needs level Boundary (raises it there first when below).
   void select(ViewId v);
-  // Like select, but only covers the faces; the boundary gains are recomputed
-  // from the covered state on next use and the area gains become bounds (one
-  // refresh for a batch of selections: the RL environment rebuilding a
-  // state). Same values as select, bit for bit.
+  // Like select, but only covers the faces (level Covered after it: one
+  // recompute for a batch of selections, the RL environment rebuilding a
+  // state). Same values as select, bit for bit, once recomputed.
   void select_lazy(ViewId v);
   bool selected(ViewId v) const { return selected_[v.index()]; }
-  // A(X) and L(X) in true units (the quantized values times their quantum).
+  // A(X) and L(X) in true units (the quantized values times their quantum);
+  // L needs level Boundary (std::logic_error below it).
   double area() const { return area_ * q_.area_quantum; }
-  double boundary();
+  double boundary() const;
   const std::vector<ViewId>& order() const { return order_; }
 
-  // Area and boundary change if v were added now, exact for every view.
+  // Area and boundary change if v were added now, exact for every view
+  // (delta_area makes v's gain exact; delta_boundary needs level Boundary).
   double delta_area(ViewId v);
-  double delta_boundary(ViewId v);
+  double delta_boundary(ViewId v) const;
 
   // Kaba eq. 3 for the union with view v: f = A(F u f_v) / L(F u f_v)^lambda,
-  // divided by the view cost (1 in the paper's case).
+  // divided by the view cost (1 in the paper's case). Needs level Boundary.
   double score(ViewId v, double lambda);
 
   // Kaba Alg. 1: the view maximising the score among those overlapping the
@@ -73,16 +97,18 @@ class BoundaryCover {
   // step (the paper's "Purely Greedy"); set_overlap_at_zero(true) keeps it
   // for lambda = 0 too, as Alg. 1 is written (the solvers' nbv0=paper).
   // Fallback when no overlapping view adds area: all views. Ties: lowest id.
-  // Returns ViewId(-1) when no view adds area.
+  // Returns ViewId(-1) when no view adds area. Needs level Boundary.
   ViewId nbv(double lambda);
   void set_overlap_at_zero(bool on) { overlap_at_zero_ = on; }
 
   // L(X) and the boundary change of v recomputed from scratch, edge by edge
   // from the definition (tests compare them with the maintained values).
   double boundary_from_scratch() const;
-  double delta_boundary_from_scratch(ViewId v);
+  double delta_boundary_from_scratch(ViewId v) const;
 
  private:
+  void require(Level wanted, const char* what) const;
+  void check_after(const char* operation) const;
   void build_symmetric_differences();
   void build_view_bits();
   void refresh();  // recompute every boundary gain from the covered state

@@ -2,7 +2,10 @@
 
 #include "solvers/quantize.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <numeric>
 
@@ -48,6 +51,31 @@ void CoverState::deselect(ViewId v) {
       if (--count_[index_of(f)] == 0) covered_ -= inst_.face_weight[index_of(f)];
   });
   order_.erase(std::find(order_.begin(), order_.end(), v));
+}
+
+std::vector<std::string> CoverState::check() const {
+  std::vector<std::string> out;
+  std::vector<int> count(inst_.num_faces(), 0);
+  double cost = 0;
+  std::size_t flagged = 0;
+  for (ViewId v : order_) {
+    if (!selected_[v.index()]) out.push_back(fmt::format("view {} in the order but not flagged", v.value()));
+    cost += inst_.view_cost[v.index()];
+    for (FaceId f : inst_.faces_of(v)) ++count[f.index()];
+  }
+  for (char c : selected_) flagged += c != 0;
+  if (flagged != order_.size()) out.push_back("selected flags and the order disagree");
+  double covered = 0;
+  for (std::size_t i = 0; i < count.size(); ++i) {
+    if (count[i] != count_[i]) out.push_back(fmt::format("face {}: count {} against {}", i, count_[i], count[i]));
+    if (count[i] > 0) covered += inst_.face_weight[i];
+  }
+  const auto near = [](double a, double b) {
+    return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)});
+  };
+  if (!near(covered, covered_)) out.push_back(fmt::format("covered weight {} against {}", covered_, covered));
+  if (!near(cost, cost_)) out.push_back(fmt::format("cost {} against {}", cost_, cost));
+  return out;
 }
 
 void CoverState::clear() {

@@ -1,8 +1,13 @@
 // The state of one solution, updated incrementally (the OR-tools
 // SetCoverInvariant idea): selected flags, per-face cover counts, covered weight
 // and cost. Heuristics share it; verification does not (solution/verify.cpp).
+// Unlike BoundaryCover (solvers/boundary.hpp) it has a single consistency
+// level: every operation leaves all of it current (the weight and cost as
+// running sums, equal to their definition up to rounding); check() says so
+// from the selection alone.
 #pragma once
 #include <span>
+#include <string>
 #include <vector>
 
 #include "instance/instance.hpp"
@@ -35,6 +40,10 @@ class CoverState {
   // Whether removing v keeps covered() - loss(v) >= required: the same
   // answer, but stops reading v's faces once a part of its loss is too much.
   bool removable(ViewId v, double required) const;
+
+  // Where the state differs from its definition recomputed from the selected
+  // views (empty: consistent; the sums within a relative 1e-9).
+  std::vector<std::string> check() const;
 
  private:
   double weight_with_count(ViewId v, int count) const;

@@ -173,9 +173,12 @@ TEST(Greedy, SameOnOneAndTwoThreadsAndEqualsTheDefinition) {
         EXPECT_EQ(s->counts(), by_select.counts());
         EXPECT_EQ(s->cost(), by_select.cost());
         EXPECT_NEAR(s->covered(), by_select.covered(), 1e-12 * inst.coverable_weight());
+        EXPECT_TRUE(s->check().empty()) << s->check().front();
         for (std::size_t j = 0; j < inst.num_views(); ++j)
           EXPECT_EQ(s->selected(ViewId(static_cast<std::int32_t>(j))),
                     by_select.selected(ViewId(static_cast<std::int32_t>(j))));
+        for (std::size_t k = 0; k < std::min<std::size_t>(3, one.size()); ++k) by_select.deselect(one[k]);
+        EXPECT_TRUE(by_select.check().empty()) << by_select.check().front();
       }
       std::vector<char> covered(inst.num_faces(), 0);
       std::vector<ViewId> expected;
@@ -249,6 +252,13 @@ TEST(LambdaGreedy, MaintainedGainsEqualTheDefinitionOnRandomAdjacency) {
       bc.select(v);
       lazy.reset();
       for (ViewId u : bc.order()) lazy.select_lazy(u);
+      // A lazy replay leaves the boundary to be recomputed, and says so.
+      ASSERT_EQ(lazy.level(), BoundaryCover::Level::Covered);
+      EXPECT_THROW(lazy.boundary(), std::logic_error);
+      EXPECT_TRUE(lazy.check(BoundaryCover::Level::Covered).empty());
+      lazy.recompute(BoundaryCover::Level::Boundary);
+      ASSERT_EQ(lazy.level(), BoundaryCover::Level::Boundary);
+      ASSERT_TRUE(bc.check(BoundaryCover::Level::Exact).empty()) << bc.check(BoundaryCover::Level::Exact).front();
       ASSERT_EQ(bc.boundary(), bc.boundary_from_scratch()) << "trial " << trial << " step " << step;
       ASSERT_EQ(bc.boundary(), lazy.boundary());
       for (std::size_t j = 0; j < inst.num_views(); ++j) {
@@ -259,6 +269,9 @@ TEST(LambdaGreedy, MaintainedGainsEqualTheDefinitionOnRandomAdjacency) {
         ASSERT_EQ(bc.delta_area(w), lazy.delta_area(w));
       }
       for (double lambda : {0.0, 1.0, 2.0}) ASSERT_EQ(bc.nbv(lambda), lazy.nbv(lambda));
+      lazy.recompute(BoundaryCover::Level::Exact);
+      ASSERT_EQ(lazy.level(), BoundaryCover::Level::Exact);
+      ASSERT_TRUE(lazy.check(BoundaryCover::Level::Exact).empty()) << lazy.check(BoundaryCover::Level::Exact).front();
     }
   }
 }

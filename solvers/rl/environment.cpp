@@ -77,6 +77,7 @@ std::int32_t ViewPlanningEnv::peek(int a) {
     auto t0 = std::chrono::steady_clock::now();
     materialise();
     ++misses_;
+    bc_.recompute(BoundaryCover::Level::Boundary);
     std::int32_t v = bc_.nbv(lambdas_[a]).value();
     nbv_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     e.next[a] = v;  // unordered_map references survive rehashing
