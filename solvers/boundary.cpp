@@ -390,9 +390,12 @@ void BoundaryCover::recompute(Level wanted) {
 
 void BoundaryCover::check_after(const char* operation) const {
 #ifdef VPBENCH_CHECK_STATE
-  // The check reads every edge for every view: small instances only.
-  constexpr std::size_t kCheckedFaces = 2000;
-  if (inst_.num_faces() > kCheckedFaces) return;
+  // The check reads every face and edge for every view: small instances
+  // only (OR-Library's rail507, 507 rows but 63 009 columns, is not).
+  constexpr double kCheckedWork = 2e6;
+  if (static_cast<double>(inst_.num_views()) * static_cast<double>(inst_.num_faces() + inst_.num_edges()) >
+      kCheckedWork)
+    return;
   const std::vector<std::string> problems = check(level());
   if (!problems.empty()) throw std::logic_error(fmt::format("BoundaryCover after {}: {}", operation, problems.front()));
 #else

@@ -61,8 +61,8 @@ class BoundaryCover {
   // Where the maintained values up to `upto` differ from their definition,
   // recomputed from the covered faces alone (empty: consistent); the level
   // must be at least `upto`. Costs a pass over all edges per view: for tests,
-  // and after every operation on small instances in builds with
-  // VPBENCH_CHECK_STATE (the sanitizer build).
+  // and after every operation on small instances (views x (faces + edges)
+  // at most 2e6) in builds with VPBENCH_CHECK_STATE (the sanitizer build).
   std::vector<std::string> check(Level upto) const;
 
   void reset();
