@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <cstring>
+#include <memory>
+
 #include "core/error.hpp"
 #include "instance/formats.hpp"
 #include "solution/solution.hpp"
@@ -178,6 +181,21 @@ TEST(Formats, FuzzFindingsAreRegressionTests) {
   EXPECT_NE(error_of([&] { read_view_file((dir / "v.json").string()); }).find("v.json"), std::string::npos);
   test::write_text(dir / "s.json", "{\"format\": 1e999}");
   EXPECT_NE(error_of([&] { read_solution((dir / "s.json").string()); }).find("s.json"), std::string::npos);
+  // tests/fuzz (vpb): a string whose length equals the bytes left before its
+  // own length varint was accepted, leaving the reader past the end, and the
+  // next varint read beyond the buffer. The bytes sit in a buffer of exactly
+  // their size, so that the sanitizer build sees any read past it.
+  std::string head(kBinaryMagic);
+  head += '\x01';                // version
+  head += std::string(8, '\0');  // fingerprint
+  const std::size_t rest = 40;   // the name's length varint (one byte) and 39 bytes
+  head += static_cast<char>(rest);
+  head += std::string(rest - 1, 'n');
+  const auto exact = std::make_unique<char[]>(head.size());
+  std::memcpy(exact.get(), head.data(), head.size());
+  const std::string message = error_of([&] { parse_vpb(std::string_view(exact.get(), head.size()), "cut.vpb"); });
+  EXPECT_NE(message.find("cut.vpb"), std::string::npos) << message;
+  EXPECT_NE(message.find("name"), std::string::npos) << message;
 }
 
 TEST(Formats, WritesAreAtomic) {

@@ -59,13 +59,14 @@ class ByteWriter {
 
 class ByteReader {
  public:
+  static constexpr std::uint64_t kMaxBytes = std::uint64_t{1} << 62;
   ByteReader(std::string_view b, std::string source) : b_(b), source_(std::move(source)) {}
   [[noreturn]] void fail(const std::string& reason) const {
     throw InputError(source_, fmt::format("byte {}", pos_), reason);
   }
   std::size_t remaining() const { return b_.size() - pos_; }
   const std::string& source() const { return source_; }
-  bool at_end() const { return pos_ == b_.size(); }
+  bool at_end() const { return pos_ >= b_.size(); }
   std::uint64_t varint(const char* what, std::uint64_t max) {
     std::uint64_t v = 0;
     for (int shift = 0;; shift += 7) {
@@ -92,8 +93,12 @@ class ByteReader {
     if (v > 1) fail(fmt::format("{}: expected 0 or 1, got {}", what, v));
     return v;
   }
+  // The length is checked against what is left after its own varint (the
+  // fuzz finding of docs/reliability.md: checked before it, a string could
+  // run past the end by the varint's length).
   std::string str(const char* what) {
-    const auto n = varint(what, remaining());
+    const auto n = varint(what, kMaxBytes);
+    if (n > remaining()) fail(fmt::format("file ends inside the {} ({} bytes, {} left)", what, n, remaining()));
     std::string s(b_.substr(pos_, n));
     pos_ += n;
     return s;
