@@ -56,7 +56,8 @@ TEST(Solvers, AgainstBruteForceOnRandomSmallInstances) {
         Solution s = run(inst, e.info.name, rcc, 10, {}, 1, 2000);
         Verdict v = verify(inst, s);
         ASSERT_TRUE(v.ok) << e.info.name << " trial " << trial << ": " << (v.problems.empty() ? "" : v.problems[0])
-                          << " " << s.extra.value("error", "");
+                          << " " << s.extra.value("error", "")
+                          << s.extra.value("verification", nlohmann::json::array()).dump();
         EXPECT_GE(s.objective, opt - 1e-9) << e.info.name;
         if (s.lower_bound) EXPECT_LE(*s.lower_bound, opt + 1e-9) << e.info.name;
         if (e.info.caps.proves_optimality) {
