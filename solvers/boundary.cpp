@@ -380,12 +380,13 @@ void BoundaryCover::require(Level wanted, const char* what) const {
 }
 
 void BoundaryCover::recompute(Level wanted) {
+  const Level before = level();
   if (wanted != Level::Covered && stale_) refresh();
   if (wanted == Level::Exact && bounds_) {
     for (std::size_t j = 0; j < inst_.num_views(); ++j) exact_gain(j);
     bounds_ = false;
   }
-  check_after("recompute");
+  if (level() != before) check_after("recompute");  // unchanged: nothing new to check
 }
 
 void BoundaryCover::check_after(const char* operation) const {

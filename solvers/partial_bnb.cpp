@@ -99,7 +99,10 @@ class Search {
   SubtreeAnswer search(const Subtree& t, std::size_t index) {
     index_ = index;
     const std::int64_t before = nodes_;
-    set_multipliers(t.u.empty() ? root_u_ : t.u);
+    if (reoptimise_) {
+      u_ = t.u.empty() ? root_u_ : t.u;
+      rescore();
+    }
     depth_ = t.depth;
     for (int j : t.chosen) select(j);
     std::vector<int> excluded;
@@ -157,10 +160,9 @@ class Search {
                      [&](int a, int b) { return u_[a] / weight_[a] < u_[b] / weight_[b]; });
   }
 
-  // New multipliers for the current state: the views' scores summed afresh
-  // over the open rows, and (`sort`) the knapsack's order.
-  void set_multipliers(const std::vector<double>& u, bool sort = true) {
-    u_ = u;
+  // After u_ changed: the views' scores summed afresh over the open rows,
+  // and (`sort`) the knapsack's order.
+  void rescore(bool sort = true) {
     std::fill(score_.begin(), score_.end(), 0.0);
     for (int r = 0; r < static_cast<int>(weight_.size()); ++r)
       if (open(r) && u_[r] != 0) {
@@ -344,12 +346,12 @@ class Search {
       for (double x : g) norm += x * x;
       if (norm == 0) break;
       const double t = lambda * (k_ + 1.0 - bound) / norm;
-      std::vector<double> next = u_;
-      for (std::size_t r = 0; r < next.size(); ++r)
-        if (g[r] != 0) next[r] = std::max(0.0, next[r] + t * g[r]);
-      set_multipliers(next, false);
+      for (std::size_t r = 0; r < u_.size(); ++r)
+        if (g[r] != 0) u_[r] = std::max(0.0, u_[r] + t * g[r]);
+      rescore(false);
     }
-    set_multipliers(best_u);
+    u_ = std::move(best_u);
+    rescore();
   }
 
   void beat() {

@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "report/annotate.hpp"
+#include "solution/verify.hpp"
 #include "core/io.hpp"
 #include "visibility/ray_scene.hpp"
 
@@ -95,18 +96,6 @@ void put(Image& img, int x, int y, const std::array<std::uint8_t, 3>& c) {
   if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
   auto* p = &img.rgb[3 * (static_cast<std::size_t>(y) * img.width + x)];
   p[0] = c[0], p[1] = c[1], p[2] = c[2];
-}
-
-// The covered share of the coverable weight, computed from the instance
-// (not the solution's own claim).
-double covered_share(const Instance& inst, const Solution& sol) {
-  std::vector<char> seen(inst.num_faces(), 0);
-  for (ViewId v : sol.selected)
-    for (FaceId f : inst.faces_of(v)) seen[f.index()] = 1;
-  double covered = 0;
-  for (std::size_t i = 0; i < inst.num_faces(); ++i)
-    if (seen[i]) covered += inst.face_weight[i];
-  return inst.coverable_weight() > 0 ? covered / inst.coverable_weight() : 0;
 }
 
 // The caption's key: the first views' colours (or the overlap classes),
@@ -214,8 +203,10 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
     }
   }
   if (!opt.caption) return img;
+  // The coverage as the verifier recomputes it from the instance, not the
+  // solution's own claim.
   std::vector<std::string> lines{fmt::format("{}: {}, {} views, coverage {:.2f} % (rcc {:g})", inst.name, sol.solver,
-                                             sol.selected.size(), 100 * covered_share(inst, sol), sol.rcc)};
+                                             sol.selected.size(), 100 * verify(inst, sol).coverage, sol.rcc)};
   if (!opt.paths.empty())
     lines.push_back(fmt::format("{} tour(s); scale bar at the depth of the scene centre", opt.paths.size()));
   Image out = with_caption(img, lines, coverage_key(sol, opt));
