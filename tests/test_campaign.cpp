@@ -48,6 +48,10 @@ std::string tiny_campaign(const std::string& extra = "") {
 }
 
 // The deterministic campaign of the kill/resume and emit/merge tests.
+// Deterministic solvers only, and a time limit far above any run's time:
+// CBC's proofs on sphere:30 at partial cover are the slowest runs, and they
+// slow down several times on a loaded CI machine, where a limit they reach
+// would make the outcome depend on the machine's speed.
 std::string det_campaign() {
   return std::string(R"({"format": "vpbench-campaign/1", "name": "det",
     "instances": [{"scene": "cube", "views": "sphere:40"}, {"scene": "sphere", "views": "sphere:30"},
@@ -55,7 +59,7 @@ std::string det_campaign() {
          VPBENCH_SOURCE_DIR + R"(/instances/cube-sphere12.vpi", "name": "cube12"}],
     "solvers": [{"solver": "greedy"}, {"solver": "lambda-greedy", "params": {"lambda": [0, 1, 2]}},
                 {"solver": "ilp-cbc"}],
-    "rcc": {"from": 0.96, "to": 1.0, "step": 0.02}, "seeds": 1, "time_limit": 20})";
+    "rcc": {"from": 0.96, "to": 1.0, "step": 0.02}, "seeds": 1, "time_limit": 600})";
 }
 
 std::map<std::string, json> by_run(const std::vector<json>& recs) {
@@ -65,6 +69,30 @@ std::map<std::string, json> by_run(const std::vector<json>& recs) {
     m[r["run_id"]] = outcome_fields(r);
   }
   return m;
+}
+
+// The first few differences between two by_run maps, one line each: the run
+// missing on one side, or the fields whose values differ.
+std::string record_differences(const std::map<std::string, json>& got, const std::map<std::string, json>& want) {
+  std::string out;
+  int shown = 0;
+  auto add = [&](const std::string& line) {
+    if (shown++ < 4) out += line + "\n";
+  };
+  for (const auto& [id, w] : want) {
+    const auto g = got.find(id);
+    if (g == got.end()) {
+      add("run " + id + " (" + w.value("label", "") + ") missing");
+      continue;
+    }
+    for (const auto& [k, v] : w.items())
+      if (!g->second.contains(k) || g->second[k] != v)
+        add("run " + id + " (" + w.value("label", "") + ", " + w.value("instance", "") + ") " + k + ": " +
+            (g->second.contains(k) ? g->second[k].dump() : "absent") + " instead of " + v.dump());
+  }
+  for (const auto& [id, g] : got)
+    if (!want.count(id)) add("run " + id + " (" + g.value("label", "") + ") unexpected");
+  return out;
 }
 
 // Writes `text` as d/c.json, runs `vpbench compare` into d/out and returns
@@ -493,7 +521,7 @@ TEST(Campaign, SigkillAndResumeLosesAndDuplicatesNothing) {
   EXPECT_GE(kills, 1);
   ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "killed").string() + " -q"), 0);
   auto got = by_run(read_records((d / "killed" / "results.jsonl").string(), false).records);
-  EXPECT_EQ(got, ref);
+  EXPECT_EQ(record_differences(got, ref), "");
 }
 
 TEST(Campaign, EmittedJobsThroughParallelMergeToTheDirectRun) {
@@ -530,7 +558,7 @@ TEST(Campaign, EmittedJobsThroughParallelMergeToTheDirectRun) {
     ASSERT_EQ(run_cmd("sh " + pending), 0);
   std::string merged = (d / "merged.jsonl").string();
   ASSERT_EQ(run_cmd(vpbench() + " merge " + (d / "jobs").string() + " -o " + merged), 0);
-  EXPECT_EQ(by_run(read_records(merged, false).records), ref);
+  EXPECT_EQ(record_differences(by_run(read_records(merged, false).records), ref), "");
   if (!have_parallel) GTEST_SKIP() << "GNU parallel absent: jobs ran through sh (install the Debian package parallel)";
 }
 

@@ -49,12 +49,15 @@ TEST(Determinism, EverySolverWritesByteIdenticalFilesForTheSameSeed) {
                          " --rcc 0.99 --seed 7 --iteration-limit 300 --time-limit 60 -q";
       for (const char* k : {"a", "b"})
         ASSERT_EQ(run_cmd(base + " --reproducible -o " + (d / (s + k + ".json")).string()), 0) << s << p;
-      EXPECT_EQ(read_text(d / (s + "a.json")), read_text(d / (s + "b.json"))) << s << p;
+      EXPECT_EQ(test::first_difference(read_text(d / (s + "a.json")), read_text(d / (s + "b.json"))), "") << s << p;
       // Without --reproducible only the measured fields differ.
       ASSERT_EQ(run_cmd(base + " -o " + (d / (s + "t.json")).string()), 0) << s << p;
       Solution timed = read_solution((d / (s + "t.json")).string());
       drop_measurements(timed);
-      EXPECT_EQ(to_json(timed), to_json(read_solution((d / (s + "a.json")).string()))) << s << p;
+      EXPECT_EQ(
+          test::first_difference(to_json(timed).dump(1), to_json(read_solution((d / (s + "a.json")).string())).dump(1)),
+          "")
+          << s << p << " (timed run)";
     }
   }
 }
@@ -89,7 +92,7 @@ TEST(Determinism, CampaignRecordsAreByteIdenticalForOneAndTwoJobs) {
     }
   }
   ASSERT_EQ(files[0].size(), files[1].size());
-  for (const auto& [name, text] : files[0]) EXPECT_EQ(text, files[1].at(name)) << name;
+  for (const auto& [name, text] : files[0]) EXPECT_EQ(test::first_difference(text, files[1].at(name)), "") << name;
   // The canonical order: instance, label, rcc, seed.
   auto sorted = recs;
   sort_records(sorted);

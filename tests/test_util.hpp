@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "mesh/mesh.hpp"
@@ -47,6 +48,22 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
 inline std::string read_text(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Where two texts differ, in one line that fits a CI log's first lines:
+// the first differing line's number and both lines (cut to 160 characters);
+// empty when they are equal.
+inline std::string first_difference(const std::string& a, const std::string& b) {
+  if (a == b) return "";
+  std::istringstream ia(a), ib(b);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool ga = static_cast<bool>(std::getline(ia, la)), gb = static_cast<bool>(std::getline(ib, lb));
+    if (!ga) la = "<end>";
+    if (!gb) lb = "<end>";
+    if (la != lb || (!ga && !gb))
+      return "line " + std::to_string(line) + ": " + la.substr(0, 160) + " | " + lb.substr(0, 160);
+  }
 }
 
 // Sanitizer builds run several times slower: CI sets VPBENCH_TEST_TIME_SCALE
