@@ -1,10 +1,13 @@
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <cstring>
 #include <memory>
 
 #include "core/error.hpp"
+#include "core/io.hpp"
 #include "instance/formats.hpp"
 #include "solution/solution.hpp"
 #include "mesh/scenes.hpp"
@@ -196,6 +199,28 @@ TEST(Formats, FuzzFindingsAreRegressionTests) {
   const std::string message = error_of([&] { parse_vpb(std::string_view(exact.get(), head.size()), "cut.vpb"); });
   EXPECT_NE(message.find("cut.vpb"), std::string::npos) << message;
   EXPECT_NE(message.find("name"), std::string::npos) << message;
+}
+
+// Another process truncating a mapped file: the pages past its new end read
+// as zeros instead of ending the process with SIGBUS, and the reader learns
+// that the file changed. A SIGBUS elsewhere still ends the process.
+TEST(Formats, AFileTruncatedWhileMappedIsAnErrorNotACrash) {
+  const auto path = (test::temp_dir() / "shrinks.bin").string();
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  test::write_text(path, std::string(5 * page, 'x'));
+  const FileBytes bytes(path);
+  ASSERT_EQ(::truncate(path.c_str(), 100), 0);
+  const std::string_view v = bytes.view();
+  EXPECT_EQ(v[50], 'x');
+  EXPECT_EQ(v[3 * page + 1], '\0');
+  EXPECT_EQ(v[4 * page], '\0');
+  EXPECT_NE(error_of([&] { bytes.check_unchanged(); }).find("shrinks.bin: the file was truncated while it was read"),
+            std::string::npos)
+      << error_of([&] { bytes.check_unchanged(); });
+  const FileBytes fresh(path);
+  EXPECT_EQ(fresh.view().size(), 100u);
+  EXPECT_EQ(error_of([&] { fresh.check_unchanged(); }), "<no error>");
+  EXPECT_DEATH(::raise(SIGBUS), "");
 }
 
 TEST(Formats, WritesAreAtomic) {

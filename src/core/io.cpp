@@ -1,6 +1,7 @@
 #include "core/io.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -10,12 +11,14 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <iostream>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <fstream>
 #include <random>
 
@@ -89,7 +92,63 @@ void refuse_control_characters(const std::vector<const std::string*>& values) {
       throw InputError(*s, "", "a value with control characters cannot be written into a job script");
 }
 
-FileBytes::FileBytes(const std::string& path) {
+namespace {
+// The mappings the SIGBUS handler may repair: a fixed table (a handler may
+// not allocate or lock), each entry published by its begin pointer.
+struct MappedRange {
+  std::atomic<const char*> begin{nullptr};
+  std::atomic<std::size_t> size{0};
+  std::atomic<bool> truncated{false};
+};
+constexpr int kMappedSlots = 64;
+MappedRange g_mapped[kMappedSlots];
+struct sigaction g_previous_sigbus {};
+std::uintptr_t g_page_mask = 0;
+
+void on_sigbus(int sig, siginfo_t* info, void* context) {
+  const auto* at = static_cast<const char*>(info->si_addr);
+  for (MappedRange& m : g_mapped) {
+    const char* b = m.begin.load();
+    if (!b || at < b || at >= b + m.size.load()) continue;
+    void* page = reinterpret_cast<void*>(reinterpret_cast<std::uintptr_t>(at) & g_page_mask);
+    if (::mmap(page, ~g_page_mask + 1, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED, -1, 0) == MAP_FAILED) break;
+    m.truncated.store(true);
+    return;  // the read is retried, on the zero page
+  }
+  // Not a mapping of ours: whatever was there before.
+  if (g_previous_sigbus.sa_flags & SA_SIGINFO) {
+    if (g_previous_sigbus.sa_sigaction) return g_previous_sigbus.sa_sigaction(sig, info, context);
+  } else if (g_previous_sigbus.sa_handler != SIG_DFL && g_previous_sigbus.sa_handler != SIG_IGN) {
+    return g_previous_sigbus.sa_handler(sig);
+  }
+  ::signal(SIGBUS, SIG_DFL);  // the default action, once the handler returns
+  ::raise(SIGBUS);
+}
+
+// A slot for [begin, begin + size), or -1 when the table is full.
+int guard_mapping(const char* begin, std::size_t size) {
+  static std::once_flag installed;
+  std::call_once(installed, [] {
+    g_page_mask = ~(static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE)) - 1);
+    struct sigaction sa {};
+    sa.sa_sigaction = on_sigbus;
+    sa.sa_flags = SA_SIGINFO;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGBUS, &sa, &g_previous_sigbus);
+  });
+  for (int k = 0; k < kMappedSlots; ++k) {
+    MappedRange& m = g_mapped[k];
+    std::size_t free = 0;  // a slot is free while its size is 0
+    if (!m.size.compare_exchange_strong(free, size)) continue;
+    m.truncated.store(false);
+    m.begin.store(begin);
+    return k;
+  }
+  return -1;
+}
+}  // namespace
+
+FileBytes::FileBytes(const std::string& path) : path_(path) {
   const struct stat st = regular_file_stat(path);
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw InputError(path, "", fmt::format("cannot open: {}", std::strerror(errno)));
@@ -102,13 +161,27 @@ FileBytes::FileBytes(const std::string& path) {
     owned_ = read_file(path);
     return;
   }
+  slot_ = guard_mapping(static_cast<const char*>(p), size);
+  if (slot_ < 0) {  // more files mapped at once than the handler keeps: read this one
+    ::munmap(p, size);
+    owned_ = read_file(path);
+    return;
+  }
   ::madvise(p, size, MADV_SEQUENTIAL);
   map_ = static_cast<const char*>(p);
   size_ = size;
 }
 
+void FileBytes::check_unchanged() const {
+  if (slot_ >= 0 && g_mapped[slot_].truncated.load())
+    throw InputError(path_, "", "the file was truncated while it was read (another process wrote it?)");
+}
+
 FileBytes::~FileBytes() {
-  if (map_) ::munmap(const_cast<char*>(map_), size_);
+  if (!map_) return;
+  g_mapped[slot_].begin.store(nullptr);
+  ::munmap(const_cast<char*>(map_), size_);
+  g_mapped[slot_].size.store(0);
 }
 
 void check_output_path(const std::string& path) {

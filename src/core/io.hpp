@@ -18,6 +18,13 @@ std::string read_file(const std::string& path);
 // the pages come from the page cache as the reader reaches them), a
 // gzip-compressed one is read and inflated by read_file. The same checks and
 // errors as read_file.
+//
+// A mapped file that another process truncates while it is read would end
+// the reader with SIGBUS at the first page past the new end. Instead the
+// pages past the end read as zeros (a SIGBUS handler maps zero pages over
+// them, for this mapping only; any other SIGBUS keeps its own action), and
+// check_unchanged() reports it: readers call it after parsing, and before
+// reporting a parse error, which the zeros may have caused.
 class FileBytes {
  public:
   explicit FileBytes(const std::string& path);
@@ -25,11 +32,15 @@ class FileBytes {
   FileBytes(const FileBytes&) = delete;
   FileBytes& operator=(const FileBytes&) = delete;
   std::string_view view() const { return map_ ? std::string_view(map_, size_) : std::string_view(owned_); }
+  // InputError naming the file when it was truncated while mapped.
+  void check_unchanged() const;
 
  private:
+  std::string path_;
   std::string owned_;
   const char* map_ = nullptr;
   std::size_t size_ = 0;
+  int slot_ = -1;  // its entry in the SIGBUS handler's table of mappings
 };
 
 // Writes a file atomically: the content goes to a temporary file in the same

@@ -46,6 +46,21 @@ InstanceFormat parse_instance_format(const std::string& s) {
   throw InputError("", "", fmt::format("unknown instance format '{}' (auto, vpi, vpb, orlib, rail)", s));
 }
 
+namespace {
+Instance parse_instance(std::string_view text, const std::string& path, InstanceFormat format) {
+  switch (format) {
+    case InstanceFormat::Vpi:
+      return parse_vpi(text, path);
+    case InstanceFormat::Vpb:
+      return parse_vpb(text, path);
+    case InstanceFormat::OrlibRail:
+      return parse_orlib_rail(text, path);
+    default:
+      return parse_orlib_scp(text, path);
+  }
+}
+}  // namespace
+
 Instance read_instance(const std::string& path, InstanceFormat format) {
   const FileBytes file(path);
   const std::string_view text = file.view();
@@ -61,20 +76,13 @@ Instance read_instance(const std::string& path, InstanceFormat format) {
       format = InstanceFormat::OrlibScp;
   }
   Instance inst;
-  switch (format) {
-    case InstanceFormat::Vpi:
-      inst = parse_vpi(text, path);
-      break;
-    case InstanceFormat::Vpb:
-      inst = parse_vpb(text, path);
-      break;
-    case InstanceFormat::OrlibRail:
-      inst = parse_orlib_rail(text, path);
-      break;
-    default:
-      inst = parse_orlib_scp(text, path);
-      break;
+  try {
+    inst = parse_instance(text, path, format);
+  } catch (const InputError&) {
+    file.check_unchanged();  // a parse error caused by the file shrinking says so
+    throw;
   }
+  file.check_unchanged();
   if (inst.name.empty()) {
     std::string stem = std::filesystem::path(path).filename().string();
     for (const char* ext : {".gz", ".txt", ".vpi", ".vpb", ".scp"})
