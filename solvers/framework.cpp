@@ -326,6 +326,25 @@ static void attach_certificate(const Instance& inst, double rcc, const std::vect
   sol.certificate = std::move(cert);
 }
 
+// A bound that its certificate does not prove on the original instance,
+// and that no search proof backs, is lowered to what the certificate
+// proves. Such a bound was proven on the reduced instance, or summed over
+// its components each rounded up, from multipliers that lifting to the
+// original weakens where they are not dual feasible (an LP that Ipopt
+// stopped early): true, but not checkable. The claim stays in extra, and
+// an optimality that the lowered bound no longer shows is not claimed.
+static void keep_bound_verifiable(const Instance& inst, const Termination& term, Solution& sol) {
+  if (!sol.lower_bound || !sol.bound_proof.empty() || !sol.certificate) return;
+  std::vector<double> u(inst.num_faces(), 0.0);
+  for (const auto& [f, value] : sol.certificate->multipliers) u[f.index()] += value;
+  const double proved = certified_bound(inst, sol.rcc, u);
+  if (*sol.lower_bound <= proved + 1e-9 * std::max(1.0, std::abs(proved))) return;
+  sol.extra["bound_not_certified"] = *sol.lower_bound;
+  sol.lower_bound = proved;
+  if (sol.status == SolveStatus::Optimal && proved < sol.objective * (1 - 1e-9) - 1e-9)
+    sol.status = term.timed_out() ? SolveStatus::TimeLimit : SolveStatus::Feasible;
+}
+
 // The cost and the covered fraction of the coverable weight of `views`.
 static std::pair<double, double> cost_and_coverage(const Instance& inst, const std::vector<ViewId>& views) {
   std::vector<char> covered(inst.num_faces(), 0);
@@ -436,6 +455,7 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   }
   // Objective and coverage from the original instance, never from the solver.
   std::tie(sol.objective, sol.coverage) = cost_and_coverage(inst, sol.selected);
+  keep_bound_verifiable(inst, term, sol);
   for (AlternativeAnswer alt : r.alternatives) {
     for (ViewId& v : alt.selected) v = red.original_view(v);
     std::tie(alt.objective, alt.coverage) = cost_and_coverage(inst, alt.selected);

@@ -297,8 +297,37 @@ TEST(Verify, LowerBoundsNeedACertificateOrANamedProof) {
   EXPECT_FALSE(verify(inst, bare).ok) << "a bound with neither certificate nor proof";
 }
 
-// L(u) is a lower bound for any u >= 0, at full and partial cover: checked
-// against enumeration with random multipliers.
+// At full cover a cover pays an integral cost in every independent
+// component: two disjoint triangles (LP 1.5 each, optimum 2 each) certify
+// 4, where L(u) = 3 rounded up would certify only 3; at partial cover the
+// components are not independent (one knapsack), and 3 it is.
+TEST(Verify, FullCoverBoundsRoundUpComponentByComponent) {
+  const Instance inst =
+      parse_orlib_scp("6 6\n1 1 1 1 1 1\n2 1 3\n2 1 2\n2 2 3\n2 4 6\n2 4 5\n2 5 6\n", "triangles.scp");
+  const std::vector<double> u(6, 0.5);
+  EXPECT_NEAR(lagrangian_bound(inst, 1.0, u), 3.0, 1e-6);
+  EXPECT_EQ(certified_bound(inst, 1.0, u), 4.0);
+  EXPECT_EQ(certified_bound(inst, 0.99, u), 3.0);
+  Solution s;
+  s.instance_fingerprint = inst.fingerprint();
+  s.rcc = 1.0;
+  s.selected = {ViewId(0), ViewId(1), ViewId(3), ViewId(4)};
+  s.objective = 4;
+  s.coverage = 1;
+  s.status = SolveStatus::Optimal;
+  s.lower_bound = 4;
+  BoundCertificate cert;
+  for (std::int32_t f = 0; f < 6; ++f) cert.multipliers.emplace_back(FaceId(f), 0.5);
+  cert.value = lagrangian_bound(inst, 1.0, u);
+  s.certificate = cert;
+  const Verdict v = verify(inst, s);
+  EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems[0]);
+  EXPECT_EQ(v.certified_bound, 4.0);
+}
+
+// L(u) is a lower bound for any u >= 0, at full and partial cover, and so
+// is what it certifies, rounded up component by component: checked against
+// enumeration with random multipliers.
 TEST(Verify, LagrangianBoundOfAnyMultipliersIsBelowTheOptimum) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> uni(0, 0.6);
@@ -310,6 +339,7 @@ TEST(Verify, LagrangianBoundOfAnyMultipliersIsBelowTheOptimum) {
         std::vector<double> u(inst.num_faces());
         for (double& x : u) x = uni(rng);
         EXPECT_LE(lagrangian_bound(inst, rcc, u), opt + 1e-9) << "trial " << trial << " rcc " << rcc;
+        EXPECT_LE(certified_bound(inst, rcc, u), opt + 1e-9) << "trial " << trial << " rcc " << rcc;
       }
     }
   }

@@ -57,7 +57,8 @@ TEST(Solvers, AgainstBruteForceOnRandomSmallInstances) {
         Verdict v = verify(inst, s);
         ASSERT_TRUE(v.ok) << e.info.name << " trial " << trial << ": " << (v.problems.empty() ? "" : v.problems[0])
                           << " " << s.extra.value("error", "")
-                          << s.extra.value("verification", nlohmann::json::array()).dump();
+                          << s.extra.value("verification", nlohmann::json::array()).dump() << " rcc " << rcc
+                          << " extra " << s.extra.dump().substr(0, 400);
         EXPECT_GE(s.objective, opt - 1e-9) << e.info.name;
         if (s.lower_bound) EXPECT_LE(*s.lower_bound, opt + 1e-9) << e.info.name;
         if (e.info.caps.proves_optimality) {
@@ -67,6 +68,31 @@ TEST(Solvers, AgainstBruteForceOnRandomSmallInstances) {
       }
     }
   }
+}
+
+// Multipliers far from dual feasible (Ipopt at its loosest tolerance, like
+// an LP stopped early under load) weaken when lifted from the reduced
+// instance's components to the original: the bound lp-ipopt proved there is
+// lowered to what its certificate proves, so that every answer verifies,
+// and the claim is kept in extra.
+TEST(LpIpopt, BoundsFromLooseMultipliersStayVerifiable) {
+  std::mt19937 rng(7);
+  int lowered = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const Instance inst = random_instance(rng, 8 + trial % 9, 25, trial % 2 == 0);
+    const double opt = brute_force(inst, 1.0);
+    const Solution s = run(inst, "lp-ipopt", 1.0, 10, {"tol=0.01"}, 1, 2000);
+    const Verdict v = verify(inst, s);
+    ASSERT_TRUE(v.ok) << "trial " << trial << ": " << (v.problems.empty() ? "" : v.problems[0]);
+    ASSERT_TRUE(s.lower_bound);
+    EXPECT_LE(*s.lower_bound, opt + 1e-9);
+    if (s.extra.contains("bound_not_certified")) {
+      ++lowered;
+      EXPECT_GT(s.extra["bound_not_certified"].get<double>(), *s.lower_bound);
+      EXPECT_EQ(*s.lower_bound, v.certified_bound);
+    }
+  }
+  EXPECT_GT(lowered, 0) << "no bound needed lowering: the test no longer reaches the case";
 }
 
 Instance knot_instance() {

@@ -46,6 +46,90 @@ bool integral(const std::vector<double>& costs) {
   return std::all_of(costs.begin(), costs.end(), [](double c) { return c == std::floor(c); });
 }
 
+// The component of every face (by union-find over each view's faces; -1 for
+// a face no view sees) and of every view (-1 for a view that sees nothing).
+struct Parts {
+  std::vector<std::int32_t> of_face, of_view;
+  std::int32_t count = 0;
+};
+
+Parts independent_parts(const Instance& inst) {
+  std::vector<std::int32_t> parent(inst.num_faces());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](std::int32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (std::size_t j = 0; j < inst.num_views(); ++j) {
+    const auto faces = inst.faces_of(ViewId(static_cast<std::int32_t>(j)));
+    for (std::size_t k = 1; k < faces.size(); ++k) parent[root(faces[k].value())] = root(faces[0].value());
+  }
+  Parts parts;
+  parts.of_face.assign(inst.num_faces(), -1);
+  std::vector<std::int32_t> id(inst.num_faces(), -1);
+  for (std::size_t i = 0; i < inst.num_faces(); ++i) {
+    if (!inst.coverable(FaceId(static_cast<std::int32_t>(i)))) continue;
+    const std::int32_t r = root(static_cast<std::int32_t>(i));
+    if (id[r] < 0) id[r] = parts.count++;
+    parts.of_face[i] = id[r];
+  }
+  parts.of_view.assign(inst.num_views(), -1);
+  for (std::size_t j = 0; j < inst.num_views(); ++j) {
+    const auto faces = inst.faces_of(ViewId(static_cast<std::int32_t>(j)));
+    if (!faces.empty()) parts.of_view[j] = parts.of_face[faces[0].index()];
+  }
+  return parts;
+}
+
+// Full cover: L_c(u) of every component, each rounded up (at least 0: no
+// component costs less than nothing), summed.
+double componentwise_bound(const Instance& inst, const std::vector<double>& u) {
+  const Parts parts = independent_parts(inst);
+  std::vector<double> part(parts.count, 0.0), coverable(parts.count, 0.0);
+  for (std::size_t j = 0; j < inst.num_views(); ++j) {
+    if (parts.of_view[j] < 0) continue;
+    double reduced = inst.view_cost[j];
+    for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) reduced -= u[f.index()];
+    part[parts.of_view[j]] += std::min(0.0, reduced);
+  }
+  std::vector<std::int32_t> order;
+  for (std::size_t i = 0; i < inst.num_faces(); ++i)
+    if (parts.of_face[i] >= 0 && inst.face_weight[i] > 0) {
+      order.push_back(static_cast<std::int32_t>(i));
+      coverable[parts.of_face[i]] += inst.face_weight[i];
+    }
+  std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+    const double ra = u[a] / inst.face_weight[a], rb = u[b] / inst.face_weight[b];
+    return ra != rb ? ra < rb : a < b;
+  });
+  // The fractional knapsack of lagrangian_bound in every component, each
+  // needing its coverable weight less the instance's whole slack.
+  const double slack = inst.coverable_weight() - required_weight(inst.coverable_weight(), 1.0);
+  std::vector<double> need(parts.count);
+  for (std::int32_t c = 0; c < parts.count; ++c) need[c] = coverable[c] - slack;
+  for (auto i : order) {
+    const std::int32_t c = parts.of_face[i];
+    if (need[c] <= 0) continue;
+    const double w = inst.face_weight[i];
+    const double y = w <= need[c] ? 1.0 : need[c] / w;
+    need[c] -= w * y;
+    part[c] += u[i] * y;
+  }
+  double bound = 0;
+  for (double l : part) bound += std::max(0.0, std::ceil(l - 1e-6));
+  return bound;
+}
+}  // namespace
+
+double certified_bound(const Instance& inst, double rcc, const std::vector<double>& u) {
+  const double bound = lagrangian_bound(inst, rcc, u);
+  if (!integral(inst.view_cost)) return bound;
+  const double whole = std::ceil(bound - 1e-6);
+  return rcc >= 1.0 ? std::max(whole, componentwise_bound(inst, u)) : whole;
+}
+
+namespace {
+
 // Checks the certificate and the claimed bound against it; fills the verdict's
 // certified_bound and bound_note.
 void check_bound(const Instance& inst, const Solution& sol, double objective, Verdict& v) {
@@ -65,7 +149,7 @@ void check_bound(const Instance& inst, const Solution& sol, double objective, Ve
       const double bound = lagrangian_bound(inst, sol.rcc, u);
       if (std::abs(bound - sol.certificate->value) > 1e-6 * std::max(1.0, std::abs(bound)))
         problem(fmt::format("bound certificate records L(u) = {}, recomputed {}", sol.certificate->value, bound));
-      v.certified_bound = integral(inst.view_cost) ? std::ceil(bound - 1e-6) : bound;
+      v.certified_bound = certified_bound(inst, sol.rcc, u);
     }
   }
   if (!sol.lower_bound) return;

@@ -33,6 +33,15 @@ bool meets_target(double covered_weight, double coverable_weight, double rcc);
 // (solution.hpp, BoundCertificate), before rounding. Any u gives a valid bound.
 double lagrangian_bound(const Instance& inst, double rcc, const std::vector<double>& u);
 
+// What u proves for an integer answer, the bound a verdict certifies: with
+// integral costs L(u) rounded up, and at full cover the sum over the
+// instance's independent components (views and faces joined by incidence)
+// of each one's L_c(u) rounded up, which is at least as high: a cover pays
+// an integral cost in every component. Each component may leave uncovered
+// the whole instance's coverage slack (a cover may leave all of it in one).
+// With fractional costs, L(u) itself.
+double certified_bound(const Instance& inst, double rcc, const std::vector<double>& u);
+
 // The answer, its bound, and every alternative answer (a problem of one is
 // a problem of the file, named by the alternative).
 Verdict verify(const Instance& inst, const Solution& sol);
