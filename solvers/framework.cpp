@@ -333,10 +333,9 @@ static void attach_certificate(const Instance& inst, double rcc, const std::vect
 // original weakens where they are not dual feasible (an LP that Ipopt
 // stopped early): true, but not checkable. The claim stays in extra, and
 // an optimality that the lowered bound no longer shows is not claimed.
-static void keep_bound_verifiable(const Instance& inst, const Termination& term, Solution& sol) {
-  if (!sol.lower_bound || !sol.bound_proof.empty() || !sol.certificate) return;
-  std::vector<double> u(inst.num_faces(), 0.0);
-  for (const auto& [f, value] : sol.certificate->multipliers) u[f.index()] += value;
+static void keep_bound_verifiable(const Instance& inst, const std::vector<double>& u, const Termination& term,
+                                  Solution& sol) {
+  if (!sol.lower_bound || !sol.bound_proof.empty() || u.empty()) return;
   const double proved = certified_bound(inst, sol.rcc, u);
   if (*sol.lower_bound <= proved + 1e-9 * std::max(1.0, std::abs(proved))) return;
   sol.extra["bound_not_certified"] = *sol.lower_bound;
@@ -431,8 +430,11 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   for (ViewId v : r.selected) sol.selected.push_back(red.original_view(v));
   sol.lower_bound = r.lower_bound;
   sol.bound_proof = r.bound_proof;
-  if (r.multipliers.size() == work.num_faces())
-    attach_certificate(inst, opt.rcc, red.lift_multipliers(inst, r.multipliers), sol);
+  std::vector<double> lifted;  // the multipliers on the original faces
+  if (r.multipliers.size() == work.num_faces()) {
+    lifted = red.lift_multipliers(inst, r.multipliers);
+    attach_certificate(inst, opt.rcc, lifted, sol);
+  }
   sol.trace = progress.trace();
   sol.extra = r.extra;
   if (red.reduced) sol.extra["reduction"] = red.summary;
@@ -455,7 +457,7 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   }
   // Objective and coverage from the original instance, never from the solver.
   std::tie(sol.objective, sol.coverage) = cost_and_coverage(inst, sol.selected);
-  keep_bound_verifiable(inst, term, sol);
+  keep_bound_verifiable(inst, lifted, term, sol);
   for (AlternativeAnswer alt : r.alternatives) {
     for (ViewId& v : alt.selected) v = red.original_view(v);
     std::tie(alt.objective, alt.coverage) = cost_and_coverage(inst, alt.selected);

@@ -12,42 +12,14 @@ double required_weight(double coverable, double rcc) { return rcc * coverable * 
 
 bool meets_target(double covered, double coverable, double rcc) { return covered >= required_weight(coverable, rcc); }
 
-double lagrangian_bound(const Instance& inst, double rcc, const std::vector<double>& u) {
-  double bound = 0;
-  for (std::size_t j = 0; j < inst.num_views(); ++j) {
-    double reduced = inst.view_cost[j];
-    for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) reduced -= u[f.index()];
-    bound += std::min(0.0, reduced);
-  }
-  // min { u^T y : a^T y >= R, 0 <= y <= 1 }: the fractional knapsack, faces
-  // taken by u_i / a_i ascending (weightless faces never help: y_i = 0).
-  const double required = required_weight(inst.coverable_weight(), rcc);
-  std::vector<std::int32_t> order;
-  for (std::size_t i = 0; i < inst.num_faces(); ++i)
-    if (inst.coverable(FaceId(static_cast<std::int32_t>(i))) && inst.face_weight[i] > 0)
-      order.push_back(static_cast<std::int32_t>(i));
-  std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
-    const double ra = u[a] / inst.face_weight[a], rb = u[b] / inst.face_weight[b];
-    return ra != rb ? ra < rb : a < b;
-  });
-  double need = required;
-  for (auto i : order) {
-    if (need <= 0) break;
-    const double w = inst.face_weight[i];
-    const double y = w <= need ? 1.0 : need / w;
-    need -= w * y;
-    bound += u[i] * y;
-  }
-  return bound;
-}
-
 namespace {
 bool integral(const std::vector<double>& costs) {
   return std::all_of(costs.begin(), costs.end(), [](double c) { return c == std::floor(c); });
 }
 
-// The component of every face (by union-find over each view's faces; -1 for
-// a face no view sees) and of every view (-1 for a view that sees nothing).
+// The independent components of an instance: every coverable face's (by
+// union-find over each view's faces; -1 for a face no view sees) and every
+// view's (-1 for a view that sees nothing).
 struct Parts {
   std::vector<std::int32_t> of_face, of_view;
   std::int32_t count = 0;
@@ -81,45 +53,63 @@ Parts independent_parts(const Instance& inst) {
   return parts;
 }
 
-// Full cover: L_c(u) of every component, each rounded up (at least 0: no
-// component costs less than nothing), summed.
-double componentwise_bound(const Instance& inst, const std::vector<double>& u) {
-  const Parts parts = independent_parts(inst);
-  std::vector<double> part(parts.count, 0.0), coverable(parts.count, 0.0);
+// L(u) of every part (`parts` null: one part, the whole instance): the
+// part's views' min(0, c_j - sum of u over S_j), plus min { u^T y :
+// a^T y >= need, 0 <= y <= 1 } over its faces, the fractional knapsack
+// taking faces by u_i / a_i ascending (weightless faces never help: y_i = 0).
+std::vector<double> lagrangian_parts(const Instance& inst, const std::vector<double>& u, const Parts* parts,
+                                     std::vector<double> need) {
+  auto face_part = [&](std::size_t i) {
+    return parts ? parts->of_face[i] : inst.coverable(FaceId(static_cast<std::int32_t>(i))) ? 0 : -1;
+  };
+  std::vector<double> part(need.size(), 0.0);
   for (std::size_t j = 0; j < inst.num_views(); ++j) {
-    if (parts.of_view[j] < 0) continue;
+    const std::int32_t p = parts ? parts->of_view[j] : 0;
+    if (p < 0) continue;
     double reduced = inst.view_cost[j];
     for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) reduced -= u[f.index()];
-    part[parts.of_view[j]] += std::min(0.0, reduced);
+    part[p] += std::min(0.0, reduced);
   }
   std::vector<std::int32_t> order;
   for (std::size_t i = 0; i < inst.num_faces(); ++i)
-    if (parts.of_face[i] >= 0 && inst.face_weight[i] > 0) {
-      order.push_back(static_cast<std::int32_t>(i));
-      coverable[parts.of_face[i]] += inst.face_weight[i];
-    }
+    if (face_part(i) >= 0 && inst.face_weight[i] > 0) order.push_back(static_cast<std::int32_t>(i));
   std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
     const double ra = u[a] / inst.face_weight[a], rb = u[b] / inst.face_weight[b];
     return ra != rb ? ra < rb : a < b;
   });
-  // The fractional knapsack of lagrangian_bound in every component, each
-  // needing its coverable weight less the instance's whole slack.
-  const double slack = inst.coverable_weight() - required_weight(inst.coverable_weight(), 1.0);
-  std::vector<double> need(parts.count);
-  for (std::int32_t c = 0; c < parts.count; ++c) need[c] = coverable[c] - slack;
+  auto open = std::count_if(need.begin(), need.end(), [](double n) { return n > 0; });
   for (auto i : order) {
-    const std::int32_t c = parts.of_face[i];
-    if (need[c] <= 0) continue;
+    if (open == 0) break;
+    const std::int32_t p = face_part(static_cast<std::size_t>(i));
+    if (need[p] <= 0) continue;
     const double w = inst.face_weight[i];
-    const double y = w <= need[c] ? 1.0 : need[c] / w;
-    need[c] -= w * y;
-    part[c] += u[i] * y;
+    const double y = w <= need[p] ? 1.0 : need[p] / w;
+    need[p] -= w * y;
+    part[p] += u[i] * y;
+    if (need[p] <= 0) --open;
   }
+  return part;
+}
+
+// Full cover: L_c(u) of every component, each needing its coverable weight
+// less the instance's whole slack, rounded up (at least 0: no component
+// costs less than nothing), summed.
+double componentwise_bound(const Instance& inst, const std::vector<double>& u) {
+  const Parts parts = independent_parts(inst);
+  std::vector<double> need(parts.count, 0.0);
+  for (std::size_t i = 0; i < inst.num_faces(); ++i)
+    if (parts.of_face[i] >= 0) need[parts.of_face[i]] += inst.face_weight[i];
+  const double slack = inst.coverable_weight() - required_weight(inst.coverable_weight(), 1.0);
+  for (double& n : need) n -= slack;
   double bound = 0;
-  for (double l : part) bound += std::max(0.0, std::ceil(l - 1e-6));
+  for (double l : lagrangian_parts(inst, u, &parts, std::move(need))) bound += std::max(0.0, std::ceil(l - 1e-6));
   return bound;
 }
 }  // namespace
+
+double lagrangian_bound(const Instance& inst, double rcc, const std::vector<double>& u) {
+  return lagrangian_parts(inst, u, nullptr, {required_weight(inst.coverable_weight(), rcc)})[0];
+}
 
 double certified_bound(const Instance& inst, double rcc, const std::vector<double>& u) {
   const double bound = lagrangian_bound(inst, rcc, u);
