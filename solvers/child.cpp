@@ -7,42 +7,80 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace vp {
 
-ChildResult run_in_child(const Termination& term, double deadline_s,
-                         const std::function<void(const std::function<void(const std::string&)>& send)>& work,
-                         Progress* progress, const std::string& waiting) {
+namespace {
+
+using Work = std::function<void(const std::function<void(const std::string&)>& send)>;
+
+ChildResult attempt(const Termination& term, double deadline_s, const Work& work, Progress* progress,
+                    const std::string& waiting) {
   const Spawned child = spawn_writer(
       [&](const WriteFn& write) { work([&](const std::string& bytes) { write(bytes.data(), bytes.size()); }); });
-  const int fd = child.fd;
-  const pid_t pid = child.pid;
   ChildResult result;
   bool eof = false;
+  std::string error;
   while (!eof) {
     if (progress) progress->heartbeat(waiting);
     double left = deadline_s - term.elapsed();
-    if (left <= 0 || (term.stop() && !term.timed_out())) break;  // deadline, or Ctrl-C
-    pollfd pfd{fd, POLLIN, 0};
+    if (left <= 0 || (term.stop() && !term.timed_out())) {  // deadline, or Ctrl-C
+      result.ended_by_parent = true;
+      break;
+    }
+    pollfd pfd{child.fd, POLLIN, 0};
     int rc = ::poll(&pfd, 1, static_cast<int>(std::min(left, 0.05) * 1000) + 1);
-    if (rc < 0) break;
+    if (rc < 0 && errno == EINTR) continue;  // a signal to this process is not the child's end
+    if (rc < 0) {
+      error = fmt::format("poll failed: {}", std::strerror(errno));
+      break;
+    }
     if (rc == 0) continue;
     char buf[1 << 16];
-    ssize_t got = ::read(fd, buf, sizeof buf);
-    if (got < 0) break;
+    ssize_t got = ::read(child.fd, buf, sizeof buf);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      error = fmt::format("read failed: {}", std::strerror(errno));
+      break;
+    }
     if (got == 0)
       eof = true;
     else
       result.output.append(buf, static_cast<std::size_t>(got));
   }
-  ::close(fd);
-  ::kill(pid, SIGKILL);
+  ::close(child.fd);
+  ::kill(child.pid, SIGKILL);
   int status = 0;
-  ::waitpid(pid, &status, 0);
+  while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
+  }
   result.finished = eof && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (result.finished) return result;
+  if (result.ended_by_parent)
+    result.how = term.stop() && !term.timed_out() ? "stopped" : "ended at the deadline";
+  else if (!error.empty())
+    result.how = error;
+  else if (WIFSIGNALED(status))
+    result.how = fmt::format("signal {} ({})", WTERMSIG(status), ::strsignal(WTERMSIG(status)));
+  else
+    result.how = fmt::format("exit {}", WEXITSTATUS(status));
   return result;
+}
+
+}  // namespace
+
+ChildResult run_in_child(const Termination& term, double deadline_s, const Work& work, Progress* progress,
+                         const std::string& waiting) {
+  ChildResult first = attempt(term, deadline_s, work, progress, waiting);
+  if (first.finished || first.ended_by_parent) return first;
+  ChildResult second = attempt(term, deadline_s, work, progress, waiting);
+  second.retried_after = first.how;
+  return second;
 }
 
 }  // namespace vp

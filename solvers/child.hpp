@@ -11,15 +11,21 @@
 namespace vp {
 
 struct ChildResult {
-  std::string output;     // everything the child sent before it ended or was ended
-  bool finished = false;  // the child returned from `work` and exited cleanly
+  std::string output;            // everything the child sent before it ended or was ended
+  bool finished = false;         // the child returned from `work` and exited cleanly
+  bool ended_by_parent = false;  // the deadline or an external stop came first
+  std::string how;               // how an unfinished child ended: "exit 1", "signal 11 (Segmentation fault)", ...
+  std::string retried_after;     // how a first child ended that died by itself (then run once more)
 };
 
 // Calls work(send) in a child; `send` streams bytes to the parent, which
 // collects them until the child exits, `deadline_s` (Termination time) passes
 // or an external stop. Partial output survives the child being ended. While
 // it waits, the parent beats `progress`'s heartbeat (every 2 s, saying
-// `waiting`), so that a run is never silent while a library works.
+// `waiting`), so that a run is never silent while a library works. A child
+// that dies by itself before the deadline (a signal, an exit from an
+// exception) is run once more, so that a transient failure of the process
+// does not decide the answer; callers report `retried_after` as a warning.
 ChildResult run_in_child(const Termination& term, double deadline_s,
                          const std::function<void(const std::function<void(const std::string&)>& send)>& work,
                          Progress* progress = nullptr, const std::string& waiting = {});

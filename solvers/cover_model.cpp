@@ -72,7 +72,8 @@ CoverModel build_cover_model(const Instance& inst, double rcc) {
   return m;
 }
 
-std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term, Progress* progress) {
+std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term, Progress* progress,
+                                std::vector<std::string>* warnings) {
   // Clp checks its time limit only between iterations, and its first
   // factorisation of a large partial-cover LP can outlast a short run: it
   // runs in a child process ended at the deadline (solvers/child.hpp), which
@@ -98,6 +99,10 @@ std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Terminat
         send(std::string(reinterpret_cast<const char*>(out.data()), out.size() * sizeof(double)));
       },
       progress, "LP relaxation (Clp)");
+  if (warnings && !child.retried_after.empty())
+    warnings->push_back("Clp's process ended early (" + child.retried_after + ") and was run once more");
+  if (warnings && !child.finished && !child.ended_by_parent)
+    warnings->push_back("Clp's process ended early (" + child.how + ")");
   if (!child.finished || child.output.size() != (1 + inst.num_faces()) * sizeof(double)) return std::nullopt;
   std::vector<double> in(1 + inst.num_faces());
   std::memcpy(in.data(), child.output.data(), child.output.size());

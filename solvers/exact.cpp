@@ -254,7 +254,7 @@ class Exact final : public Solver {
   static double root_bound(const Problem& p, const Termination& term, Progress& progress, SolverResult& r) {
     const Termination lp_term(0.5 * term.remaining(), -1, -1, term.external());
     std::string source;
-    if (const std::optional<LpBound> lp = lp_bound(p.inst, p.rcc, lp_term, &progress)) {
+    if (const std::optional<LpBound> lp = lp_bound(p.inst, p.rcc, lp_term, &progress, &r.warnings)) {
       r.multipliers = lp->multipliers;
       r.extra["lp_objective"] = lp->value;
       source = fmt::format("LP relaxation {:.6g} (Clp)", lp->value);

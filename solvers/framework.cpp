@@ -309,6 +309,7 @@ static SolverResult solve_components(const Instance& work, const Components& com
     else
       all_multipliers = false;
     if (!r.bound_proof.empty()) merged.bound_proof = r.bound_proof;
+    for (const std::string& w : r.warnings) merged.warnings.push_back(fmt::format("component {}: {}", c + 1, w));
   }
   if (all_bounds) merged.lower_bound = bound;
   if (all_multipliers) merged.multipliers = std::move(multipliers);
@@ -437,6 +438,10 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   }
   sol.trace = progress.trace();
   sol.extra = r.extra;
+  for (const std::string& w : r.warnings) {
+    sol.extra["warnings"].push_back(w);
+    if (opt.verbose) say("warning: " + w + "\n");
+  }
   if (red.reduced) sol.extra["reduction"] = red.summary;
   if (!skipped.empty()) sol.extra["reduction"] = skipped;
   if (opt.improve && !sol.selected.empty() && sol.status != SolveStatus::Error &&

@@ -109,7 +109,7 @@ CbcReport parse_cbc_report(const std::string& output) {
 
 // CBC on the cover model in a child process, warm-started from s; its
 // report comes back as text (parse_cbc_report).
-std::string run_cbc(const Problem& p, const CoverModel& model_data, const CoverState& s, int threads, int log,
+ChildResult run_cbc(const Problem& p, const CoverModel& model_data, const CoverState& s, int threads, int log,
                     const Termination& term, Progress& progress) {
   const int n = model_data.views;
   const std::vector<int>& faces = model_data.faces;
@@ -126,41 +126,39 @@ std::string run_cbc(const Problem& p, const CoverModel& model_data, const CoverS
   const double budget = std::max(0.01, term.remaining());
   // The child gets its budget plus a small grace for its final report.
   return run_in_child(
-             term, term.time_limit() + 0.2,
-             [&](const ReportHandler::Send& send) {
-               CbcModel model(solver);
-               CbcMain0(model);
-               model.setLogLevel(0);
-               model.messageHandler()->setLogLevel(0);
-               model.solver()->messageHandler()->setLogLevel(0);
-               if (auto* clp = dynamic_cast<OsiClpSolverInterface*>(model.solver())) clp->getModelPtr()->setLogLevel(0);
-               model.setBestSolution(start.data(), ncols, s.cost(), true);
-               ReportHandler handler(send, n);
-               model.passInEventHandler(&handler);
-               const std::string log_level = fmt::format("{}", log);
-               const std::string seconds = fmt::format("{}", budget);
-               const std::string seed = fmt::format("{}", static_cast<int>(p.seed % 1000000));
-               const std::string thread_count = fmt::format("{}", threads);
-               const char* argv[] = {
-                   "vpbench-cbc",   "-log",           log_level.c_str(), "-slog",    log_level.c_str(),    "-seconds",
-                   seconds.c_str(), "-randomCbcSeed", seed.c_str(),      "-threads", thread_count.c_str(), "-solve",
-                   "-quit"};
-               // The LP relaxation first: its value is a valid bound even when the
-               // deadline comes before CBC's root cuts report one (large
-               // partial-cover models); CBC then starts from this basis.
-               model.solver()->initialSolve();
-               if (model.solver()->isProvenOptimal()) {
-                 send(fmt::format("B {}\n", model.solver()->getObjValue()));
-                 send(multiplier_line(model.solver()->getRowPrice(), static_cast<int>(faces.size()),
-                                      model_data.partial));
-               }
-               CbcMain1(static_cast<int>(std::size(argv)), argv, model);
-               handler.send_incumbent(model);
-               send(fmt::format("B {}\nF {} {}\n", model.getBestPossibleObjValue(), model.isProvenOptimal() ? 1 : 0,
-                                model.getNodeCount()));
-             },
-             &progress, "CBC: branch and cut")
-      .output;
+      term, term.time_limit() + 0.2,
+      [&](const ReportHandler::Send& send) {
+        CbcModel model(solver);
+        CbcMain0(model);
+        model.setLogLevel(0);
+        model.messageHandler()->setLogLevel(0);
+        model.solver()->messageHandler()->setLogLevel(0);
+        if (auto* clp = dynamic_cast<OsiClpSolverInterface*>(model.solver())) clp->getModelPtr()->setLogLevel(0);
+        model.setBestSolution(start.data(), ncols, s.cost(), true);
+        ReportHandler handler(send, n);
+        model.passInEventHandler(&handler);
+        const std::string log_level = fmt::format("{}", log);
+        const std::string seconds = fmt::format("{}", budget);
+        const std::string seed = fmt::format("{}", static_cast<int>(p.seed % 1000000));
+        const std::string thread_count = fmt::format("{}", threads);
+        const char* argv[] = {
+            "vpbench-cbc",   "-log",           log_level.c_str(), "-slog",    log_level.c_str(),    "-seconds",
+            seconds.c_str(), "-randomCbcSeed", seed.c_str(),      "-threads", thread_count.c_str(), "-solve",
+            "-quit"};
+        // The LP relaxation first: its value is a valid bound even when the
+        // deadline comes before CBC's root cuts report one (large
+        // partial-cover models); CBC then starts from this basis.
+        model.solver()->initialSolve();
+        if (model.solver()->isProvenOptimal()) {
+          send(fmt::format("B {}\n", model.solver()->getObjValue()));
+          send(multiplier_line(model.solver()->getRowPrice(), static_cast<int>(faces.size()), model_data.partial));
+        }
+        CbcMain1(static_cast<int>(std::size(argv)), argv, model);
+        handler.send_incumbent(model);
+        send(fmt::format("B {}\nF {} {}\n", model.getBestPossibleObjValue(), model.isProvenOptimal() ? 1 : 0,
+                         model.getNodeCount()));
+      },
+      &progress, "CBC: branch and cut");
 }
 
 }  // namespace
@@ -170,8 +168,12 @@ SolverResult branch_and_cut(const Problem& p, const CoverState& s, int threads, 
   const Instance& inst = p.inst;
   const CoverModel model_data = build_cover_model(inst, p.rcc);
   const std::vector<int>& faces = model_data.faces;
-  CbcReport rep = parse_cbc_report(run_cbc(p, model_data, s, threads, log, term, progress));
+  const ChildResult child = run_cbc(p, model_data, s, threads, log, term, progress);
   SolverResult r;
+  if (!child.retried_after.empty())
+    r.warnings.push_back("CBC's process ended early (" + child.retried_after + ") and was run once more");
+  if (!child.finished && !child.ended_by_parent) r.warnings.push_back("CBC's process ended early (" + child.how + ")");
+  CbcReport rep = parse_cbc_report(child.output);
   // With positive costs and rcc > 0 the optimum is positive: a bound <= 0
   // means CBC reported none before the deadline (its root LP unfinished on
   // large partial-cover models). Then there is no bound, rather than a

@@ -435,6 +435,10 @@ class LpIpopt final : public Solver {
           solve_lp_by_rows(p, params, term, deadline, 2 * round_cost + 0.02, send);
         },
         &progress, "LP (Ipopt): row generation");
+    if (!child.retried_after.empty())
+      r.warnings.push_back("Ipopt's process ended early (" + child.retried_after + ") and was run once more");
+    if (!child.finished && !child.ended_by_parent)
+      r.warnings.push_back("Ipopt's process ended early (" + child.how + ")");
     const LpFrame frame = LpFrame::last_of(child.output, inst.num_views()).value_or(LpFrame{});
     const double lp_objective = frame.complete ? frame.objective : std::nan("");
     nlohmann::json lp_rounds = nlohmann::json::array(), round_s = nlohmann::json::array();

@@ -154,6 +154,10 @@ struct SolverResult {
   // Other answers (name, views, time found); run_solver computes their
   // objective and coverage from the instance and verifies them.
   std::vector<AlternativeAnswer> alternatives;
+  // What went wrong without ending the run (a library's process that died and
+  // was run again): said on stderr and kept in the solution's extra and the
+  // record's message.
+  std::vector<std::string> warnings;
   nlohmann::json extra = nlohmann::json::object();
 };
 

@@ -48,8 +48,9 @@ struct LpBound {
   double value = 0;
   std::vector<double> multipliers;
 };
-std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term,
-                                Progress* progress = nullptr);
+// A Clp process that died and was run again is said in `warnings`.
+std::optional<LpBound> lp_bound(const Instance& inst, double rcc, const Termination& term, Progress* progress = nullptr,
+                                std::vector<std::string>* warnings = nullptr);
 
 // Reduced-cost fixing: the views that no cover of cost <= limit contains.
 // With x_j fixed to 1 the Lagrangian bound of multipliers u becomes

@@ -72,26 +72,35 @@ std::map<std::string, json> by_run(const std::vector<json>& recs) {
 }
 
 // The first few differences between two by_run maps, one line each: the run
-// missing on one side, or the fields whose values differ.
-std::string record_differences(const std::map<std::string, json>& got, const std::map<std::string, json>& want) {
+// missing on one side, or the fields whose values differ; then the logs of
+// the differing runs in `folders` (campaign output folders), which say how
+// each run went.
+std::string record_differences(const std::map<std::string, json>& got, const std::map<std::string, json>& want,
+                               const std::vector<fs::path>& folders = {}) {
   std::string out;
+  std::set<std::string> differing;
   int shown = 0;
-  auto add = [&](const std::string& line) {
+  auto add = [&](const std::string& id, const std::string& line) {
+    differing.insert(id);
     if (shown++ < 4) out += line + "\n";
   };
   for (const auto& [id, w] : want) {
     const auto g = got.find(id);
     if (g == got.end()) {
-      add("run " + id + " (" + w.value("label", "") + ") missing");
+      add(id, "run " + id + " (" + w.value("label", "") + ") missing");
       continue;
     }
     for (const auto& [k, v] : w.items())
       if (!g->second.contains(k) || g->second[k] != v)
-        add("run " + id + " (" + w.value("label", "") + ", " + w.value("instance", "") + ") " + k + ": " +
-            (g->second.contains(k) ? g->second[k].dump() : "absent") + " instead of " + v.dump());
+        add(id, "run " + id + " (" + w.value("label", "") + ", " + w.value("instance", "") + ") " + k + ": " +
+                    (g->second.contains(k) ? g->second[k].dump() : "absent") + " instead of " + v.dump());
   }
   for (const auto& [id, g] : got)
-    if (!want.count(id)) add("run " + id + " (" + g.value("label", "") + ") unexpected");
+    if (!want.count(id)) add(id, "run " + id + " (" + g.value("label", "") + ") unexpected");
+  for (const std::string& id : differing)
+    for (const fs::path& f : folders)
+      if (fs::exists(f / "logs" / (id + ".log")))
+        out += "--- " + (f / "logs" / (id + ".log")).string() + "\n" + read_text(f / "logs" / (id + ".log"));
   return out;
 }
 
@@ -521,7 +530,7 @@ TEST(Campaign, SigkillAndResumeLosesAndDuplicatesNothing) {
   EXPECT_GE(kills, 1);
   ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "killed").string() + " -q"), 0);
   auto got = by_run(read_records((d / "killed" / "results.jsonl").string(), false).records);
-  EXPECT_EQ(record_differences(got, ref), "");
+  EXPECT_EQ(record_differences(got, ref, {d / "killed", d / "ref"}), "");
 }
 
 TEST(Campaign, EmittedJobsThroughParallelMergeToTheDirectRun) {
@@ -558,7 +567,7 @@ TEST(Campaign, EmittedJobsThroughParallelMergeToTheDirectRun) {
     ASSERT_EQ(run_cmd("sh " + pending), 0);
   std::string merged = (d / "merged.jsonl").string();
   ASSERT_EQ(run_cmd(vpbench() + " merge " + (d / "jobs").string() + " -o " + merged), 0);
-  EXPECT_EQ(record_differences(by_run(read_records(merged, false).records), ref), "");
+  EXPECT_EQ(record_differences(by_run(read_records(merged, false).records), ref, {d / "jobs", d / "ref"}), "");
   if (!have_parallel) GTEST_SKIP() << "GNU parallel absent: jobs ran through sh (install the Debian package parallel)";
 }
 

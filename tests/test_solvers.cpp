@@ -1,4 +1,5 @@
 #include <fcntl.h>
+#include <signal.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -538,6 +539,46 @@ TEST(Child, ParentOutputIsNotRepeatedByTheChild) {
   std::ifstream in(path);
   const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(written, "parent, not yet flushed;child;");
+}
+
+// A library's child process that dies by itself (here by SIGKILL, which
+// sanitizers cannot intercept, on its first run, marked by a file) is run once more and its death reported; one
+// that dies every time is reported unfinished with the signal; a child ended
+// at the deadline is not run again.
+TEST(Child, AChildThatDiesIsRunOnceMoreAndItsDeathReported) {
+  const std::string mark = (test::temp_dir() / "died-once").string();
+  std::remove(mark.c_str());
+  const Termination term(30);
+  const ChildResult once = run_in_child(term, 30, [&](const std::function<void(const std::string&)>& send) {
+    send("partial ");
+    if (!std::ifstream(mark)) {
+      std::ofstream(mark) << "x";
+      ::kill(::getpid(), SIGKILL);
+    }
+    send("done");
+  });
+  EXPECT_TRUE(once.finished);
+  EXPECT_EQ(once.output, "partial done");
+  EXPECT_EQ(once.retried_after.rfind("signal 9", 0), 0u) << once.retried_after;
+  const ChildResult always =
+      run_in_child(term, 30, [](const std::function<void(const std::string&)>&) { ::kill(::getpid(), SIGKILL); });
+  EXPECT_FALSE(always.finished);
+  EXPECT_FALSE(always.ended_by_parent);
+  EXPECT_EQ(always.how.rfind("signal 9", 0), 0u) << always.how;
+  EXPECT_EQ(always.retried_after.rfind("signal 9", 0), 0u) << always.retried_after;
+  const ChildResult thrown = run_in_child(
+      term, 30, [](const std::function<void(const std::string&)>&) { throw std::runtime_error("library failure"); });
+  EXPECT_EQ(thrown.how, "exit 1");
+  const Termination short_term(0.3);
+  const ChildResult slow = run_in_child(short_term, 0.3, [](const std::function<void(const std::string&)>& send) {
+    send("started");
+    for (;;) ::pause();
+  });
+  EXPECT_FALSE(slow.finished);
+  EXPECT_TRUE(slow.ended_by_parent);
+  EXPECT_EQ(slow.output, "started");
+  EXPECT_EQ(slow.how, "ended at the deadline");
+  EXPECT_EQ(slow.retried_after, "");
 }
 
 // CoverState::removable stops reading a view's faces once part of its loss is

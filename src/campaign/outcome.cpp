@@ -166,6 +166,10 @@ void add_verified_answer(json& rec, const Instance& inst, const Solution& sol, c
     rec["message"] = why;
   } else if (sol.status == SolveStatus::Error) {
     rec["message"] = sol.extra.value("error", "");
+  } else if (sol.extra.contains("warnings")) {
+    std::string text;
+    for (const auto& w : sol.extra["warnings"]) text += (text.empty() ? "" : "; ") + w.get<std::string>();
+    rec["message"] = text;
   }
 }
 
