@@ -23,10 +23,7 @@ class Annealing final : public Solver {
     const std::size_t n = inst.num_views();
     SolverResult r;
     CoverState s(inst);
-    if (!pruned_greedy(p, s, progress)) {
-      r.status = SolveStatus::Infeasible;
-      return r;
-    }
+    if (!pruned_greedy(p, s, progress)) return infeasible(std::move(r));
     std::vector<ViewId> best = s.order();
     double best_cost = s.cost();
 

@@ -210,10 +210,7 @@ class Exact final : public Solver {
     const std::string method = choose_method(p, params.get_string("method"));
     r.extra["method"] = method;
     CoverState best(p.inst);
-    if (!pruned_greedy(p, best, progress)) {
-      r.status = SolveStatus::Infeasible;
-      return r;
-    }
+    if (!pruned_greedy(p, best, progress)) return infeasible(std::move(r));
     // The LP's duals certify the bound that the SAT search starts from; CBC
     // solves the same LP at its root and hands over its duals itself.
     const double lb = method != "cbc" ? root_bound(p, term, progress, r) : 0;

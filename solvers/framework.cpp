@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/memory.hpp"
+#include "core/names.hpp"
 #include "solution/verify.hpp"
 #include "solvers/components.hpp"
 #include "solvers/coverage.hpp"
@@ -20,21 +22,15 @@
 
 namespace vp {
 
-std::string to_string(ParamType t) {
-  switch (t) {
-    case ParamType::Int:
-      return "int";
-    case ParamType::Real:
-      return "real";
-    case ParamType::Bool:
-      return "bool";
-    case ParamType::String:
-      return "string";
-    case ParamType::RealList:
-      return "real-list";
-  }
-  return "?";
-}
+namespace {
+constexpr NameTable<ParamType, 5> kParamTypeNames{{{ParamType::Int, "int"},
+                                                   {ParamType::Real, "real"},
+                                                   {ParamType::Bool, "bool"},
+                                                   {ParamType::String, "string"},
+                                                   {ParamType::RealList, "real-list"}}};
+}  // namespace
+
+std::string to_string(ParamType t) { return name_of(kParamTypeNames, t); }
 
 namespace {
 bool parse_double(const std::string& s, double& v) {
@@ -248,21 +244,9 @@ static SolverResult solve_components(const Instance& work, const Components& com
   double bound = 0;
   bool all_bounds = true;
   auto rank = [](SolveStatus s) {  // weakest wins
-    switch (s) {
-      case SolveStatus::Optimal:
-        return 0;
-      case SolveStatus::Feasible:
-        return 1;
-      case SolveStatus::TimeLimit:
-        return 2;
-      case SolveStatus::Interrupted:
-        return 3;
-      case SolveStatus::Infeasible:
-        return 4;
-      case SolveStatus::Error:
-        return 5;
-    }
-    return 5;
+    constexpr std::array kStrongestFirst{SolveStatus::Optimal,     SolveStatus::Feasible,   SolveStatus::TimeLimit,
+                                         SolveStatus::Interrupted, SolveStatus::Infeasible, SolveStatus::Error};
+    return std::find(kStrongestFirst.begin(), kStrongestFirst.end(), s) - kStrongestFirst.begin();
   };
   for (int c = 0; c < comps.count; ++c) {
     std::vector<std::int32_t> local(work.num_faces(), -1);

@@ -245,10 +245,7 @@ class Greedy final : public Solver {
     CoverState s(p.inst);
     greedy_order(p.inst, p.required, s);
     SolverResult r;
-    if (s.covered() < p.required) {
-      r.status = SolveStatus::Infeasible;
-      return r;
-    }
+    if (s.covered() < p.required) return infeasible(std::move(r));
     if (params.get_bool("prune")) remove_redundant(s, p.required);
     r.selected = s.order();
     r.status = SolveStatus::Feasible;

@@ -222,11 +222,7 @@ class IlpCbc final : public Solver {
   SolverResult solve(const Problem& p, const ParamSet& params, const Termination& term, Progress& progress) override {
     CoverState s(p.inst);
     greedy_order(p.inst, p.required, s);
-    if (s.covered() < p.required) {
-      SolverResult r;
-      r.status = SolveStatus::Infeasible;
-      return r;
-    }
+    if (s.covered() < p.required) return infeasible();
     remove_redundant(s, p.required);
     progress.improved(s.cost(), "greedy warm start");
     return branch_and_cut(p, s, static_cast<int>(params.get_int("threads")), static_cast<int>(params.get_int("log")),

@@ -120,10 +120,7 @@ class Lagrangian final : public Solver {
       st.u[i] = v;
     }
     CoverState s(inst);
-    if (!pruned_greedy(p, s, progress)) {
-      r.status = SolveStatus::Infeasible;
-      return r;
-    }
+    if (!pruned_greedy(p, s, progress)) return infeasible(std::move(r));
     std::vector<ViewId> best = s.order();
     double ub = s.cost();
     const bool integral = integral_costs(inst);

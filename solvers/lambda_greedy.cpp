@@ -38,10 +38,7 @@ SolverResult run_sequence(const Problem& p, const ParamSet& params, Progress& pr
     bc.select(v);
   }
   SolverResult r;
-  if (!bc.meets(p.required)) {
-    r.status = SolveStatus::Infeasible;
-    return r;
-  }
+  if (!bc.meets(p.required)) return infeasible(std::move(r));
   CoverState s(p.inst);
   for (ViewId v : bc.order()) s.select(v);
   r.extra["steps"] = bc.order().size();

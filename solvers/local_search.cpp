@@ -146,10 +146,7 @@ class LocalSearch final : public Solver {
     const Instance& inst = p.inst;
     SolverResult r;
     CoverState init(inst);
-    if (!pruned_greedy(p, init, progress)) {
-      r.status = SolveStatus::Infeasible;
-      return r;
-    }
+    if (!pruned_greedy(p, init, progress)) return infeasible(std::move(r));
     std::vector<ViewId> best = init.order();
     double best_cost = init.cost();
     Rwls ls(inst, p.seed);

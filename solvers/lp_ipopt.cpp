@@ -419,10 +419,7 @@ class LpIpopt final : public Solver {
     {
       CoverState g(inst);
       greedy_order(inst, p.required, g);
-      if (g.covered() < p.required) {
-        r.status = SolveStatus::Infeasible;
-        return r;
-      }
+      if (g.covered() < p.required) return infeasible(std::move(r));
     }
     const double round_cost = term.elapsed() - t_start;
     // Ipopt runs in a child process (solvers/child.hpp): its first
@@ -466,10 +463,7 @@ class LpIpopt final : public Solver {
     std::vector<double> x = frame.x;
     x.resize(inst.num_views(), 0.0);  // no LP point (stopped early): rounding is plain greedy
     const auto best = round_lp_point(p, params, term, x, bound, progress);
-    if (!best) {
-      r.status = SolveStatus::Infeasible;
-      return r;
-    }
+    if (!best) return infeasible(std::move(r));
     if (best->selected.empty()) {
       r.status = SolveStatus::Error;
       return r;

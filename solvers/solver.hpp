@@ -161,6 +161,12 @@ struct SolverResult {
   nlohmann::json extra = nlohmann::json::object();
 };
 
+// r with status Infeasible: the target cannot be covered.
+inline SolverResult infeasible(SolverResult r = {}) {
+  r.status = SolveStatus::Infeasible;
+  return r;
+}
+
 class Solver {
  public:
   virtual ~Solver() = default;

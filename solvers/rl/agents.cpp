@@ -30,6 +30,7 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/json.hpp"
+#include "core/names.hpp"
 #include "solution/verify.hpp"
 #include "solvers/coverage.hpp"
 #include "solvers/rl/environment.hpp"
@@ -40,17 +41,12 @@
 namespace vp {
 namespace rl {
 
-std::string to_string(AgentKind k) {
-  switch (k) {
-    case AgentKind::Sarsa:
-      return "rl-sarsa";
-    case AgentKind::WatkinsQ:
-      return "rl-watkins-q";
-    case AgentKind::Td:
-      return "rl-td";
-  }
-  return "?";
-}
+namespace {
+constexpr NameTable<AgentKind, 3> kAgentNames{
+    {{AgentKind::Sarsa, "rl-sarsa"}, {AgentKind::WatkinsQ, "rl-watkins-q"}, {AgentKind::Td, "rl-td"}}};
+}  // namespace
+
+std::string to_string(AgentKind k) { return name_of(kAgentNames, k); }
 
 Agent::Agent(AgentKind kind, Environment& env, const AgentConfig& cfg)
     : kind_(kind), env_(env), cfg_(cfg), n_(env.num_inputs()), actions_(env.num_actions()) {
@@ -385,10 +381,7 @@ class RlSolver final : public Solver {
     if (const std::string& in = params.get_string("load_model"); !in.empty())
       agent.load(parse_json(read_file(in), in), in, inst.fingerprint(), lambdas);
     const std::vector<std::int32_t> starts = start_views(inst);
-    if (starts.empty()) {
-      r.status = SolveStatus::Infeasible;
-      return r;
-    }
+    if (starts.empty()) return infeasible(std::move(r));
     TrainingBest best(p, params.get_bool("prune"));
     LearningCurve curve(params.get_int("episodes"));
     const std::int64_t done = train(p, params, term, progress, env, agent, starts, best, curve);
@@ -417,10 +410,7 @@ class RlSolver final : public Solver {
     r.extra["timing"] = {{"training_s", agent.seconds()},
                          {"seconds_per_episode", done ? agent.seconds() / static_cast<double>(done) : 0.0},
                          {"nbv_s", env.nbv_seconds()}};
-    if (!plan_ok) {
-      r.status = SolveStatus::Infeasible;
-      return r;
-    }
+    if (!plan_ok) return infeasible(std::move(r));
     r.selected = plan;
     double plan_cost = 0;
     for (ViewId v : plan) plan_cost += inst.view_cost[v.index()];
@@ -471,8 +461,8 @@ class RlSolver final : public Solver {
                    best.cost());
       } else if (!tty) {
         // A log (not a terminal) gets the framework's heartbeat line instead.
-        progress.heartbeat(fmt::format("episode {}/{}, moving average {:.2f} views", e + 1, first + episodes,
-                                       curve.moving()));
+        progress.heartbeat(
+            fmt::format("episode {}/{}, moving average {:.2f} views", e + 1, first + episodes, curve.moving()));
       }
     }
     if (tty) fmt::print(stderr, "\n");

@@ -176,42 +176,41 @@ bool SensedScene::occluded(const Vec3& t, const Vec3& p) const {
   return false;
 }
 
-std::vector<std::int64_t> SensedScene::visible_voxels(const CameraModel& cam, const Pose& h) const {
-  std::vector<std::int64_t> out;
+template <class F>
+void SensedScene::for_voxels_in_range(const CameraModel& cam, const Pose& h, F f) const {
   int r = static_cast<int>(std::ceil(cam.far / grid.size)) + 1;
   Vec3 q = (h.t - grid.origin) / grid.size;
   int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y())),
       cz = static_cast<int>(std::floor(q.z()));
   for (int z = std::max(0, cz - r); z <= std::min(grid.nz - 1, cz + r); ++z)
     for (int y = std::max(0, cy - r); y <= std::min(grid.ny - 1, cy + r); ++y)
-      for (int x = std::max(0, cx - r); x <= std::min(grid.nx - 1, cx + r); ++x) {
-        auto k = grid.index(x, y, z);
-        if (in_view(cam, h, grid.centre(k))) out.push_back(k);
-      }
+      for (int x = std::max(0, cx - r); x <= std::min(grid.nx - 1, cx + r); ++x) f(grid.index(x, y, z));
+}
+
+std::vector<std::int64_t> SensedScene::visible_voxels(const CameraModel& cam, const Pose& h) const {
+  std::vector<std::int64_t> out;
+  for_voxels_in_range(cam, h, [&](std::int64_t k) {
+    if (in_view(cam, h, grid.centre(k))) out.push_back(k);
+  });
   return out;
 }
 
 std::vector<std::uint32_t> SensedScene::visible_points(const CameraModel& cam, const Pose& h) const {
   std::vector<std::uint32_t> out;
   const double cos_eps = std::cos(deg(cam.incidence_deg));
-  int r = static_cast<int>(std::ceil(cam.far / grid.size)) + 1;
-  Vec3 q = (h.t - grid.origin) / grid.size;
-  int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y())),
-      cz = static_cast<int>(std::floor(q.z()));
-  for (int z = std::max(0, cz - r); z <= std::min(grid.nz - 1, cz + r); ++z)
-    for (int y = std::max(0, cy - r); y <= std::min(grid.ny - 1, cy + r); ++y)
-      for (int x = std::max(0, cx - r); x <= std::min(grid.nx - 1, cx + r); ++x)
-        for (auto i : in_voxel[static_cast<std::size_t>(grid.index(x, y, z))]) {
-          const Vec3& p = (*points)[i];
-          if (!in_view(cam, h, p)) continue;
-          const Vec3& n = (*normals)[i];
-          // eq. (4): the angle between the normal and the direction to the
-          // camera below epsilon (the paper writes x - t; the direction that
-          // makes a front-facing point visible is t - x).
-          if (n.squaredNorm() > 0 && n.dot(h.t - p) <= cos_eps * (h.t - p).norm()) continue;
-          if (occluded(h.t, p)) continue;
-          out.push_back(i);
-        }
+  for_voxels_in_range(cam, h, [&](std::int64_t k) {
+    for (auto i : in_voxel[static_cast<std::size_t>(k)]) {
+      const Vec3& p = (*points)[i];
+      if (!in_view(cam, h, p)) continue;
+      const Vec3& n = (*normals)[i];
+      // eq. (4): the angle between the normal and the direction to the
+      // camera below epsilon (the paper writes x - t; the direction that
+      // makes a front-facing point visible is t - x).
+      if (n.squaredNorm() > 0 && n.dot(h.t - p) <= cos_eps * (h.t - p).norm()) continue;
+      if (occluded(h.t, p)) continue;
+      out.push_back(i);
+    }
+  });
   return out;
 }
 

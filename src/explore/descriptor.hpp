@@ -114,6 +114,12 @@ struct SensedScene {
   // eq. (6): the voxels whose centre passes eq. (1)-(3).
   std::vector<std::int64_t> visible_voxels(const CameraModel& cam, const Pose& h) const;
   bool occluded(const Vec3& t, const Vec3& p) const;
+
+ private:
+  // Calls f(k) for every voxel k within the camera's range of h (a box of
+  // far / voxel size voxels each side): the candidates of eq. (5) and (6).
+  template <class F>
+  void for_voxels_in_range(const CameraModel& cam, const Pose& h, F f) const;
 };
 
 // The descriptor update of one observation from h (§III-C): O for every

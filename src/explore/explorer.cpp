@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/names.hpp"
 #include "report/annotate.hpp"
 #include "report/render.hpp"
 #include "tours/planner.hpp"
@@ -23,31 +24,20 @@ constexpr double kPi = std::numbers::pi;
 double rad(double d) { return d * kPi / 180.0; }
 }  // namespace
 
+namespace {
+constexpr NameTable<Strategy, 5> kStrategyNames{{{Strategy::Coordinated, "coordinated"},
+                                                 {Strategy::Uncoordinated, "uncoordinated"},
+                                                 {Strategy::Random, "random"},
+                                                 {Strategy::SemiRandom, "semi-random"},
+                                                 {Strategy::Offline, "offline"}}};
+}  // namespace
+
 Strategy parse_strategy(const std::string& s) {
-  if (s == "coordinated") return Strategy::Coordinated;
-  if (s == "uncoordinated") return Strategy::Uncoordinated;
-  if (s == "random") return Strategy::Random;
-  if (s == "semi-random") return Strategy::SemiRandom;
-  if (s == "offline") return Strategy::Offline;
-  throw InputError("", "--strategy",
-                   "\"" + s + "\" is not coordinated, uncoordinated, random, semi-random, offline or all");
+  if (const auto st = value_of(kStrategyNames, s)) return *st;
+  throw InputError("", "--strategy", "\"" + s + "\" is not " + names_of(kStrategyNames, ", ") + " or all");
 }
 
-std::string to_string(Strategy s) {
-  switch (s) {
-    case Strategy::Coordinated:
-      return "coordinated";
-    case Strategy::Uncoordinated:
-      return "uncoordinated";
-    case Strategy::Random:
-      return "random";
-    case Strategy::SemiRandom:
-      return "semi-random";
-    case Strategy::Offline:
-      return "offline";
-  }
-  return "?";
-}
+std::string to_string(Strategy s) { return name_of(kStrategyNames, s); }
 
 ExploreScene::ExploreScene(PointCloud pc, const PrepareReport& rep, const ExploreSettings& s, const TriMesh* mesh)
     : cloud(std::move(pc)), prepared(rep), source(cloud.source) {

@@ -60,6 +60,20 @@ void Instance::validate(const std::string& source) const {
   }
 }
 
+namespace {
+// The 16-bit copy of a list of ids below 2^16, on huge pages where the
+// kernel gives them (one of the passes over the nonzeros reads it).
+template <class Id>
+std::vector<std::uint16_t> narrow_copy(const std::vector<Id>& ids) {
+  std::vector<std::uint16_t> out;
+  out.reserve(ids.size());
+  advise_huge_pages(out.data(), ids.size() * sizeof(std::uint16_t));
+  out.resize(ids.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) out[k] = static_cast<std::uint16_t>(ids[k].index());
+  return out;
+}
+}  // namespace
+
 void Instance::build_derived(const std::string& source) {
   const std::size_t n = num_views(), m = num_faces();
   const std::size_t ne = num_edges();
@@ -82,22 +96,8 @@ void Instance::build_derived(const std::string& source) {
   constexpr std::size_t kShort = std::size_t{1} << 16;
   short_faces_ = m <= kShort;
   short_views_ = n <= kShort;
-  short_set_faces_.clear();
-  short_face_views_.clear();
-  if (short_faces_) {
-    short_set_faces_.reserve(set_faces.size());
-    advise_huge_pages(short_set_faces_.data(), set_faces.size() * sizeof(std::uint16_t));
-    short_set_faces_.resize(set_faces.size());
-    for (std::size_t k = 0; k < set_faces.size(); ++k)
-      short_set_faces_[k] = static_cast<std::uint16_t>(set_faces[k].index());
-  }
-  if (short_views_) {
-    short_face_views_.reserve(face_views_.size());
-    advise_huge_pages(short_face_views_.data(), face_views_.size() * sizeof(std::uint16_t));
-    short_face_views_.resize(face_views_.size());
-    for (std::size_t k = 0; k < face_views_.size(); ++k)
-      short_face_views_[k] = static_cast<std::uint16_t>(face_views_[k].index());
-  }
+  short_set_faces_ = short_faces_ ? narrow_copy(set_faces) : std::vector<std::uint16_t>{};
+  short_face_views_ = short_views_ ? narrow_copy(face_views_) : std::vector<std::uint16_t>{};
   face_edge_offsets_.assign(m + 1, 0);
   for (FaceId f : edge_faces) ++face_edge_offsets_[f.index() + 1];
   for (std::size_t i = 0; i < m; ++i) face_edge_offsets_[i + 1] += face_edge_offsets_[i];

@@ -9,33 +9,23 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/json.hpp"
+#include "core/names.hpp"
 
 namespace vp {
 
 static constexpr const char* kFormat = "vpbench-solution/1";
 
-std::string to_string(SolveStatus s) {
-  switch (s) {
-    case SolveStatus::Optimal:
-      return "optimal";
-    case SolveStatus::Feasible:
-      return "feasible";
-    case SolveStatus::Infeasible:
-      return "infeasible";
-    case SolveStatus::TimeLimit:
-      return "time_limit";
-    case SolveStatus::Interrupted:
-      return "interrupted";
-    case SolveStatus::Error:
-      return "error";
-  }
-  return "error";
-}
+static constexpr NameTable<SolveStatus, 6> kStatusNames{{{SolveStatus::Optimal, "optimal"},
+                                                         {SolveStatus::Feasible, "feasible"},
+                                                         {SolveStatus::Infeasible, "infeasible"},
+                                                         {SolveStatus::TimeLimit, "time_limit"},
+                                                         {SolveStatus::Interrupted, "interrupted"},
+                                                         {SolveStatus::Error, "error"}}};
+
+std::string to_string(SolveStatus s) { return name_of(kStatusNames, s, "error"); }
 
 SolveStatus parse_solve_status(const std::string& s) {
-  for (auto st : {SolveStatus::Optimal, SolveStatus::Feasible, SolveStatus::Infeasible, SolveStatus::TimeLimit,
-                  SolveStatus::Interrupted, SolveStatus::Error})
-    if (to_string(st) == s) return st;
+  if (const auto st = value_of(kStatusNames, s)) return *st;
   throw InputError("", "", fmt::format("unknown status '{}'", s));
 }
 
