@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "instance/formats.hpp"
+#include "mesh/mesh.hpp"
 #include "mesh/scenes.hpp"
 #include "test_util.hpp"
 #include "views/views.hpp"
@@ -358,6 +359,38 @@ TEST(Views, UpAxisTurnsTheGeneratorsWithTheScene) {
   EXPECT_THROW(with_up_axis("file:views.csv", "y"), InputError);
   EXPECT_THROW(with_up_axis("hemisphere:60,up=x", "y"), InputError);
   EXPECT_THROW(generate_views("sphere:10,up=w", z_up), InputError);
+}
+
+// Kaba-style capture of a statue exported Y-up (as most OBJ files are): with
+// --up y the hemisphere sees every face that faces up or sideways and that
+// any view around the statue sees (sphere:300: not the plinth's underside,
+// the contact faces or the insides) but for the nooks between the legs under
+// the torso, seen only from below (0.3 % of the area); a Z-up hemisphere on
+// the same file misses a part of them.
+TEST(Views, AYUpStatueIsFullyCoveredByHemisphereViewsAboutY) {
+  TriMesh statue = make_scene("statue", {});
+  const Eigen::Matrix3d turn = up_rotation("y", "test");
+  for (auto& p : statue.vertices) p = turn * p;
+  const Vec3 up = turn * Vec3::UnitZ();
+  Camera cam;
+  resolve_camera_limits(cam, statue.bounds());
+  const Instance around = extract_instance(statue, generate_views("sphere:300", statue), cam, {});
+  const FaceGeometry g = face_geometry(statue);
+  auto share_of_upper_faces = [&](const std::string& spec) {
+    const Instance inst = extract_instance(statue, generate_views(spec, statue), cam, {});
+    double want = 0, seen = 0;
+    for (std::size_t f = 0; f < statue.num_faces(); ++f) {
+      const FaceId id(static_cast<std::int32_t>(f));
+      if (!around.coverable(id) || g.normal[f].dot(up) < -1e-9) continue;
+      want += g.area[f];
+      if (inst.coverable(id)) seen += g.area[f];
+    }
+    return seen / want;
+  };
+  const double about_y = share_of_upper_faces("hemisphere:300,up=y");
+  const double about_z = share_of_upper_faces("hemisphere:300");
+  EXPECT_GT(about_y, 0.995) << "about y " << about_y;
+  EXPECT_LT(about_z, about_y - 0.05) << "about z " << about_z << ", about y " << about_y;
 }
 
 }  // namespace

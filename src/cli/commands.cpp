@@ -28,6 +28,8 @@ namespace vp::cli {
 
 int scene(const SceneArgs& a) {
   TriMesh m = make_scene(a.name, SceneParams{a.detail, a.seed});
+  const Eigen::Matrix3d turn = up_rotation(a.up, "--up");
+  for (Vec3& v : m.vertices) v = turn * v;
   write_mesh(m, a.output, a.ascii);
   fmt::print(stderr, "scene {}: {} vertices, {} triangles -> {}\n", a.name, m.vertices.size(), m.triangles.size(),
              a.output);

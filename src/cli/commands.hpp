@@ -17,6 +17,7 @@ std::string self_exe();
 
 struct SceneArgs {
   std::string name, output;
+  std::string up = "z";  // the written file's up axis (the scene turned from z to it)
   double detail = 1.0;
   std::uint64_t seed = 1;
   bool ascii = false;

@@ -148,6 +148,11 @@ std::vector<Verb> add_scene(CLI::App& app) {
       ->check(seed_check())
       ->capture_default_str();
   scene_c->add_flag("--ascii", a->ascii, "ASCII instead of binary PLY");
+  scene_c
+      ->add_option("--up", a->up,
+                   "The written file's up axis x|y|z|-x|-y|-z: the Z-up scene turned so that its up is this axis "
+                   "(y: as most OBJ exports)")
+      ->capture_default_str();
   auto* scenes_c = app.add_subcommand("scenes", "List the embedded procedural scenes");
 
   return {{scene_c, [a] { return vp::cli::scene(*a); }}, {scenes_c, [] { return vp::cli::scenes(); }}};

@@ -296,6 +296,20 @@ TriMesh turbine(const SceneParams& p) {
   return b.mesh;
 }
 
+// A figure on a plinth, the usual subject of a statue capture: legs, torso,
+// hanging arms clear of the torso, a head. Z-up like every embedded scene;
+// `vpbench scene statue --up y` writes it as most OBJ exports are (Y-up).
+TriMesh statue(const SceneParams& p) {
+  Builder b;
+  b.box(Vec3(-1.2, -1.2, 0.0), Vec3(1.2, 1.2, 1.0), 0.1 / p.detail);
+  const int seg = scaled(32, p.detail, 8), rings = scaled(16, p.detail, 2);
+  for (double x : {-0.3, 0.3}) b.cylinder(Vec3(x, 0, 1.0), 0.2, 0.16, 1.6, seg, rings);
+  b.cylinder(Vec3(0, 0, 2.6), 0.55, 0.45, 1.4, scaled(48, p.detail, 8), scaled(20, p.detail, 2));
+  for (double x : {-0.8, 0.8}) b.cylinder(Vec3(x, 0, 2.5), 0.13, 0.11, 1.45, scaled(24, p.detail, 8), rings);
+  b.icosphere(Vec3(0, 0, 4.3), 0.32, p.detail >= 1.5 ? 4 : 3);
+  return b.mesh;
+}
+
 // Unit-ish cube [-1, 1]^3; detail 1 gives 16 x 16 cells a side.
 TriMesh cube(const SceneParams& p) {
   Builder b;
@@ -323,6 +337,7 @@ const std::vector<Entry>& entries() {
       {{"city", "blocks of buildings on a 200x200 ground plane, ~14k triangles (detail 2: ~56k)", "hemisphere:400"},
        city},
       {{"turbine", "wind turbine: tower, nacelle, hub, three blades, ~13k triangles", "sphere:300"}, turbine},
+      {{"statue", "figure (legs, torso, arms, head) on a plinth, ~11k triangles", "hemisphere:300"}, statue},
       {{"cube", "cube [-1,1]^3 with 16x16 cells a side, 3072 triangles", "sphere:300"}, cube},
       {{"sphere", "unit icosphere, 5120 triangles", "sphere:300"}, sphere},
   };
