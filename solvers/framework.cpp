@@ -220,6 +220,17 @@ const SolverEntry& find_solver(const std::string& name) {
   throw InputError("", "", fmt::format("unknown solver '{}' (known: {})", name, names));
 }
 
+// A component with one view: every cover holds it, so it is the optimum,
+// proven by multipliers cost / faces on each of its faces (L(u) = cost).
+static SolverResult only_view(const Instance& sub) {
+  SolverResult r;
+  r.selected = {ViewId(0)};
+  r.status = SolveStatus::Optimal;
+  r.lower_bound = sub.view_cost[0];
+  r.multipliers.assign(sub.num_faces(), sub.view_cost[0] / static_cast<double>(sub.num_faces()));
+  return r;
+}
+
 // Full cover splits into the independent components: each is solved as its own
 // instance with a share of the remaining time proportional to its nonzeros,
 // and the answers are merged (statuses: the weakest; bounds: the sum).
@@ -265,7 +276,9 @@ static SolverResult solve_components(const Instance& work, const Components& com
     nnz_left -= nnz[c];
     Problem q{sub, p.rcc, required_weight(sub.coverable_weight(), p.rcc), p.seed, false};
     SolverResult r;
-    if (term.stop()) {
+    if (sub.num_views() == 1) {
+      r = only_view(sub);
+    } else if (term.stop()) {
       // Out of time: the remaining components get pruned greedy.
       CoverState g(sub);
       greedy_order(sub, q.required, g);
@@ -311,15 +324,7 @@ static void attach_certificate(const Instance& inst, double rcc, const std::vect
   sol.certificate = std::move(cert);
 }
 
-// A bound that its certificate does not prove on the original instance,
-// and that no search proof backs, is lowered to what the certificate
-// proves. Such a bound was proven on the reduced instance, or summed over
-// its components each rounded up, from multipliers that lifting to the
-// original weakens where they are not dual feasible (an LP that Ipopt
-// stopped early): true, but not checkable. The claim stays in extra, and
-// an optimality that the lowered bound no longer shows is not claimed.
-static void keep_bound_verifiable(const Instance& inst, const std::vector<double>& u, const Termination& term,
-                                  Solution& sol) {
+void keep_bound_verifiable(const Instance& inst, const std::vector<double>& u, const Termination& term, Solution& sol) {
   if (!sol.lower_bound || !sol.bound_proof.empty() || u.empty()) return;
   const double proved = certified_bound(inst, sol.rcc, u);
   if (*sol.lower_bound <= proved + 1e-9 * std::max(1.0, std::abs(proved))) return;

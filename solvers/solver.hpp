@@ -193,4 +193,13 @@ struct RunOptions : RunSpec {
 };
 Solution run_solver(const Instance& inst, const std::string& instance_label, const RunOptions& opt);
 
+// A bound that its certificate (multipliers u on the original faces) does
+// not prove, and that no search proof backs, is lowered to what u proves.
+// Such a bound was proven on the reduced instance, or summed over its
+// components each rounded up, from multipliers that lifting to the original
+// weakens where they are not dual feasible (an LP that Ipopt stopped early):
+// true, but not checkable. The claim stays in extra.bound_not_certified, and
+// an optimality that the lowered bound no longer shows is not claimed.
+void keep_bound_verifiable(const Instance& inst, const std::vector<double>& u, const Termination& term, Solution& sol);
+
 }  // namespace vp

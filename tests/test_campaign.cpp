@@ -240,7 +240,11 @@ TEST(Campaign, TinyCampaignEndToEnd) {
   for (const auto& r : recs) {
     EXPECT_EQ(r["campaign"], "tiny");
     EXPECT_EQ(r["campaign_hash"], c.hash);
-    EXPECT_TRUE(r["status"] == "FEASIBLE" || r["status"] == "TIME_LIMIT") << r.dump();
+    // OPTIMAL where the reduced cube12 is one-view components, each its own
+    // proof (the certified bound then equals the objective).
+    EXPECT_TRUE(r["status"] == "FEASIBLE" || r["status"] == "TIME_LIMIT" ||
+                (r["status"] == "OPTIMAL" && r["certified_bound"] == r["objective"]))
+        << r.dump();
     EXPECT_DOUBLE_EQ(r["coverage"].get<double>(), 1.0);
     EXPECT_GT(r["memory_peak_mb"].get<double>(), 0);
     ASSERT_TRUE(r["solution"].is_string());

@@ -72,13 +72,10 @@ TEST(Solvers, AgainstBruteForceOnRandomSmallInstances) {
 }
 
 // Multipliers far from dual feasible (Ipopt at its loosest tolerance, like
-// an LP stopped early under load) weaken when lifted from the reduced
-// instance's components to the original: the bound lp-ipopt proved there is
-// lowered to what its certificate proves, so that every answer verifies,
-// and the claim is kept in extra.
+// an LP stopped early under load), lifted from the reduced instance's
+// components to the original: every answer verifies, and its bound holds.
 TEST(LpIpopt, BoundsFromLooseMultipliersStayVerifiable) {
   std::mt19937 rng(7);
-  int lowered = 0;
   for (int trial = 0; trial < 6; ++trial) {
     const Instance inst = random_instance(rng, 8 + trial % 9, 25, trial % 2 == 0);
     const double opt = brute_force(inst, 1.0);
@@ -87,13 +84,49 @@ TEST(LpIpopt, BoundsFromLooseMultipliersStayVerifiable) {
     ASSERT_TRUE(v.ok) << "trial " << trial << ": " << (v.problems.empty() ? "" : v.problems[0]);
     ASSERT_TRUE(s.lower_bound);
     EXPECT_LE(*s.lower_bound, opt + 1e-9);
-    if (s.extra.contains("bound_not_certified")) {
-      ++lowered;
-      EXPECT_GT(s.extra["bound_not_certified"].get<double>(), *s.lower_bound);
-      EXPECT_EQ(*s.lower_bound, v.certified_bound);
-    }
   }
-  EXPECT_GT(lowered, 0) << "no bound needed lowering: the test no longer reaches the case";
+}
+
+// A bound above what its multipliers certify, with no search proof, is
+// lowered to the certified value and the claim kept; an optimality that the
+// lowered bound no longer shows becomes feasible; a search proof keeps it.
+TEST(Framework, AnUncertifiedBoundIsLoweredToItsCertificate) {
+  std::mt19937 rng(3);
+  const Instance inst = random_instance(rng, 10, 30, true);
+  const std::vector<double> u(inst.num_faces(), 0.05);
+  const double proved = certified_bound(inst, 1.0, u);
+  Solution sol;
+  sol.rcc = 1.0;
+  sol.objective = 4;
+  sol.lower_bound = 4;
+  sol.status = SolveStatus::Optimal;
+  const Termination term(60);
+  Solution searched = sol;
+  searched.bound_proof = "branch and bound";
+  keep_bound_verifiable(inst, u, term, sol);
+  ASSERT_LT(proved, 4);
+  EXPECT_DOUBLE_EQ(*sol.lower_bound, proved);
+  EXPECT_DOUBLE_EQ(sol.extra["bound_not_certified"].get<double>(), 4);
+  EXPECT_EQ(sol.status, SolveStatus::Feasible);
+  keep_bound_verifiable(inst, u, term, searched);
+  EXPECT_DOUBLE_EQ(*searched.lower_bound, 4);
+  EXPECT_EQ(searched.status, SolveStatus::Optimal);
+}
+
+// Components of the reduced instance that hold one view are their own
+// optimum: every solver that reduces reports the cube12 instance (seven such
+// components at full cover) optimal, with a certificate proving it.
+TEST(Framework, OneViewComponentsAreProvenWithoutTheSolver) {
+  const Instance inst = read_instance(std::string(VPBENCH_SOURCE_DIR) + "/instances/cube-sphere12.vpi");
+  for (const char* solver : {"local-search", "annealing", "lp-ipopt", "ilp-cbc"}) {
+    const Solution s = run(inst, solver, 1.0, 10, {}, 1, 2000);
+    EXPECT_EQ(s.status, SolveStatus::Optimal) << solver;
+    EXPECT_EQ(s.extra.value("components", 0), 7) << solver;
+    const Verdict v = verify(inst, s);
+    ASSERT_TRUE(v.ok) << solver;
+    ASSERT_TRUE(v.certified_bound) << solver;
+    EXPECT_DOUBLE_EQ(*v.certified_bound, s.objective) << solver;
+  }
 }
 
 Instance knot_instance() {
