@@ -239,6 +239,38 @@ TEST(Reference, EqualBoundsKeepTheFastestProof) {
   EXPECT_DOUBLE_EQ(r.rows[0].seconds, 1230);
 }
 
+// A committed reference brought up to date by newer records: a greater
+// bound replaces the base's (and may prove the row), a larger cover does
+// not replace a smaller one, rows of either side are kept, and a row whose
+// fingerprint differs is refused, naming it.
+TEST(Reference, MergingKeepsTheBetterOfBaseAndRecords) {
+  auto rec = [](const char* inst, double objective, double bound, const char* fp) {
+    return nlohmann::json{{"instance", inst},          {"rcc", 0.99},
+                          {"status", "TIME_LIMIT"},    {"label", "exact"},
+                          {"objective", objective},    {"lower_bound", bound},
+                          {"wall_s", 6000.0},          {"bound_proof", "branch and bound"},
+                          {"instance_fingerprint", fp}};
+  };
+  const Reference base = reference_from_records({rec("knot", 9, 7, "k"), rec("bunny", 7, 6, "b")});
+  const Reference fresh = reference_from_records({rec("knot", 10, 8, "k"), rec("city", 16, 16, "c")});
+  const Reference merged = merge_reference(base, fresh);
+  ASSERT_EQ(merged.rows.size(), 3u);
+  const ReferenceRow* knot = merged.find("knot", 0.99);
+  ASSERT_TRUE(knot);
+  EXPECT_EQ(*knot->best_known, 9);
+  EXPECT_EQ(*knot->lower_bound, 8);
+  EXPECT_FALSE(knot->proven);
+  EXPECT_EQ(*merged.find("bunny", 0.99)->lower_bound, 6);
+  EXPECT_TRUE(merged.find("city", 0.99)->proven);
+  const Reference other = reference_from_records({rec("knot", 9, 9, "another")});
+  try {
+    merge_reference(base, other);
+    ADD_FAILURE() << "a fingerprint mismatch was merged";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("knot at rcc 0.99"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Exact, SatMethodRefusesWeightedCosts) {
   std::mt19937 rng(5);
   const Instance weighted = random_instance(rng, 8, 20, false);

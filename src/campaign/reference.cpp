@@ -110,34 +110,77 @@ void write_reference(const Reference& ref, const std::string& path) {
   });
 }
 
-Reference reference_from_records(const std::vector<nlohmann::json>& records) {
-  std::map<std::pair<std::string, double>, ReferenceRow> rows;
-  for (const auto& rec : records) {
-    if (!answered(rec.value("status", "")) || !rec["instance_fingerprint"].is_string()) continue;
-    ReferenceRow& r = rows[{rec["instance"].get<std::string>(), rec["rcc"].get<double>()}];
-    r.instance = rec["instance"].get<std::string>();
-    r.rcc = rec["rcc"].get<double>();
-    r.fingerprint = rec["instance_fingerprint"].get<std::string>();
-    const std::string label = rec["label"].get<std::string>();
-    if (rec["objective"].is_number() && (!r.best_known || rec["objective"].get<double>() < *r.best_known)) {
-      r.best_known = rec["objective"].get<double>();
-      r.found_by = label;
-    }
-    // The highest bound; of equal bounds, the one proved fastest.
-    const double wall = rec["wall_s"].is_number() ? rec["wall_s"].get<double>() : 0.0;
-    if (rec["lower_bound"].is_number() && (!r.lower_bound || rec["lower_bound"].get<double>() > *r.lower_bound ||
-                                           (rec["lower_bound"].get<double>() == *r.lower_bound && wall < r.seconds))) {
-      r.lower_bound = rec["lower_bound"].get<double>();
-      const std::string proof = rec.value("bound_proof", "");
-      r.bound_by = label + ": " + (proof.empty() ? std::string("LP dual certificate") : proof);
-      r.seconds = wall;
-    }
+namespace {
+// Takes the candidate's cover where it is smaller and its bound where it is
+// greater (of equal bounds, the one proved faster).
+void take_better(ReferenceRow& r, const ReferenceRow& c) {
+  if (c.best_known && (!r.best_known || *c.best_known < *r.best_known)) {
+    r.best_known = c.best_known;
+    r.found_by = c.found_by;
   }
+  if (c.lower_bound && (!r.lower_bound || *c.lower_bound > *r.lower_bound ||
+                        (*c.lower_bound == *r.lower_bound && c.seconds < r.seconds))) {
+    r.lower_bound = c.lower_bound;
+    r.bound_by = c.bound_by;
+    r.seconds = c.seconds;
+  }
+}
+
+Reference from_rows(std::map<std::pair<std::string, double>, ReferenceRow>& rows) {
   Reference ref;
   for (auto& [key, r] : rows) {
     r.proven = r.best_known && r.lower_bound && *r.best_known <= *r.lower_bound + 1e-9;
     ref.rows.push_back(std::move(r));
   }
+  return ref;
+}
+}  // namespace
+
+Reference reference_from_records(const std::vector<nlohmann::json>& records) {
+  std::map<std::pair<std::string, double>, ReferenceRow> rows;
+  for (const auto& rec : records) {
+    if (!answered(rec.value("status", "")) || !rec["instance_fingerprint"].is_string()) continue;
+    ReferenceRow c;
+    c.instance = rec["instance"].get<std::string>();
+    c.rcc = rec["rcc"].get<double>();
+    c.fingerprint = rec["instance_fingerprint"].get<std::string>();
+    const std::string label = rec["label"].get<std::string>();
+    if (rec["objective"].is_number()) {
+      c.best_known = rec["objective"].get<double>();
+      c.found_by = label;
+    }
+    if (rec["lower_bound"].is_number()) {
+      c.lower_bound = rec["lower_bound"].get<double>();
+      const std::string proof = rec.value("bound_proof", "");
+      c.bound_by = label + ": " + (proof.empty() ? std::string("LP dual certificate") : proof);
+      c.seconds = rec["wall_s"].is_number() ? rec["wall_s"].get<double>() : 0.0;
+    }
+    ReferenceRow& r = rows[{c.instance, c.rcc}];
+    if (r.instance.empty()) {
+      r.instance = c.instance;
+      r.rcc = c.rcc;
+      r.fingerprint = c.fingerprint;
+    }
+    take_better(r, c);
+  }
+  return from_rows(rows);
+}
+
+Reference merge_reference(const Reference& base, const Reference& fresh) {
+  std::map<std::pair<std::string, double>, ReferenceRow> rows;
+  for (const ReferenceRow& r : base.rows) rows[{r.instance, r.rcc}] = r;
+  for (const ReferenceRow& c : fresh.rows) {
+    auto [it, added] = rows.try_emplace({c.instance, c.rcc}, c);
+    if (added) continue;
+    if (it->second.fingerprint != c.fingerprint)
+      throw InputError("", "",
+                       fmt::format("{} at rcc {}: fingerprint {} in the base reference, {} in the records (a different "
+                                   "instance under the same name)",
+                                   c.instance, c.rcc, it->second.fingerprint, c.fingerprint));
+    take_better(it->second, c);
+  }
+  Reference ref = from_rows(rows);
+  ref.comments = base.comments;
   return ref;
 }
 

@@ -36,4 +36,11 @@ void write_reference(const Reference& ref, const std::string& path);
 // objective and the greatest verified lower bound over every run.
 Reference reference_from_records(const std::vector<nlohmann::json>& records);
 
+// An earlier reference brought up to date with a newer one: per row the
+// smaller cover and the greater bound, rows of either kept, the base's
+// comments kept (the raw runs behind a committed reference are not kept, so
+// references accumulate). A row whose fingerprint differs between the two is
+// an InputError naming it.
+Reference merge_reference(const Reference& base, const Reference& fresh);
+
 }  // namespace vp

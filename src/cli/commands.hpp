@@ -129,6 +129,7 @@ int suite_build(const SuiteBuildArgs& a);
 struct SuiteReferenceArgs {
   std::vector<std::string> results;
   std::string output;
+  std::string base;  // an earlier REFERENCE.tsv that the records bring up to date
 };
 int suite_reference(const SuiteReferenceArgs& a);
 

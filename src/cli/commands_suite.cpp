@@ -72,13 +72,21 @@ int suite_reference(const SuiteReferenceArgs& a) {
   }
   if (records.empty()) throw InputError(a.results.front(), "", "holds no records");
   Reference ref = reference_from_records(records);
+  if (!a.base.empty()) {
+    const Reference base = read_reference(a.base);
+    try {
+      ref = merge_reference(base, ref);
+    } catch (const InputError& e) {
+      throw InputError(a.base, "", e.reason());
+    }
+  }
   // Where the values come from: every campaign, build and host among the records.
   std::map<std::string, std::size_t> sources;
   for (const auto& r : records)
     ++sources[fmt::format("{} (commit {}, host {})", r.value("campaign", "?"), r.value("commit", "?"),
                           r.value("host", "?"))];
-  ref.comments.push_back(
-      fmt::format(" reference values derived by `vpbench suite reference` from {} records:", records.size()));
+  ref.comments.push_back(fmt::format(" reference values {} `vpbench suite reference` from {} records:",
+                                     a.base.empty() ? "derived by" : "brought up to date by", records.size()));
   for (const auto& [what, n] : sources)
     ref.comments.push_back(fmt::format("   {}: {} record{}", what, n, n == 1 ? "" : "s"));
   write_reference(ref, a.output);

@@ -513,6 +513,9 @@ std::vector<Verb> add_suite(CLI::App& app) {
       "reference", "Reference values (best cover, best certified bound, per instance and rcc) from campaign results");
   suite_ref_c->add_option("results", sr->results, "Result folders or .jsonl files of `vpbench compare`")->required();
   suite_ref_c->add_option("-o,--output", sr->output, "REFERENCE.tsv to write")->required();
+  suite_ref_c->add_option("--base", sr->base,
+                          "An earlier REFERENCE.tsv whose rows stand unless a record gives a smaller cover or a "
+                          "greater bound (the raw runs behind it need not be at hand)");
 
   return {{suite_build_c, [sb] { return vp::cli::suite_build(*sb); }},
           {suite_ref_c, [sr] { return vp::cli::suite_reference(*sr); }}};
