@@ -20,15 +20,48 @@ namespace {
 
 using Work = std::function<void(const std::function<void(const std::string&)>& send)>;
 
+// Watches the child's scheduler state and CPU time (core/process.hpp). A
+// child asleep without using any CPU time for `stall_s` is taken for
+// deadlocked, on a lock that another thread of this process held when it
+// forked (the fork copies the lock, not its owner). A child that computes,
+// or that waits for the CPU on a loaded machine, is running ('R') or gains
+// CPU time.
+class StallWatch {
+ public:
+  StallWatch(int pid, double stall_s) : pid_(pid), stall_s_(stall_s) {}
+  bool stalled(double now) {
+    if (now - checked_ < 0.5) return false;
+    checked_ = now;
+    const std::optional<ProcessState> st = process_state(pid_);
+    if (!st) return false;
+    if (st->state != 'S' || st->cpu_ticks != ticks_) {
+      ticks_ = st->cpu_ticks;
+      active_ = now;
+    }
+    return now - active_ > stall_s_;
+  }
+
+ private:
+  int pid_;
+  double stall_s_;
+  long long ticks_ = -1;
+  double checked_ = -1, active_ = 0;
+};
+
 ChildResult attempt(const Termination& term, double deadline_s, const Work& work, Progress* progress,
-                    const std::string& waiting) {
+                    const std::string& waiting, double stall_s) {
   const Spawned child = spawn_writer(
       [&](const WriteFn& write) { work([&](const std::string& bytes) { write(bytes.data(), bytes.size()); }); });
   ChildResult result;
   bool eof = false;
   std::string error;
+  StallWatch watch(child.pid, stall_s);
   while (!eof) {
     if (progress) progress->heartbeat(waiting);
+    if (watch.stalled(term.elapsed())) {
+      error = fmt::format("stalled: asleep for {} s without CPU time", stall_s);
+      break;
+    }
     double left = deadline_s - term.elapsed();
     if (left <= 0 || (term.stop() && !term.timed_out())) {  // deadline, or Ctrl-C
       result.ended_by_parent = true;
@@ -75,10 +108,10 @@ ChildResult attempt(const Termination& term, double deadline_s, const Work& work
 }  // namespace
 
 ChildResult run_in_child(const Termination& term, double deadline_s, const Work& work, Progress* progress,
-                         const std::string& waiting) {
-  ChildResult first = attempt(term, deadline_s, work, progress, waiting);
+                         const std::string& waiting, double stall_s) {
+  ChildResult first = attempt(term, deadline_s, work, progress, waiting, stall_s);
   if (first.finished || first.ended_by_parent) return first;
-  ChildResult second = attempt(term, deadline_s, work, progress, waiting);
+  ChildResult second = attempt(term, deadline_s, work, progress, waiting, stall_s);
   second.retried_after = first.how;
   return second;
 }

@@ -26,8 +26,10 @@ struct ChildResult {
 // that dies by itself before the deadline (a signal, an exit from an
 // exception) is run once more, so that a transient failure of the process
 // does not decide the answer; callers report `retried_after` as a warning.
+// So is a child asleep for `stall_s` without any CPU time: deadlocked on a
+// lock copied by the fork from another thread of this process.
 ChildResult run_in_child(const Termination& term, double deadline_s,
                          const std::function<void(const std::function<void(const std::string&)>& send)>& work,
-                         Progress* progress = nullptr, const std::string& waiting = {});
+                         Progress* progress = nullptr, const std::string& waiting = {}, double stall_s = 10);
 
 }  // namespace vp

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <fstream>
 #include <random>
 #include <set>
@@ -577,7 +578,8 @@ TEST(Child, ParentOutputIsNotRepeatedByTheChild) {
 // A library's child process that dies by itself (here by SIGKILL, which
 // sanitizers cannot intercept, on its first run, marked by a file) is run once more and its death reported; one
 // that dies every time is reported unfinished with the signal; a child ended
-// at the deadline is not run again.
+// at the deadline is not run again, nor one that computes past the stall
+// time without sleeping.
 TEST(Child, AChildThatDiesIsRunOnceMoreAndItsDeathReported) {
   const std::string mark = (test::temp_dir() / "died-once").string();
   std::remove(mark.c_str());
@@ -602,6 +604,20 @@ TEST(Child, AChildThatDiesIsRunOnceMoreAndItsDeathReported) {
   const ChildResult thrown = run_in_child(
       term, 30, [](const std::function<void(const std::string&)>&) { throw std::runtime_error("library failure"); });
   EXPECT_EQ(thrown.how, "exit 1");
+  // Asleep without CPU time (a deadlock after the fork): ended after
+  // stall_s and run once more.
+  const ChildResult stuck = run_in_child(
+      term, 30,
+      [](const std::function<void(const std::string&)>& send) {
+        send("waiting");
+        for (;;) ::pause();
+      },
+      nullptr, {}, 1.0);
+  EXPECT_FALSE(stuck.finished);
+  EXPECT_FALSE(stuck.ended_by_parent);
+  EXPECT_EQ(stuck.how.rfind("stalled", 0), 0u) << stuck.how;
+  EXPECT_EQ(stuck.retried_after.rfind("stalled", 0), 0u) << stuck.retried_after;
+  EXPECT_LT(term.elapsed(), 10 * test::time_scale());
   const Termination short_term(0.3);
   const ChildResult slow = run_in_child(short_term, 0.3, [](const std::function<void(const std::string&)>& send) {
     send("started");
@@ -612,6 +628,18 @@ TEST(Child, AChildThatDiesIsRunOnceMoreAndItsDeathReported) {
   EXPECT_EQ(slow.output, "started");
   EXPECT_EQ(slow.how, "ended at the deadline");
   EXPECT_EQ(slow.retried_after, "");
+  const ChildResult busy = run_in_child(
+      term, 30,
+      [](const std::function<void(const std::string&)>& send) {
+        const auto t0 = std::chrono::steady_clock::now();
+        volatile double x = 0;
+        while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(2500)) x = x + 1;
+        send("computed");
+      },
+      nullptr, {}, 1.0);
+  EXPECT_TRUE(busy.finished) << busy.how;
+  EXPECT_EQ(busy.output, "computed");
+  EXPECT_EQ(busy.retried_after, "");
 }
 
 // CoverState::removable stops reading a view's faces once part of its loss is

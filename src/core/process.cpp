@@ -152,7 +152,24 @@ std::string read_proc_file(const std::string& path) {
 
 }  // namespace
 
-// From /proc/<pid>/stat: pgrp is field 5 and rss (pages) field 24.
+// The fields of /proc/<pid>/stat after "pid (comm)": f[0] is field 3
+// (state), f[2] field 5 (pgrp), f[11] and f[12] fields 14-15 (utime, stime),
+// f[21] field 24 (rss in pages); empty when the process is gone.
+static std::vector<std::string> stat_fields(const std::string& pid) {
+  const std::string s = read_proc_file("/proc/" + pid + "/stat");
+  std::vector<std::string> f;
+  const auto close = s.rfind(')');
+  if (close == std::string::npos) return f;
+  std::size_t p = close + 2;
+  while (p < s.size() && f.size() < 23) {
+    const auto q = s.find(' ', p);
+    f.push_back(s.substr(p, q - p));
+    if (q == std::string::npos) break;
+    p = q + 1;
+  }
+  return f;
+}
+
 double group_rss_mb(int pgid) {
   static const double page_mb = static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
   double total = 0;
@@ -160,21 +177,16 @@ double group_rss_mb(int pgid) {
   if (!d) return 0;
   while (dirent* e = ::readdir(d.get())) {
     if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
-    const std::string s = read_proc_file(std::string("/proc/") + e->d_name + "/stat");
-    auto close = s.rfind(')');
-    if (close == std::string::npos) continue;
-    std::vector<std::string> f;
-    std::size_t p = close + 2;
-    while (p < s.size() && f.size() < 23) {
-      auto q = s.find(' ', p);
-      f.push_back(s.substr(p, q - p));
-      if (q == std::string::npos) break;
-      p = q + 1;
-    }
-    // After "pid (comm)": f[0] = state (field 3), f[2] = pgrp (field 5), f[21] = rss (field 24).
+    const std::vector<std::string> f = stat_fields(e->d_name);
     if (f.size() >= 22 && std::atol(f[2].c_str()) == pgid) total += std::atof(f[21].c_str()) * page_mb;
   }
   return total;
+}
+
+std::optional<ProcessState> process_state(int pid) {
+  const std::vector<std::string> f = stat_fields(std::to_string(pid));
+  if (f.size() < 13 || f[0].empty()) return std::nullopt;
+  return ProcessState{f[0][0], std::atoll(f[11].c_str()) + std::atoll(f[12].c_str())};
 }
 
 }  // namespace vp

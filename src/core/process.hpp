@@ -5,6 +5,7 @@
 // run in their own process group with a deadline, their output to a log.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,5 +65,14 @@ CommandExit run_command(const Command& cmd, double deadline_s);
 
 // Resident memory (MB) of every process of a process group, from /proc.
 double group_rss_mb(int pgid);
+
+// A process's scheduler state ('R' running, 'S' sleeping, 'D' in the disk,
+// 'Z' ended, ...) and the CPU time of all its threads in clock ticks, from
+// /proc/<pid>/stat; nullopt when it is gone.
+struct ProcessState {
+  char state = '?';
+  long long cpu_ticks = 0;
+};
+std::optional<ProcessState> process_state(int pid);
 
 }  // namespace vp
