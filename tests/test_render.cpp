@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "core/error.hpp"
 #include "instance/formats.hpp"
 #include "mesh/scenes.hpp"
@@ -59,10 +61,18 @@ TEST(Render, PixelsShowTheColoursOfTheCoveringViews) {
   ro.overlap = false;
   auto u = render_coverage(inst, none, ro).at(32, 24);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(u[c], kUncovered[c], 1);
-  // PNG and PLY files are written; an instance without a mesh is refused.
+  // PNG, JPEG (by the name) and PLY files are written; another picture
+  // extension is refused before the work, and nothing is written; an
+  // instance without a mesh is refused.
   auto dir = test::temp_dir();
-  write_png(render_coverage(inst, sol, ro), (dir / "c.png").string());
+  const Image picture = render_coverage(inst, sol, ro);
+  write_picture(picture, (dir / "c.png").string());
   EXPECT_EQ(test::read_text(dir / "c.png").substr(1, 3), "PNG");
+  write_picture(picture, (dir / "c.JPG").string());
+  EXPECT_EQ(test::read_text(dir / "c.JPG").substr(0, 3), "\xFF\xD8\xFF");
+  EXPECT_THROW(check_picture_path((dir / "c.gif").string()), InputError);
+  EXPECT_THROW(write_picture(picture, (dir / "c.gif").string()), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.gif"));
   write_coverage_ply(inst, sol, (dir / "c.ply").string(), false);
   EXPECT_NE(test::read_text(dir / "c.ply").find("property uchar red"), std::string::npos);
   Instance bare;

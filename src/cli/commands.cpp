@@ -368,6 +368,7 @@ int convert(const ConvertArgs& a) {
 }
 
 int render(const RenderArgs& a) {
+  check_picture_path(a.output);
   Instance inst = read_instance(a.instance, parse_instance_format(a.format));
   Solution sol = read_solution(a.solution);
   if (sol.instance_fingerprint != inst.fingerprint())
@@ -395,7 +396,7 @@ int render(const RenderArgs& a) {
       opt.paths.push_back(std::move(path));
     }
   }
-  write_png(render_coverage(inst, sol, opt), a.output);
+  write_picture(render_coverage(inst, sol, opt), a.output);
   if (!a.ply.empty()) write_coverage_ply(inst, sol, a.ply, a.overlap);
   fmt::print(stderr, "render: {} views of {} -> {}{}\n", sol.selected.size(), inst.name, a.output,
              a.ply.empty() ? "" : " and " + a.ply);

@@ -15,6 +15,7 @@
 #include "explore/offline.hpp"
 #include "explore/tune.hpp"
 #include "mesh/scenes.hpp"
+#include "report/render.hpp"
 #include "report/report.hpp"
 
 namespace vp::cli {
@@ -233,6 +234,7 @@ int tune_utility_cmd(const ExploreArgs& a) {
 }
 
 int render_map_cmd(const RenderMapArgs& a) {
+  check_picture_path(a.output);
   std::vector<ExploreResult> runs;
   std::optional<ExploreScene> scene;
   double metres_per_unit = 1;

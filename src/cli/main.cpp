@@ -303,7 +303,7 @@ std::vector<Verb> add_render(CLI::App& app) {
                                       "view, uncovered grey, cameras drawn) as PNG, and optionally a coloured PLY");
   render_c->add_option("instance", a->instance, "Instance file with a mesh (from vpbench extract)")->required();
   render_c->add_option("solution", a->solution, "Solution file")->required();
-  render_c->add_option("-o,--output", a->output, "PNG file")->required();
+  render_c->add_option("-o,--output", a->output, "Picture file: .png, or .jpg/.jpeg for JPEG")->required();
   render_c->add_option("--width", a->width, "Image width")->capture_default_str();
   render_c->add_option("--height", a->height, "Image height")->capture_default_str();
   render_c->add_option("--eye", a->eye, "Viewpoint px,py,pz,dx,dy,dz (default: automatic)");
@@ -439,7 +439,7 @@ std::vector<Verb> add_explore(CLI::App& app) {
   auto* rmap_c = app.add_subcommand("render-map",
                                     "Top-down map of exploration runs: obstacles, observed points, paths (Fig. 6/7)");
   rmap_c->add_option("runs", rm->runs, "Result files of vpbench explore (same scene)")->required();
-  rmap_c->add_option("-o,--output", rm->output, "PNG file")->required();
+  rmap_c->add_option("-o,--output", rm->output, "Picture file: .png, or .jpg/.jpeg for JPEG")->required();
   rmap_c->add_option("--width", rm->width, "Image width")->capture_default_str();
 
   return {{explore_c, [a] { return vp::cli::explore_cmd(*a); }},

@@ -679,7 +679,7 @@ void render_map_png(const ExploreScene& sc, const std::vector<ExploreResult>& ru
   draw_metre_axes(pic.img, m.x0() * metres_per_unit, m.y0() * metres_per_unit, pixels_per_metre);
   draw_scale_bar(pic.img, width - width / 4 - 16, 16, pixels_per_metre, "m");
   const std::string source = std::filesystem::path(sc.source).filename().string();
-  write_png(with_caption(pic.img,
+  write_picture(with_caption(pic.img,
                          {fmt::format("{}: {} run(s), top view, north up, axes in metres", source, runs.size())}, key),
             path);
 }

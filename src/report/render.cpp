@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <filesystem>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <numbers>
 
@@ -216,13 +219,29 @@ Image render_coverage(const Instance& inst, const Solution& sol, const RenderOpt
   return out;
 }
 
-void write_png(const Image& img, const std::string& path) {
+namespace {
+enum class PictureFormat { Png, Jpeg };
+
+PictureFormat picture_format(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (path == "-" || ext.empty() || ext == ".png") return PictureFormat::Png;
+  if (ext == ".jpg" || ext == ".jpeg") return PictureFormat::Jpeg;
+  throw InputError(path, "", fmt::format("pictures are written as .png or .jpg/.jpeg, not {}", ext));
+}
+}  // namespace
+
+void check_picture_path(const std::string& path) { picture_format(path); }
+
+void write_picture(const Image& img, const std::string& path) {
   std::string bytes;
   auto sink = [](void* ctx, void* data, int size) {
     static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size);
   };
-  if (!stbi_write_png_to_func(sink, &bytes, img.width, img.height, 3, img.rgb.data(), img.width * 3))
-    throw std::runtime_error("PNG encoding failed");
+  const bool ok = picture_format(path) == PictureFormat::Jpeg
+                      ? stbi_write_jpg_to_func(sink, &bytes, img.width, img.height, 3, img.rgb.data(), 90)
+                      : stbi_write_png_to_func(sink, &bytes, img.width, img.height, 3, img.rgb.data(), img.width * 3);
+  if (!ok) throw std::runtime_error("picture encoding failed");
   write_file_atomic(path,
                     [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }

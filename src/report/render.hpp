@@ -52,7 +52,11 @@ std::vector<std::array<std::uint8_t, 3>> face_colours(const Instance& inst, cons
 
 // Throws InputError when the instance carries no mesh (e.g. OR-Library).
 Image render_coverage(const Instance& inst, const Solution& sol, const RenderOptions& opt);
-void write_png(const Image& img, const std::string& path);
+// The picture's format from its file name: JPEG for .jpg / .jpeg, PNG for
+// .png, a name without extension or "-" (standard output); another
+// extension is an InputError naming the file (check it before the work).
+void check_picture_path(const std::string& path);
+void write_picture(const Image& img, const std::string& path);
 void write_coverage_ply(const Instance& inst, const Solution& sol, const std::string& path, bool overlap);
 
 }  // namespace vp
