@@ -186,7 +186,8 @@ namespace vp {
 namespace {
 
 // CLI conventions: a near-miss verb or option gets a suggestion, a negative
-// seed is refused rather than wrapped, and "-o -" writes to standard output.
+// seed is refused rather than wrapped, and "-o -" writes to standard output
+// (a solution; a scene as binary PLY).
 TEST(CliConventions, SuggestionsSeedsAndStdout) {
   {
     const auto [rc, err] = run_capture("solv");
@@ -208,6 +209,9 @@ TEST(CliConventions, SuggestionsSeedsAndStdout) {
   ASSERT_EQ(std::system((test::vpbench() + " solve " + inst + " --solver greedy -q -o - > " + out.string()).c_str()),
             0);
   EXPECT_NE(test::read_text(out).find("vpbench-solution/1"), std::string::npos);
+  const fs::path mesh = test::temp_dir() / "stdout-scene.ply";
+  ASSERT_EQ(std::system((test::vpbench() + " scene cube -o - 2>/dev/null > " + mesh.string()).c_str()), 0);
+  EXPECT_EQ(test::read_text(mesh).rfind("ply\nformat binary_little_endian", 0), 0u);
   EXPECT_FALSE(fs::exists("-"));
 }
 

@@ -389,13 +389,13 @@ std::vector<Verb> add_evaluate(CLI::App& app) {
 // vpbench explore, tune-utility, render-map
 std::vector<Verb> add_explore(CLI::App& app) {
   auto a = std::make_shared<vp::cli::ExploreArgs>();
-  auto add_explore_options = [&a](CLI::App* c) {
+  auto add_explore_options = [&a](CLI::App* c, const std::string& robots_help) {
     c->add_option("source", a->source, "Point cloud: BAL file (.txt/.bal) or PLY; default the embedded city's facades");
     c->add_option("--scene", a->scene, "Embedded scene whose facades are sampled (default city)");
     c->add_option("--density", a->density, "Scene points per square unit of facade")->capture_default_str();
     c->add_option("--detail", a->detail, "Scene detail")->capture_default_str();
     c->add_option("--scene-seed", a->scene_seed, "Scene seed")->check(seed_check())->capture_default_str();
-    c->add_option("--robots", a->robots, "Robot count, or a list (1,2,3,5) for a sweep")->capture_default_str();
+    c->add_option("--robots", a->robots, robots_help)->capture_default_str();
     c->add_option("--budget", a->budget, "Travel budget per robot, metres")->capture_default_str();
     c->add_option("--metres-per-unit", a->metres_per_unit, "Metres per scene unit (BAL gauges are arbitrary)")
         ->capture_default_str();
@@ -411,7 +411,7 @@ std::vector<Verb> add_explore(CLI::App& app) {
   auto* explore_c = app.add_subcommand("explore",
                                        "Online multi-robot exploration with the directional visual descriptor "
                                        "(Tamassia et al.) under a travel budget");
-  add_explore_options(explore_c);
+  add_explore_options(explore_c, "Robot count, or a list (1,2,3,5) for a sweep");
   explore_c
       ->add_option("--strategy", a->strategy,
                    "coordinated, uncoordinated, random, semi-random, offline (set cover "
@@ -432,7 +432,7 @@ std::vector<Verb> add_explore(CLI::App& app) {
   auto* tune_c = app.add_subcommand("tune-utility",
                                     "Tune A, B, C of the utility (eq. 9) with NLopt Sbplx on one robot "
                                     "(the paper's tuning phase)");
-  add_explore_options(tune_c);
+  add_explore_options(tune_c, "Robot count: 1, as the tuning phase of Tamassia §V-B runs one robot");
   tune_c->add_option("--max-evals", a->max_evals, "Exploration runs NLopt may spend")->capture_default_str();
   tune_c->add_option("-o,--output", a->output, "Utility file (JSON)")->required();
   auto rm = std::make_shared<vp::cli::RenderMapArgs>();

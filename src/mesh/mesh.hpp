@@ -63,7 +63,8 @@ TriMesh load_mesh(const std::string& path, MeshReport* report = nullptr);
 void precheck_for_assimp(const std::string& path);
 
 // Writes .ply (binary little-endian, or ASCII with ascii=true), .obj, .off or
-// .stl (ASCII), chosen by the extension; atomically.
+// .stl (ASCII), chosen by the extension; atomically. "-": PLY on standard
+// output.
 void write_mesh(const TriMesh& mesh, const std::string& path, bool ascii = false);
 
 }  // namespace vp

@@ -245,7 +245,7 @@ static void write_ply(const TriMesh& m, std::ostream& out, bool ascii) {
 }
 
 void write_mesh(const TriMesh& m, const std::string& path, bool ascii) {
-  std::string ext = fs::path(path).extension().string();
+  std::string ext = path == "-" ? ".ply" : fs::path(path).extension().string();  // "-": PLY on standard output
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext != ".ply" && ext != ".obj" && ext != ".off" && ext != ".stl")
     throw InputError(path, "", "unsupported mesh extension for writing (use .ply, .obj, .off or .stl)");
