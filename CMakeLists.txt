@@ -15,6 +15,16 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# Unity builds: each target's sources are compiled in batches, so that the
+# heavy headers (nlohmann/json, gtest, fmt, Eigen) are parsed once a batch
+# rather than once a file (docs/performance.md, "Clean Release build").
+# -DVPBENCH_UNITY=OFF compiles file by file, for short edit-compile loops.
+option(VPBENCH_UNITY "Compile each target's sources in batches of VPBENCH_UNITY_BATCH" ON)
+set(VPBENCH_UNITY_BATCH 6 CACHE STRING "Sources per unity batch")
+if(VPBENCH_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE ${VPBENCH_UNITY_BATCH})
+endif()
 option(VPBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VPBENCH_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
 option(VPBENCH_FUZZ "Build the libFuzzer targets (clang; tests/fuzz/run.sh)" OFF)

@@ -6,6 +6,7 @@
 // header fails here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -134,6 +135,66 @@ TEST(Architecture, TheCheckCatchesASolverIncludingAMeshOrEmbree) {
                                   {"solvers/greedy.cpp", 3, "instance/instance.hpp", true},
                                   {"solvers/greedy.cpp", 4, "greedy.hpp", true}};
   EXPECT_TRUE(violations(good).empty());
+}
+
+// Names a source file keeps to itself: functions and constants at the top
+// level of an anonymous namespace, and `static` ones at file scope (the
+// project's layout: clang-format puts each definition's name on its first
+// line, at column 0).
+std::set<std::string> file_local_names(const fs::path& file) {
+  static const std::regex function(R"(^(?:static\s+)?(?:inline\s+)?[A-Za-z_][\w:<>,\*& ]*?[\s\*&](\w+)\()");
+  static const std::regex constant(R"(^(?:static\s+)?(?:constexpr|const)\s[^=(]*?(\w+)(?:\[\])?\s*(?:=|\{))");
+  static const std::set<std::string> not_names{"TEST", "TEST_P", "INSTANTIATE_TEST_SUITE_P", "operator"};
+  std::set<std::string> out;
+  std::ifstream in(file);
+  std::vector<bool> open;  // the namespaces open at this line, true for anonymous ones
+  const std::regex opens(R"(^namespace(\s+[\w:]+)?\s*\{)");
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, opens)) open.push_back(!m[1].matched);
+    if (line.rfind("}  // namespace", 0) == 0 && !open.empty()) open.pop_back();
+    const bool anonymous = std::find(open.begin(), open.end(), true) != open.end();
+    const bool is_static = line.rfind("static ", 0) == 0;
+    if (!anonymous && !is_static) continue;
+    if ((std::regex_search(line, m, function) || std::regex_search(line, m, constant)) && !not_names.count(m[1]))
+      out.insert(m[1]);
+  }
+  return out;
+}
+
+// A unity build (CMakeLists.txt, VPBENCH_UNITY) compiles the files of a
+// target as one: two file-local functions of one name would overload each
+// other, and a call could silently take the other file's (a test's
+// `run(inst, "greedy", {}, rcc)` once did, reading {} as an rcc of 0). So
+// within each target's folders no file-local name appears in two files.
+std::vector<std::string> names_shared_within_targets(const fs::path& root) {
+  const std::vector<std::vector<std::string>> targets{
+      {"src/core"},     {"src/mesh"},     {"src/views"}, {"src/visibility"},
+      {"src/instance"}, {"src/solution"}, {"solvers"},   {"src/campaign", "src/report"},
+      {"src/tours"},    {"src/explore"},  {"src/cli"},   {"tests"}};
+  std::vector<std::string> out;
+  for (const auto& folders : targets) {
+    std::map<std::string, std::string> first_file;
+    for (const std::string& folder : folders)
+      for (const auto& e : fs::recursive_directory_iterator(root / folder)) {
+        if (!e.is_regular_file() || e.path().extension() != ".cpp") continue;
+        const std::string file = fs::relative(e.path(), root).generic_string();
+        for (const std::string& name : file_local_names(e.path())) {
+          auto [it, fresh] = first_file.emplace(name, file);
+          if (!fresh) out.push_back(name + " in " + it->second + " and " + file);
+        }
+      }
+  }
+  return out;
+}
+
+TEST(Architecture, FileLocalNamesAreUniqueWithinATarget) {
+  const fs::path root = VPBENCH_SOURCE_DIR;
+  if (!fs::exists(root / "src") || !fs::exists(root / "tests")) GTEST_SKIP() << "sources not at " << root;
+  // The scan finds what it must: names of this very file.
+  const std::set<std::string> own = file_local_names(root / "tests" / "test_architecture.cpp");
+  EXPECT_TRUE(own.count("file_local_names") && own.count("allowed_folders"));
+  for (const std::string& clash : names_shared_within_targets(root)) ADD_FAILURE() << clash;
 }
 
 }  // namespace

@@ -16,12 +16,12 @@
 namespace vp {
 namespace {
 
-struct Run {
+struct CliRun {
   int status;
   std::string out;  // stdout + stderr
 };
 
-Run vpbench(const std::string& args, const std::filesystem::path& dir) {
+CliRun vpbench(const std::string& args, const std::filesystem::path& dir) {
   auto log = dir / "cmd.log";
   std::string cmd = std::string(VPBENCH_BINARY) + " " + args + " > " + log.string() + " 2>&1";
   int rc = std::system(cmd.c_str());

@@ -97,10 +97,12 @@ TEST(RlAgents, TracesLearnTheExactValuesOfAChain) {
   }
 }
 
-Instance shipped(const char* name) { return read_instance(std::string(VPBENCH_SOURCE_DIR) + "/instances/" + name); }
+Instance shipped_instance(const char* name) {
+  return read_instance(std::string(VPBENCH_SOURCE_DIR) + "/instances/" + name);
+}
 
-Solution run(const Instance& inst, const std::string& solver, std::vector<std::string> params, double rcc = 1.0,
-             std::uint64_t seed = 1, std::string load = "", std::string save = "") {
+Solution run_on(const Instance& inst, const std::string& solver, std::vector<std::string> params, double rcc = 1.0,
+                std::uint64_t seed = 1, std::string load = "", std::string save = "") {
   RunOptions o;
   o.solver = solver;
   o.rcc = rcc;
@@ -151,9 +153,9 @@ const AlternativeAnswer& training_best(const Solution& s) {
 // The answer's trace is the plan's: its last point is the plan's objective,
 // found when planning ended, and the best in training carries its own time.
 TEST(RlAgents, TraceFollowsThePlanAndTheTrainingBestHasItsTime) {
-  Instance inst = shipped("knot-small-sphere40.vpi");
+  Instance inst = shipped_instance("knot-small-sphere40.vpi");
   for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
-    Solution s = run(inst, agent, {"episodes=300"});
+    Solution s = run_on(inst, agent, {"episodes=300"});
     ASSERT_TRUE(verify(inst, s).ok) << agent;
     ASSERT_FALSE(s.trace.empty()) << agent;
     EXPECT_DOUBLE_EQ(s.trace.back().objective, s.objective) << agent;
@@ -169,11 +171,11 @@ TEST(RlAgents, TraceFollowsThePlanAndTheTrainingBestHasItsTime) {
 }
 
 TEST(RlAgents, PlansReachTheBestLambdaSequenceAndNeverLoseToGreedy) {
-  Instance inst = shipped("cube-sphere12.vpi");
+  Instance inst = shipped_instance("cube-sphere12.vpi");
   std::size_t best = best_sequence_length(inst, {0, 1}, 1.0);
-  Solution greedy = run(inst, "greedy", {});
+  Solution greedy = run_on(inst, "greedy", {});
   for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
-    Solution s = run(inst, agent, {"episodes=3000"});
+    Solution s = run_on(inst, agent, {"episodes=3000"});
     ASSERT_TRUE(verify(inst, s).ok) << agent;
     EXPECT_EQ(s.extra["training"]["plan_length"].get<std::size_t>(), best) << agent;
     const AlternativeAnswer& b = training_best(s);
@@ -183,11 +185,11 @@ TEST(RlAgents, PlansReachTheBestLambdaSequenceAndNeverLoseToGreedy) {
 }
 
 TEST(RlAgents, BestDuringTrainingNeverWorseThanGreedyOnTheKnot) {
-  Instance inst = shipped("knot-small-sphere40.vpi");
+  Instance inst = shipped_instance("knot-small-sphere40.vpi");
   for (double rcc : {1.0, 0.99}) {
-    Solution greedy = run(inst, "greedy", {}, rcc);
+    Solution greedy = run_on(inst, "greedy", {}, rcc);
     for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
-      Solution s = run(inst, agent, {"episodes=500"}, rcc);
+      Solution s = run_on(inst, agent, {"episodes=500"}, rcc);
       EXPECT_TRUE(verify(inst, s).ok) << agent;
       EXPECT_LE(training_best(s).objective, greedy.objective) << agent << " rcc " << rcc;
     }
@@ -197,12 +199,12 @@ TEST(RlAgents, BestDuringTrainingNeverWorseThanGreedyOnTheKnot) {
 // The fidelity switches: demo_episode (episode 0 follows greedy) and
 // train_rcc (train at one rcc, plan at another).
 TEST(RlAgents, DemonstrationAndTrainingTargetAreParameters) {
-  Instance inst = shipped("knot-small-sphere40.vpi");
-  Solution unpruned = run(inst, "lambda-greedy", {"lambda=0", "prune=false"});
+  Instance inst = shipped_instance("knot-small-sphere40.vpi");
+  Solution unpruned = run_on(inst, "lambda-greedy", {"lambda=0", "prune=false"});
   for (const char* agent : {"rl-sarsa", "rl-td"}) {
     // One episode, one learning-curve point per episode: with the
     // demonstration, episode 0 takes greedy's views.
-    Solution demo = run(inst, agent, {"episodes=1"});
+    Solution demo = run_on(inst, agent, {"episodes=1"});
     ASSERT_EQ(demo.extra["learning_curve"]["points"].size(), 1u) << agent;
     EXPECT_EQ(demo.extra["learning_curve"]["points"][0][1].get<double>(), static_cast<double>(unpruned.selected.size()))
         << agent;
@@ -210,18 +212,18 @@ TEST(RlAgents, DemonstrationAndTrainingTargetAreParameters) {
     // a few seeds some answer differs from the demonstration's.
     bool other_answer = false;
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-      Solution s = run(inst, agent, {"episodes=1", "demo_episode=false"}, 1.0, seed);
+      Solution s = run_on(inst, agent, {"episodes=1", "demo_episode=false"}, 1.0, seed);
       ASSERT_TRUE(verify(inst, s).ok) << agent;
       other_answer |= training_best(s).selected != training_best(demo).selected;
     }
     EXPECT_TRUE(other_answer) << agent;
     // train_rcc equal to the run's rcc is the default; trained at 1.0, the
     // plan is made and verified at 0.9.
-    Solution same = run(inst, agent, {"episodes=200", "train_rcc=0.9"}, 0.9);
-    Solution dflt = run(inst, agent, {"episodes=200"}, 0.9);
+    Solution same = run_on(inst, agent, {"episodes=200", "train_rcc=0.9"}, 0.9);
+    Solution dflt = run_on(inst, agent, {"episodes=200"}, 0.9);
     EXPECT_EQ(same.selected, dflt.selected) << agent;
     EXPECT_EQ(same.extra["learning_curve"], dflt.extra["learning_curve"]) << agent;
-    Solution cross = run(inst, agent, {"episodes=200", "train_rcc=1"}, 0.9);
+    Solution cross = run_on(inst, agent, {"episodes=200", "train_rcc=1"}, 0.9);
     EXPECT_TRUE(verify(inst, cross).ok) << agent;
     EXPECT_EQ(cross.params["train_rcc"], 1.0) << agent;
     EXPECT_NE(cross.extra["learning_curve"], dflt.extra["learning_curve"]) << agent;
@@ -229,31 +231,31 @@ TEST(RlAgents, DemonstrationAndTrainingTargetAreParameters) {
 }
 
 TEST(RlAgents, SameSeedSameWeightsAndPlanAndSaveLoadReplans) {
-  Instance inst = shipped("knot-small-sphere40.vpi");
+  Instance inst = shipped_instance("knot-small-sphere40.vpi");
   auto dir = test::temp_dir();
   for (const char* agent : {"rl-sarsa", "rl-watkins-q", "rl-td"}) {
     std::string m1 = (dir / (std::string(agent) + "-1.json")).string(),
                 m2 = (dir / (std::string(agent) + "-2.json")).string();
-    Solution a = run(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, "", m1);
-    Solution b = run(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, "", m2);
+    Solution a = run_on(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, "", m1);
+    Solution b = run_on(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, "", m2);
     EXPECT_EQ(a.selected, b.selected) << agent;
     EXPECT_EQ(test::read_text(m1), test::read_text(m2)) << agent << ": weights differ";
     // Planning from the saved model without training gives the same plan.
-    Solution c = run(inst, agent, {"episodes=0"}, 1.0, 7, m1, "");
+    Solution c = run_on(inst, agent, {"episodes=0"}, 1.0, 7, m1, "");
     EXPECT_EQ(c.selected, a.selected) << agent;
     // Resuming: 300 + 300 episodes from the model equal 600 at once.
     std::string m3 = (dir / (std::string(agent) + "-3.json")).string(),
                 m4 = (dir / (std::string(agent) + "-4.json")).string();
     // (explore_episodes counts from the first episode ever trained.)
-    run(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, m1, m3);
-    run(inst, agent, {"episodes=600", "explore_episodes=100"}, 1.0, 7, "", m4);
+    run_on(inst, agent, {"episodes=300", "explore_episodes=100"}, 1.0, 7, m1, m3);
+    run_on(inst, agent, {"episodes=600", "explore_episodes=100"}, 1.0, 7, "", m4);
     EXPECT_EQ(test::read_text(m3), test::read_text(m4)) << agent << ": resumed training differs";
   }
   // A model for another instance or agent is refused.
-  Instance other = shipped("cube-sphere12.vpi");
+  Instance other = shipped_instance("cube-sphere12.vpi");
   std::string m = (dir / "rl-td-1.json").string();
-  EXPECT_THROW(run(other, "rl-td", {"episodes=0"}, 1.0, 7, m, ""), InputError);
-  EXPECT_THROW(run(inst, "rl-sarsa", {"episodes=0"}, 1.0, 7, m, ""), InputError);
+  EXPECT_THROW(run_on(other, "rl-td", {"episodes=0"}, 1.0, 7, m, ""), InputError);
+  EXPECT_THROW(run_on(inst, "rl-sarsa", {"episodes=0"}, 1.0, 7, m, ""), InputError);
 }
 
 }  // namespace

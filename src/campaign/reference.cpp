@@ -26,7 +26,7 @@ std::vector<std::string> split_tabs(const std::string& line) {
   return f;
 }
 
-double number(const std::string& s, const std::string& path, std::size_t line, const char* column) {
+double tsv_number(const std::string& s, const std::string& path, std::size_t line, const char* column) {
   std::size_t used = 0;
   double v = 0;
   try {
@@ -78,17 +78,17 @@ Reference read_reference(const std::string& path) {
     ReferenceRow r;
     r.instance = f[0];
     r.fingerprint = f[1];
-    r.rcc = number(f[2], path, lineno, "rcc");
+    r.rcc = tsv_number(f[2], path, lineno, "rcc");
     if (!(r.rcc > 0 && r.rcc <= 1))
       throw InputError(path, fmt::format("line {}, column rcc", lineno), "outside (0, 1]");
-    if (f[3] != "-") r.best_known = number(f[3], path, lineno, "best_known");
+    if (f[3] != "-") r.best_known = tsv_number(f[3], path, lineno, "best_known");
     r.found_by = f[4];
-    if (f[5] != "-") r.lower_bound = number(f[5], path, lineno, "lower_bound");
+    if (f[5] != "-") r.lower_bound = tsv_number(f[5], path, lineno, "lower_bound");
     r.bound_by = f[6];
     if (f[7] != "yes" && f[7] != "no")
       throw InputError(path, fmt::format("line {}, column proven", lineno), "expected yes or no");
     r.proven = f[7] == "yes";
-    r.seconds = number(f[8], path, lineno, "seconds");
+    r.seconds = tsv_number(f[8], path, lineno, "seconds");
     if (r.proven && !(r.best_known && r.lower_bound && *r.best_known <= *r.lower_bound + 1e-9))
       throw InputError(path, fmt::format("line {}", lineno), "proven says yes, but best_known exceeds lower_bound");
     if (r.best_known && r.lower_bound && *r.lower_bound > *r.best_known + 1e-9)

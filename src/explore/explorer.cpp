@@ -20,8 +20,7 @@ namespace vp {
 using nlohmann::json;
 
 namespace {
-constexpr double kPi = std::numbers::pi;
-double rad(double d) { return d * kPi / 180.0; }
+double rad(double d) { return d * std::numbers::pi / 180.0; }
 }  // namespace
 
 namespace {
@@ -266,7 +265,7 @@ Exploration::Exploration(const ExploreScene& sc, const ExploreSettings& s, Strat
   const std::vector<Vec3> starts = start_positions(sc, s, planner_, nrobots);
   for (int r = 0; r < nrobots; ++r) {
     robots_[static_cast<std::size_t>(r)].pose.t = starts[static_cast<std::size_t>(r)];
-    robots_[static_cast<std::size_t>(r)].pose.yaw = rad(360.0 * r / nrobots) - kPi;
+    robots_[static_cast<std::size_t>(r)].pose.yaw = rad(360.0 * r / nrobots) - std::numbers::pi;
   }
   if (descriptor_driven_) {
     const std::size_t count = strategy == Strategy::Coordinated ? 1 : robots_.size();
@@ -347,7 +346,7 @@ bool Exploration::choose(std::size_t r) { return descriptor_driven_ ? choose_by_
 // The random baselines: a random reachable position one step away, a random yaw.
 bool Exploration::choose_random(std::size_t r) {
   Robot& R = robots_[r];
-  std::uniform_real_distribution<double> ang(-kPi, kPi);
+  std::uniform_real_distribution<double> ang(-std::numbers::pi, std::numbers::pi);
   const double step = s_.random_step_m / u_;
   for (int attempt = 0; attempt < 60; ++attempt) {
     double a = ang(rng_);
@@ -557,8 +556,8 @@ json result_json(const ExploreScene& sc, const ExploreSettings& s, const Explore
     json stops = json::array(), path = json::array();
     for (const auto& st : r.robots[k].stops)
       stops.push_back({{"t", {st.pose.t.x(), st.pose.t.y(), st.pose.t.z()}},
-                       {"tilt_deg", st.pose.tilt * 180 / kPi},
-                       {"yaw_deg", st.pose.yaw * 180 / kPi},
+                       {"tilt_deg", st.pose.tilt * 180 / std::numbers::pi},
+                       {"yaw_deg", st.pose.yaw * 180 / std::numbers::pi},
                        {"distance_m", st.distance},
                        {"observed_fraction", st.observed_fraction}});
     for (const auto& p : r.robots[k].path) path.push_back({p.x(), p.y(), p.z()});

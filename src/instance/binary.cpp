@@ -25,7 +25,7 @@ static_assert(std::endian::native == std::endian::little, "the binary format is 
 namespace {
 
 constexpr std::uint64_t kBinaryVersion = 1;
-constexpr std::uint64_t kMaxCount = 0x7fffffff;
+constexpr std::uint64_t kMaxBinaryCount = 0x7fffffff;
 
 class ByteWriter {
  public:
@@ -229,11 +229,11 @@ Counts read_header(ByteReader& r, Instance& inst, std::uint64_t& fingerprint) {
     inst.meta.emplace_back(std::move(key), r.str("meta value"));
   }
   Counts c;
-  c.views = r.varint("view count", kMaxCount);
-  c.faces = r.varint("face count", kMaxCount);
+  c.views = r.varint("view count", kMaxBinaryCount);
+  c.faces = r.varint("face count", kMaxBinaryCount);
   c.nnz = r.varint("nonzero count", r.remaining());  // each nonzero takes a byte at least
-  c.edges = r.varint("edge count", kMaxCount);
-  c.vertices = r.varint("vertex count", kMaxCount);
+  c.edges = r.varint("edge count", kMaxBinaryCount);
+  c.vertices = r.varint("vertex count", kMaxBinaryCount);
   // 8 bytes a view cost, face weight and edge length, 24 a vertex, at least.
   if (8.0 * static_cast<double>(c.views + c.faces + c.edges) + 24.0 * static_cast<double>(c.vertices) >
       static_cast<double>(r.remaining()))
