@@ -68,14 +68,19 @@ class AlternatingLambda final : public Solver {
 };
 }  // namespace
 
+// The parameters both lambda baselines take; `lambda` says what lambda is.
+static std::vector<ParamSpec> lambda_params(const char* lambda) {
+  return {{"lambda", ParamType::Real, "1", 0, 10, lambda},
+          {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views after construction"},
+          nbv0_param()};
+}
+
 SolverEntry lambda_greedy_entry() {
   SolverInfo info{"lambda-greedy",
                   "Kaba's lambda-greedy: maximise A(X)/L(X)^lambda of the union with the covered submesh (Alg. 1); "
                   "lambda = 0 is Chvatal's greedy",
                   "Kaba, Uzunbas & Lim 2017, eq. 3-4 and Alg. 1",
-                  {{"lambda", ParamType::Real, "1", 0, 10, "boundary-length exponent of eq. 3"},
-                   {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views after construction"},
-                   nbv0_param()},
+                  lambda_params("boundary-length exponent of eq. 3"),
                   {}};
   return {info, [] { return std::make_unique<LambdaGreedy>(); }};
 }
@@ -85,9 +90,7 @@ SolverEntry alternating_lambda_entry() {
                   "Kaba's Alternating-lambda baseline: a greedy first step, then lambda alternates between the "
                   "given value and 0",
                   "Kaba, Uzunbas & Lim 2017, §6",
-                  {{"lambda", ParamType::Real, "1", 0, 10, "the non-zero lambda of the alternation"},
-                   {"prune", ParamType::Bool, "true", 0, 1, "remove redundant views after construction"},
-                   nbv0_param()},
+                  lambda_params("the non-zero lambda of the alternation"),
                   {}};
   return {info, [] { return std::make_unique<AlternatingLambda>(); }};
 }

@@ -11,19 +11,14 @@
 #include "instance/formats.hpp"
 #include "solution/solution.hpp"
 #include "mesh/scenes.hpp"
+#include "small_knot.hpp"
 #include "test_util.hpp"
-#include "visibility/extract.hpp"
 
 namespace vp {
 namespace {
 
 Instance small_extracted() {
-  TriMesh knot = make_scene("knot", {0.4, 1});
-  auto views = generate_views("sphere:40", knot);
-  Camera c;
-  c.near = -1;
-  resolve_camera_limits(c, knot.bounds());
-  Instance inst = extract_instance(knot, views, c, {});
+  Instance inst = test::small_knot("sphere:40");
   inst.name = "knot-small";
   inst.meta.emplace_back("source", "scene:knot detail=0.4");
   return inst;

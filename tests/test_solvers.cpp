@@ -23,6 +23,7 @@
 #include "solvers/reduce.hpp"
 #include "solvers/solvers.hpp"
 #include "random_instances.hpp"
+#include "small_knot.hpp"
 #include "test_util.hpp"
 #include "visibility/extract.hpp"
 
@@ -130,17 +131,8 @@ TEST(Framework, OneViewComponentsAreProvenWithoutTheSolver) {
   }
 }
 
-Instance knot_instance() {
-  TriMesh knot = make_scene("knot", {0.4, 1});
-  auto views = generate_views("sphere:60", knot);
-  Camera c;
-  c.near = -1;
-  resolve_camera_limits(c, knot.bounds());
-  return extract_instance(knot, views, c, {});
-}
-
 TEST(LambdaGreedy, IncrementalBoundaryEqualsRecomputationAfterEveryStep) {
-  Instance inst = knot_instance();
+  Instance inst = test::small_knot("sphere:60");
   std::mt19937 rng(3);
   for (int seq = 0; seq < 4; ++seq) {
     BoundaryCover bc(inst);
@@ -388,7 +380,7 @@ TEST(Greedy, ShortAndLongIdListsGiveTheSamePicks) {
 }
 
 TEST(LambdaGreedy, LambdaZeroEqualsGreedy) {
-  Instance inst = knot_instance();
+  Instance inst = test::small_knot("sphere:60");
   for (double rcc : {1.0, 0.99, 0.9}) {
     Solution g = run(inst, "greedy", rcc), l = run(inst, "lambda-greedy", rcc, 10, {"lambda=0"});
     EXPECT_EQ(g.selected, l.selected) << "rcc " << rcc;
@@ -398,7 +390,7 @@ TEST(LambdaGreedy, LambdaZeroEqualsGreedy) {
 // nbv0=paper: Alg. 1 as written, NBV(0) only among the views that see a
 // covered face, falling back to all views when none of those adds area.
 TEST(LambdaGreedy, NbvZeroAsPublishedPicksOnlyOverlappingViews) {
-  Instance inst = knot_instance();
+  Instance inst = test::small_knot("sphere:60");
   Solution g = run(inst, "lambda-greedy", 1.0, 10, {"lambda=0", "prune=false", "nbv0=paper"});
   ASSERT_TRUE(verify(inst, g).ok);
   std::vector<char> covered(inst.num_faces(), 0), chosen(inst.num_views(), 0);
@@ -667,7 +659,7 @@ TEST(CoverState, RemovableEqualsTheFullLossPredicate) {
 }
 
 TEST(Solvers, SharedImprovementPassNeverHurts) {
-  Instance inst = knot_instance();
+  Instance inst = test::small_knot("sphere:60");
   for (const char* name : {"greedy", "alternating-lambda", "annealing"}) {
     RunOptions o;
     o.solver = name;
@@ -787,7 +779,7 @@ TEST(Verify, RejectsMissingCoverageUnknownViewsAndForeignInstances) {
 }
 
 TEST(Solvers, SameSeedSameAnswerAndParamsValidated) {
-  Instance inst = knot_instance();
+  Instance inst = test::small_knot("sphere:60");
   std::mt19937 rng(5);
   Instance small = random_instance(rng, 15, 40, true);
   for (const auto& e : solver_registry())
