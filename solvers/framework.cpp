@@ -347,14 +347,28 @@ static std::pair<double, double> cost_and_coverage(const Instance& inst, const s
 }
 
 namespace {
-// The reduced copy lives beside the original: where it would not fit in the
-// memory limit the run goes on unreduced (said, and recorded) rather than
-// die in the allocator or the kernel's OOM killer. Empty when it fits.
-std::string reduction_skipped(const Instance& inst) {
+// The reductions are passes over memory (merging rows, dominance, the
+// reduced copy and its finalize), about this long a nonzero on the 2-core
+// machine at every size measured, 1.6 M to 257 M nonzeros (60-120 ns;
+// docs/performance.md, "Scaling").
+constexpr double kReductionSecondsPerNonzero = 100e-9;
+
+// Why the run goes on unreduced (said, and recorded), empty when it does
+// not: the reduced copy lives beside the original, so where it would not fit
+// in the memory limit it is skipped rather than die in the allocator or the
+// kernel's OOM killer; and where it would take more than half the time
+// limit it is skipped rather than leave the solver no time (a 10-s run on
+// 257 M nonzeros spent 20 s reducing before its first step).
+std::string reduction_skipped(const Instance& inst, double time_limit) {
   const double need = reduction_bytes(inst), limit = memory_limit_bytes();
-  if (need <= limit) return "";
-  return fmt::format("skipped: the reduced copy would need about {:.0f} MB, above the memory limit of {:.0f} MB",
-                     need / 1048576.0, limit / 1048576.0);
+  if (need > limit)
+    return fmt::format("skipped: the reduced copy would need about {:.0f} MB, above the memory limit of {:.0f} MB",
+                       need / 1048576.0, limit / 1048576.0);
+  const double seconds = kReductionSecondsPerNonzero * static_cast<double>(inst.nnz());
+  if (seconds > 0.5 * time_limit)
+    return fmt::format("skipped: reducing {} nonzeros would take about {:.1f} s, more than half the time limit of {} s",
+                       inst.nnz(), seconds, time_limit);
+  return "";
 }
 }  // namespace
 
@@ -369,7 +383,7 @@ Solution run_solver(const Instance& inst, const std::string& label, const RunOpt
   // Constructive baselines (greedy, lambda-greedy, RL) see the original, as
   // the papers run them (and use the adjacency for boundary lengths).
   const bool wanted = opt.reduce && entry.info.caps.reduces;
-  const std::string skipped = wanted ? reduction_skipped(inst) : "";
+  const std::string skipped = wanted ? reduction_skipped(inst, opt.time_limit) : "";
   if (!skipped.empty() && opt.verbose) say("reduce: " + skipped + "\n");
   const bool reduce = wanted && skipped.empty();
   Reduction red = reduce ? reduce_instance(inst, opt.rcc) : identity_reduction(inst);

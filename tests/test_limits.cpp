@@ -54,6 +54,23 @@ TEST(Limits, ReductionThatDoesNotFitIsSkippedAndRecorded) {
   EXPECT_EQ(reduced.extra.value("reduction", std::string()).rfind("skipped", 0), std::string::npos);
 }
 
+// A reduction that would take more than half the time limit (by its cost a
+// nonzero) is skipped and recorded too: the solver keeps its time.
+TEST(Limits, ReductionLongerThanHalfTheTimeIsSkippedAndRecorded) {
+  const Instance inst = read_instance(std::string(VPBENCH_SOURCE_DIR) + "/instances/knot-small-sphere40.vpi");
+  RunOptions opt;
+  opt.solver = "local-search";
+  opt.time_limit = 100e-9 * static_cast<double>(inst.nnz());  // the estimate: more than half of this limit
+  const Solution skipped = run_solver(inst, "knot-small", opt);
+  ASSERT_TRUE(skipped.extra.contains("reduction"));
+  EXPECT_EQ(skipped.extra["reduction"].get<std::string>().rfind("skipped: reducing", 0), 0u)
+      << skipped.extra["reduction"];
+  EXPECT_TRUE(verify(inst, skipped).ok);
+  opt.time_limit = 1;
+  const Solution reduced = run_solver(inst, "knot-small", opt);
+  EXPECT_EQ(reduced.extra.value("reduction", std::string()).rfind("skipped", 0), std::string::npos);
+}
+
 TEST(Limits, CliRefusesExtractionAboveTheLimitWithExitTwoAndNoOutput) {
   auto d = test::temp_dir();
   std::string out = (d / "x.vpi").string();
