@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <regex>
@@ -95,14 +96,23 @@ TEST(Limits, ExtractionEstimatesItsPeakAndRefusesAboveTheLimit) {
   auto d = test::temp_dir();
   const std::string out = (d / "x.vpb").string(), err = (d / "err.txt").string();
   const std::string cmd = std::string(VPBENCH_BINARY) + " extract --scene knot --detail 1.5 --views sphere:400 -o ";
-  int st = std::system((cmd + out + " 2>" + err).c_str());
+  // The command's own peak, from wait4: RUSAGE_CHILDREN would be the largest
+  // child of this test process so far, which may be another test's (a forked
+  // solver child shares the test process's pages).
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", (cmd + out + " 2>" + err).c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int st = 0;
+  rusage ru{};
+  ASSERT_EQ(::wait4(pid, &st, 0, &ru), pid);
   ASSERT_EQ(WEXITSTATUS(st), 0) << test::read_text(err);
   std::smatch m;
   const std::string text = test::read_text(err);
   ASSERT_TRUE(std::regex_search(text, m, std::regex("memory: about ([0-9]+) MB at the peak"))) << text;
   const double estimate_mb = std::stod(m[1]);
-  rusage ru{};
-  getrusage(RUSAGE_CHILDREN, &ru);  // the largest child so far: that extraction
   const double peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
 #ifndef __SANITIZE_ADDRESS__
   // (AddressSanitizer's shadow memory and quarantine of freed blocks are not
