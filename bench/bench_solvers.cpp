@@ -45,42 +45,40 @@ void label(benchmark::State& state, const Instance& inst) {
                  " nonzeros");
 }
 
-void BM_NonzeroPass(benchmark::State& state) {
+// One pass over every nonzero, summing the weights of each view's faces with
+// view_sum(inst, j): what the passes of the constructive solvers cost.
+template <class ViewSum>
+void nonzero_pass(benchmark::State& state, ViewSum view_sum) {
   const Instance& inst = instance(state.range(0));
   for (auto _ : state) {
     double s = 0;
-    for (std::size_t j = 0; j < inst.num_views(); ++j)
-      for (FaceId f : inst.faces_of(ViewId(static_cast<std::int32_t>(j)))) s += inst.face_weight[f.index()];
+    for (std::size_t j = 0; j < inst.num_views(); ++j) s += view_sum(inst, ViewId(static_cast<std::int32_t>(j)));
     benchmark::DoNotOptimize(s);
   }
   label(state, inst);
+}
+
+// One add chain.
+void BM_NonzeroPass(benchmark::State& state) {
+  nonzero_pass(state, [](const Instance& inst, ViewId v) {
+    double s = 0;
+    for (FaceId f : inst.faces_of(v)) s += inst.face_weight[f.index()];
+    return s;
+  });
 }
 
 // The same pass with four independent sums, as greedy's first pass does it:
 // what one pass costs when it is not bound by one add chain.
 void BM_NonzeroPassFourSums(benchmark::State& state) {
-  const Instance& inst = instance(state.range(0));
-  for (auto _ : state) {
-    double s = 0;
-    for (std::size_t j = 0; j < inst.num_views(); ++j)
-      s += weight_sum(inst.faces_of(ViewId(static_cast<std::int32_t>(j))), inst.face_weight);
-    benchmark::DoNotOptimize(s);
-  }
-  label(state, inst);
+  nonzero_pass(state, [](const Instance& inst, ViewId v) { return weight_sum(inst.faces_of(v), inst.face_weight); });
 }
 
 // The four-sum pass over the instance's 16-bit lists (Instance::visit_faces_of),
 // which greedy and lambda-greedy read where the ids fit.
 void BM_NonzeroPassShortIds(benchmark::State& state) {
-  const Instance& inst = instance(state.range(0));
-  for (auto _ : state) {
-    double s = 0;
-    for (std::size_t j = 0; j < inst.num_views(); ++j)
-      s += inst.visit_faces_of(ViewId(static_cast<std::int32_t>(j)),
-                               [&](auto faces) { return weight_sum(faces, inst.face_weight); });
-    benchmark::DoNotOptimize(s);
-  }
-  label(state, inst);
+  nonzero_pass(state, [](const Instance& inst, ViewId v) {
+    return inst.visit_faces_of(v, [&](auto faces) { return weight_sum(faces, inst.face_weight); });
+  });
 }
 
 void BM_Greedy(benchmark::State& state) {

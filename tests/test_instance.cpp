@@ -115,21 +115,19 @@ TEST(OrlibFormat, RoundTripPlainAndGzip) {
   EXPECT_EQ(r.nnz(), 6u);
 }
 
-TEST(OrlibFormat, Scp41FromSharedData) {
-  std::string path = test::shared_data() + "/orlib/scp41.txt";
-  VP_REQUIRE_SHARED(path);
-  Instance inst = read_instance(path);
-  EXPECT_EQ(inst.num_faces(), 200u);
-  EXPECT_EQ(inst.num_views(), 1000u);
-  EXPECT_EQ(inst.nnz(), 4009u);
-}
-
-TEST(OrlibFormat, Rail507FromSharedData) {
-  std::string path = test::shared_data() + "/orlib/rail507.txt";
-  VP_REQUIRE_SHARED(path);
-  Instance inst = read_instance(path);
-  EXPECT_EQ(inst.num_faces(), 507u);
-  EXPECT_EQ(inst.num_views(), 63009u);
+// Both OR-Library layouts read from the real files: scp (by row) and rail
+// (by column), with the sizes their headers give.
+TEST(OrlibFormat, ScpAndRailFromSharedData) {
+  const std::string scp = test::shared_data() + "/orlib/scp41.txt", rail = test::shared_data() + "/orlib/rail507.txt";
+  VP_REQUIRE_SHARED(scp);
+  VP_REQUIRE_SHARED(rail);
+  const Instance a = read_instance(scp);
+  EXPECT_EQ(a.num_faces(), 200u);
+  EXPECT_EQ(a.num_views(), 1000u);
+  EXPECT_EQ(a.nnz(), 4009u);
+  const Instance b = read_instance(rail);
+  EXPECT_EQ(b.num_faces(), 507u);
+  EXPECT_EQ(b.num_views(), 63009u);
 }
 
 TEST(Formats, MalformedFilesNameFileAndPosition) {
