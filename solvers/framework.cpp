@@ -348,17 +348,16 @@ static std::pair<double, double> cost_and_coverage(const Instance& inst, const s
 
 namespace {
 // The reductions are passes over memory (merging rows, dominance, the
-// reduced copy and its finalize), about this long a nonzero on the 2-core
-// machine at every size measured, 1.6 M to 257 M nonzeros (60-120 ns;
-// docs/performance.md, "Scaling").
+// reduced copy and its finalize), so their time grows with the nonzeros:
+// this is the estimate a nonzero, above every size measured on the 2-core
+// machine (docs/performance.md, "Scaling").
 constexpr double kReductionSecondsPerNonzero = 100e-9;
 
 // Why the run goes on unreduced (said, and recorded), empty when it does
 // not: the reduced copy lives beside the original, so where it would not fit
 // in the memory limit it is skipped rather than die in the allocator or the
 // kernel's OOM killer; and where it would take more than half the time
-// limit it is skipped rather than leave the solver no time (a 10-s run on
-// 257 M nonzeros spent 20 s reducing before its first step).
+// limit it is skipped rather than leave the solver no time.
 std::string reduction_skipped(const Instance& inst, double time_limit) {
   const double need = reduction_bytes(inst), limit = memory_limit_bytes();
   if (need > limit)
