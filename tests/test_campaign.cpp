@@ -71,6 +71,15 @@ std::map<std::string, json> by_run(const std::vector<json>& recs) {
   return m;
 }
 
+// det_campaign() written to d/c.json and run directly into d/ref: its
+// records by run id, the reference the other ways of running it must equal.
+std::map<std::string, json> reference_run(const fs::path& d) {
+  fs::remove_all(d / "ref");
+  write_text(d / "c.json", det_campaign());
+  EXPECT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "ref").string() + " -q"), 0);
+  return by_run(read_records((d / "ref" / "results.jsonl").string(), false).records);
+}
+
 // The first few differences between two by_run maps, one line each: the run
 // missing on one side, or the fields whose values differ; then the logs of
 // the differing runs in `folders` (campaign output folders), which say how
@@ -506,11 +515,8 @@ TEST(Campaign, CampaignsGrowInTheirFolder) {
 
 TEST(Campaign, SigkillAndResumeLosesAndDuplicatesNothing) {
   auto d = temp_dir();
-  fs::remove_all(d / "ref");
   fs::remove_all(d / "killed");
-  write_text(d / "c.json", det_campaign());
-  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "ref").string() + " -q"), 0);
-  auto ref = by_run(read_records((d / "ref" / "results.jsonl").string(), false).records);
+  const auto ref = reference_run(d);
   ASSERT_EQ(ref.size(), 45u);
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> ms(50, 900);
@@ -539,11 +545,8 @@ TEST(Campaign, SigkillAndResumeLosesAndDuplicatesNothing) {
 
 TEST(Campaign, EmittedJobsThroughParallelMergeToTheDirectRun) {
   auto d = temp_dir();
-  fs::remove_all(d / "ref");
   fs::remove_all(d / "jobs");
-  write_text(d / "c.json", det_campaign());
-  ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "ref").string() + " -q"), 0);
-  auto ref = by_run(read_records((d / "ref" / "results.jsonl").string(), false).records);
+  const auto ref = reference_run(d);
   std::string jobs = (d / "jobs.txt").string(), slurm = (d / "array.sh").string();
   ASSERT_EQ(run_cmd(vpbench() + " compare " + (d / "c.json").string() + " -o " + (d / "jobs").string() +
                     " --emit-jobs " + jobs + " --emit-slurm " + slurm + " -q"),

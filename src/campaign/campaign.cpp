@@ -342,13 +342,19 @@ void name_instance(const Ctx& c, const json& e, const std::string& w, CampaignIn
   if (ci.unit_costs) ci.key = "unit-costs:" + hash_hex(ci.key);
 }
 
+// j[key], which must be a non-empty array (of `what`, for the message).
+const json& non_empty_array(const Ctx& c, const json& j, const char* key, const char* what) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].empty())
+    c.fail(key, fmt::format("expected a non-empty array of {}", what));
+  return j[key];
+}
+
 void parse_instances(const Ctx& c, const json& j, const std::string& path, Campaign& camp) {
   const std::string base = fs::path(path).parent_path().string();
-  if (!j.contains("instances") || !j["instances"].is_array() || j["instances"].empty())
-    c.fail("instances", "expected a non-empty array of instance sources");
+  const json& entries = non_empty_array(c, j, "instances", "instance sources");
   std::set<std::string> names;
-  for (std::size_t i = 0; i < j["instances"].size(); ++i) {
-    const json& e = j["instances"][i];
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const json& e = entries[i];
     const std::string w = fmt::format("instances[{}]", i);
     check_keys(c, e, w, {"file",         "orlib",    "mesh",          "scene",       "name",   "prefix",   "format",
                          "costs",        "optional", "rcc",           "views",       "camera", "sampling", "samples",
@@ -410,11 +416,10 @@ std::vector<std::vector<std::string>> param_points(const Ctx& c, const json& e, 
 }
 
 void parse_solvers(const Ctx& c, const json& j, std::size_t max_runs, Campaign& camp) {
-  if (!j.contains("solvers") || !j["solvers"].is_array() || j["solvers"].empty())
-    c.fail("solvers", "expected a non-empty array of solvers");
+  const json& entries = non_empty_array(c, j, "solvers", "solvers");
   std::set<std::string> labels;
-  for (std::size_t i = 0; i < j["solvers"].size(); ++i) {
-    const json& e = j["solvers"][i];
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const json& e = entries[i];
     const std::string w = fmt::format("solvers[{}]", i);
     check_keys(c, e, w, {"solver", "label", "params", "improve", "time_limit"});
     if (!e.contains("solver")) c.fail(w, "missing \"solver\"");

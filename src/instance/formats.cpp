@@ -338,6 +338,17 @@ Instance from_rows(std::vector<std::vector<std::int32_t>>& cols_of_row, std::vec
     for (auto j : cols_of_row[i]) inst.set_faces[next[j]++] = FaceId(static_cast<std::int32_t>(i));
   return inst;
 }
+
+// The end of both OR-Library readers: nothing may follow the last `unit`
+// (row or column); the instance from its rows, marked with its format.
+Instance orlib_instance(TextReader& r, const char* unit, std::vector<std::vector<std::int32_t>>& rows,
+                        std::vector<double> costs, const char* format, const std::string& source) {
+  if (!r.at_end()) r.fail(fmt::format("unexpected content after the last {}", unit));
+  Instance inst = from_rows(rows, std::move(costs));
+  inst.meta.emplace_back("source_format", format);
+  inst.finalize(source);
+  return inst;
+}
 }  // namespace
 
 namespace {
@@ -391,11 +402,7 @@ Instance parse_orlib_scp(std::string_view text, const std::string& source) {
   for (std::int64_t i = 0; i < m; ++i)
     read_index_list(r, i, n, {"row", "column", "row size", "column index"}, seen,
                     [&](std::int64_t j) { rows[i].push_back(static_cast<std::int32_t>(j)); });
-  if (!r.at_end()) r.fail("unexpected content after the last row");
-  Instance inst = from_rows(rows, std::move(costs));
-  inst.meta.emplace_back("source_format", "orlib-scp");
-  inst.finalize(source);
-  return inst;
+  return orlib_instance(r, "row", rows, std::move(costs), "orlib-scp", source);
 }
 
 Instance parse_orlib_rail(std::string_view text, const std::string& source) {
@@ -410,11 +417,7 @@ Instance parse_orlib_rail(std::string_view text, const std::string& source) {
     read_index_list(r, j, m, {"column", "row", "column size", "row index"}, seen,
                     [&](std::int64_t i) { rows[i].push_back(static_cast<std::int32_t>(j)); });
   }
-  if (!r.at_end()) r.fail("unexpected content after the last column");
-  Instance inst = from_rows(rows, std::move(costs));
-  inst.meta.emplace_back("source_format", "orlib-rail");
-  inst.finalize(source);
-  return inst;
+  return orlib_instance(r, "column", rows, std::move(costs), "orlib-rail", source);
 }
 
 std::vector<std::string> write_orlib_scp(const Instance& inst, const std::string& path) {
