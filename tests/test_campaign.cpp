@@ -513,6 +513,22 @@ TEST(Campaign, CampaignsGrowInTheirFolder) {
   EXPECT_EQ(read_records(out + "/results.jsonl", false).records.size(), 5u);
 }
 
+// Two executions of one run that both answered are the same result even
+// when one had to rerun a stalled solver child and says so in its message
+// (seen under ASan: CBC's child asleep, rerun, optimal 6 both times); a
+// failed run's message is its outcome and stays.
+TEST(Campaign, OutcomeFieldsLeaveOutAnAnsweredRunsWarnings) {
+  const json quiet = {{"run_id", "x"}, {"status", "OPTIMAL"}, {"objective", 6}, {"message", ""}, {"time_s", 0.1}};
+  json warned = quiet;
+  warned["message"] = "CBC's process ended early (stalled: asleep for 10 s without CPU time) and was run once more";
+  warned["time_s"] = 10.9;
+  EXPECT_EQ(outcome_fields(quiet), outcome_fields(warned));
+  json failed = quiet, other = quiet;
+  failed["status"] = other["status"] = "ERROR";
+  other["message"] = "exit status 3: internal error";
+  EXPECT_NE(outcome_fields(failed), outcome_fields(other));
+}
+
 TEST(Campaign, SigkillAndResumeLosesAndDuplicatesNothing) {
   auto d = temp_dir();
   fs::remove_all(d / "killed");

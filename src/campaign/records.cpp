@@ -212,6 +212,10 @@ json outcome_fields(const json& record) {
   for (const char* k : {"time_s", "time_to_best_s", "wall_s", "memory_peak_mb", "host", "machine", "started", "log"})
     o.erase(k);
   if (o.contains("tour") && o["tour"].is_object()) o["tour"].erase("planning_s");
+  // An answered run's message holds only its execution's warnings (a solver
+  // child that stalled or died and was run again): they vary between
+  // executions as the times do, while the answer does not.
+  if (answered(o.value("status", ""))) o.erase("message");
   return o;
 }
 

@@ -56,7 +56,8 @@ void write_records(const std::vector<nlohmann::json>& records, const std::string
 bool answered(const std::string& status);
 
 // The fields that describe the outcome of a run, without the ones that vary
-// between executions (times, memory, host): what "the same results" means.
+// between executions (times, memory, host, an answered run's warnings): what
+// "the same results" means.
 nlohmann::json outcome_fields(const nlohmann::json& record);
 
 }  // namespace vp
