@@ -115,6 +115,19 @@ TEST(OrlibFormat, RoundTripPlainAndGzip) {
   EXPECT_EQ(r.nnz(), 6u);
 }
 
+// --reproducible leaves out what happened to the execution: a solver child
+// rerun after a stall (seen under ASan) must not make two files differ.
+TEST(Solution, ReproducibleFilesLeaveOutExecutionWarnings) {
+  Solution s;
+  s.time_s = 10.9;
+  s.extra["warnings"].push_back("CBC's process ended early (stalled) and was run once more");
+  s.extra["nodes"] = 3;
+  drop_measurements(s);
+  EXPECT_EQ(s.time_s, 0);
+  EXPECT_FALSE(s.extra.contains("warnings"));
+  EXPECT_EQ(s.extra["nodes"], 3);
+}
+
 // Both OR-Library layouts read from the real files: scp (by row) and rail
 // (by column), with the sizes their headers give.
 TEST(OrlibFormat, ScpAndRailFromSharedData) {

@@ -82,6 +82,9 @@ void drop_measurements(Solution& s) {
   for (auto& p : s.trace) p.time_s = 0;
   for (auto& a : s.alternatives) a.time_s = 0;
   s.extra.erase("timing");
+  // What happened to the execution rather than the answer: a solver child
+  // that stalled or died and was run again (said on stderr as well).
+  s.extra.erase("warnings");
 }
 
 template <class Bad>

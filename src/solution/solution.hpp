@@ -77,8 +77,9 @@ void write_solution(const Solution& s, const std::string& path);
 Solution read_solution(const std::string& path);
 
 // Zeroes what measures the run rather than the answer: time_s, the trace's
-// and the alternatives' times and the solver's `timing` object (docs/formats.md). Two runs with the
-// same seed and an iteration (not time) limit then write byte-identical files.
+// and the alternatives' times, the solver's `timing` object and the
+// execution's `warnings` (docs/formats.md). Two runs with the same seed and
+// an iteration (not time) limit then write byte-identical files.
 void drop_measurements(Solution& s);
 
 }  // namespace vp
