@@ -98,11 +98,13 @@ TEST(Limits, ExtractionEstimatesItsPeakAndRefusesAboveTheLimit) {
   const std::string cmd = std::string(VPBENCH_BINARY) + " extract --scene knot --detail 1.5 --views sphere:400 -o ";
   // The command's own peak, from wait4: RUSAGE_CHILDREN would be the largest
   // child of this test process so far, which may be another test's (a forked
-  // solver child shares the test process's pages).
+  // solver child shares the test process's pages). The command line is built
+  // before the fork: the child only execs, it does not allocate.
+  const std::string line = cmd + out + " 2>" + err;
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", (cmd + out + " 2>" + err).c_str(), static_cast<char*>(nullptr));
+    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   int st = 0;

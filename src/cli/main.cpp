@@ -273,7 +273,8 @@ std::vector<Verb> add_solve(CLI::App& app) {
   add_run_options(solve_c, a->run);
   solve_c->add_option("--format", a->format, "auto, vpi, vpb, orlib, rail")->capture_default_str();
   solve_c->add_flag("--reproducible", a->reproducible,
-                    "Write times as 0 (time_s, trace, timing): same seed and --iteration-limit -> byte-identical file");
+                    "Write times as 0 (time_s, trace, timing) and leave out the execution's warnings: same seed and "
+                    "--iteration-limit -> byte-identical file");
   solve_c->add_option("--learning-log", a->learning_log,
                       "RL agents: write the learning curve (episode, mean views; "
                       "Kaba Fig. 6) as CSV here");
