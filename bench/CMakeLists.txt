@@ -3,6 +3,8 @@
 add_executable(bench_extract bench_extract.cpp)
 target_link_libraries(bench_extract PRIVATE vpvisibility benchmark::benchmark embree TBB::tbb)
 target_compile_definitions(bench_extract PRIVATE VPBENCH_SHARED_DATA="${VPBENCH_SHARED_DATA}")
+add_executable(bench_load bench_load.cpp)
+target_link_libraries(bench_load PRIVATE vpvisibility benchmark::benchmark)
 add_executable(bench_solvers bench_solvers.cpp)
 target_link_libraries(bench_solvers PRIVATE vpsolvers vpvisibility benchmark::benchmark)
 target_compile_definitions(bench_solvers PRIVATE VPBENCH_SHARED_DATA="${VPBENCH_SHARED_DATA}"

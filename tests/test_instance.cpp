@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <memory>
+#include <random>
 
 #include "core/error.hpp"
 #include "core/io.hpp"
@@ -31,6 +32,61 @@ std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "<no error>";
+}
+
+// finalize builds face -> views block by block of faces, in parallel
+// (Instance::transpose_sets): on an instance of many blocks, with faces no
+// view sees and views that see nothing, every face's list must be the views
+// that see it, in increasing order, in both the 32- and the 16-bit copy.
+TEST(Instance, TransposeIsTheDefinitionAcrossFaceBlocks) {
+  std::mt19937 rng(11);
+  constexpr int kViews = 300, kFaces = 40000;
+  Instance inst;
+  std::vector<std::vector<ViewId>> expected(kFaces);
+  for (int j = 0; j < kViews; ++j) {
+    inst.view_cost.push_back(1.0);
+    if (j % 37 != 5)
+      for (int f = 0; f < kFaces; ++f)
+        if (f % 1000 != 999 && rng() % 10 < 3) {
+          inst.set_faces.push_back(FaceId(f));
+          expected[f].push_back(ViewId(j));
+        }
+    inst.set_offsets.push_back(static_cast<std::int64_t>(inst.set_faces.size()));
+  }
+  inst.face_weight.assign(kFaces, 1.0);
+  ASSERT_GT(inst.nnz(), std::size_t{20} << 17);  // twenty face blocks and more
+  inst.finalize("random");
+  for (int f = 0; f < kFaces; ++f) {
+    const auto views = inst.views_of(FaceId(f));
+    ASSERT_EQ(std::vector<ViewId>(views.begin(), views.end()), expected[f]) << "face " << f;
+    const std::vector<ViewId> narrow = inst.visit_views_of(FaceId(f), [](auto ids) {
+      std::vector<ViewId> out;
+      for (auto id : ids) out.push_back(ViewId(static_cast<std::int32_t>(index_of(id))));
+      return out;
+    });
+    ASSERT_EQ(narrow, expected[f]) << "face " << f;
+    ASSERT_EQ(inst.coverable(FaceId(f)), f % 1000 != 999);
+  }
+}
+
+// Fnv1a::u64 folds the zero high bytes of a value into one multiplication:
+// the digest must be that of the eight little-endian bytes, whatever the
+// number of significant bytes (0, every power of 256, all bits set, random).
+TEST(Fingerprint, WholeValuesHashAsTheirEightBytes) {
+  std::vector<std::uint64_t> values{0, 1, 255, ~std::uint64_t{0}};
+  for (int bits = 7; bits < 64; bits += 8)
+    for (std::uint64_t v : {std::uint64_t{1} << bits, std::uint64_t{1} << (bits + 1), (std::uint64_t{1} << bits) - 1})
+      values.push_back(v);
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 1000; ++i) values.push_back(rng() >> (rng() % 64));
+  Fnv1a whole, bytes;
+  for (std::uint64_t v : values) {
+    whole.u64(v);
+    unsigned char le[8];
+    for (int k = 0; k < 8; ++k) le[k] = static_cast<unsigned char>(v >> (8 * k));
+    bytes.bytes(le, sizeof le);
+    ASSERT_EQ(whole.digest(), bytes.digest()) << v;
+  }
 }
 
 TEST(NativeFormat, ExactRoundTrip) {

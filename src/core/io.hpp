@@ -1,6 +1,8 @@
 // File input/output shared by every format: whole-file reads (transparently
 // gunzipped), atomic writes, and the content hash used for fingerprints.
 #pragma once
+#include <array>
+#include <bit>
 #include <cstdint>
 #include <functional>
 #include <ostream>
@@ -66,18 +68,16 @@ class Fnv1a {
  public:
   void bytes(const void* data, std::size_t n);
   // The eight little-endian bytes of v. A zero byte only multiplies by the
-  // prime, so four zero high bytes are one multiplication by prime^4: the
-  // same digest, in fewer dependent steps (ids and counts are below 2^32).
+  // prime, so the z zero high bytes of v are one multiplication by prime^z:
+  // the same digest, in fewer dependent steps (face ids below 2^24 take
+  // three steps and one multiplication, not eight steps).
   void u64(std::uint64_t v) {
-    if (v >> 32 == 0) {
-      for (int i = 0; i < 4; ++i) {
-        h_ ^= (v >> (8 * i)) & 0xff;
-        h_ *= kPrime;
-      }
-      h_ *= kPrime4;
-    } else {
-      bytes(&v, sizeof v);
+    const int significant = (std::bit_width(v) + 7) / 8;
+    for (int i = 0; i < significant; ++i) {
+      h_ ^= (v >> (8 * i)) & 0xff;
+      h_ *= kPrime;
     }
+    h_ *= kPrimePowers[8 - significant];
   }
   void f64(double v);
   void str(std::string_view s) {
@@ -89,7 +89,11 @@ class Fnv1a {
 
  private:
   static constexpr std::uint64_t kPrime = 0x100000001b3ULL;
-  static constexpr std::uint64_t kPrime4 = kPrime * kPrime * kPrime * kPrime;  // mod 2^64
+  static constexpr std::array<std::uint64_t, 9> kPrimePowers = [] {  // prime^z mod 2^64
+    std::array<std::uint64_t, 9> p{1};
+    for (std::size_t z = 1; z < p.size(); ++z) p[z] = p[z - 1] * kPrime;
+    return p;
+  }();
   std::uint64_t h_ = 0xcbf29ce484222325ULL;
 };
 

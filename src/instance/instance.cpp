@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -74,30 +77,71 @@ std::vector<std::uint16_t> narrow_copy(const std::vector<Id>& ids) {
 }
 }  // namespace
 
-void Instance::build_derived(const std::string& source) {
-  const std::size_t n = num_views(), m = num_faces();
-  const std::size_t ne = num_edges();
-  // Transpose view -> faces into face -> views (counting sort keeps views sorted).
+// Face -> views from view -> faces: counts give the offsets, then the views
+// are written face block by face block, each block's slots (about
+// kBlockNonzeros of them) small enough to stay in the cache while every view
+// writes its faces of the block; a cursor per view walks its sorted list.
+// Scattering the views into the whole array at once misses the cache on
+// almost every write once the lists outgrow it (docs/performance.md,
+// "Instance files"). Blocks are written in parallel; the views of a face
+// stay in increasing order, so the lists do not depend on the threads. The
+// 16-bit copy (visit_views_of) is written in the same pass.
+void Instance::transpose_sets() {
+  const std::size_t n = num_views(), m = num_faces(), nnz = set_faces.size();
   face_offsets_.assign(m + 1, 0);
   for (FaceId f : set_faces) ++face_offsets_[f.index() + 1];
   for (std::size_t i = 0; i < m; ++i) face_offsets_[i + 1] += face_offsets_[i];
   face_views_.clear();
-  face_views_.reserve(set_faces.size());
-  advise_huge_pages(face_views_.data(), set_faces.size() * sizeof(ViewId));
-  face_views_.resize(set_faces.size());
-  {
-    std::vector<std::int64_t> next(face_offsets_.begin(), face_offsets_.end() - 1);
-    for (std::size_t j = 0; j < n; ++j)
-      for (auto k = set_offsets[j]; k < set_offsets[j + 1]; ++k)
-        face_views_[next[set_faces[k].index()]++] = ViewId(static_cast<std::int32_t>(j));
+  face_views_.reserve(nnz);
+  advise_huge_pages(face_views_.data(), nnz * sizeof(ViewId));
+  face_views_.resize(nnz);
+  short_face_views_.clear();
+  if (short_views_) {
+    short_face_views_.reserve(nnz);
+    advise_huge_pages(short_face_views_.data(), nnz * sizeof(std::uint16_t));
+    short_face_views_.resize(nnz);
   }
-  // 16-bit copies where the ids fit (visit_faces_of / visit_views_of): 4 bytes
-  // more per nonzero, built once here.
+  constexpr std::int64_t kBlockNonzeros = std::int64_t{1} << 17;
+  std::vector<std::int32_t> block_start{0};
+  for (std::size_t f = 1; f < m; ++f)
+    if (face_offsets_[f] - face_offsets_[static_cast<std::size_t>(block_start.back())] >= kBlockNonzeros)
+      block_start.push_back(static_cast<std::int32_t>(f));
+  block_start.push_back(static_cast<std::int32_t>(m));
+  const std::size_t blocks = block_start.size() - 1;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 8), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<std::int64_t> cursor(n);
+    for (std::size_t j = 0; j < n; ++j)
+      cursor[j] = std::lower_bound(set_faces.begin() + set_offsets[j], set_faces.begin() + set_offsets[j + 1],
+                                   FaceId(block_start[range.begin()])) -
+                  set_faces.begin();
+    std::vector<std::int64_t> next;
+    for (std::size_t b = range.begin(); b < range.end(); ++b) {
+      const auto first = static_cast<std::size_t>(block_start[b]), last = static_cast<std::size_t>(block_start[b + 1]);
+      next.assign(face_offsets_.begin() + static_cast<std::ptrdiff_t>(first),
+                  face_offsets_.begin() + static_cast<std::ptrdiff_t>(last));
+      for (std::size_t j = 0; j < n; ++j) {
+        auto k = cursor[j];
+        for (const auto end = set_offsets[j + 1]; k < end && set_faces[k].index() < last; ++k) {
+          const auto slot = next[set_faces[k].index() - first]++;
+          face_views_[slot] = ViewId(static_cast<std::int32_t>(j));
+          if (short_views_) short_face_views_[slot] = static_cast<std::uint16_t>(j);
+        }
+        cursor[j] = k;
+      }
+    }
+  });
+}
+
+void Instance::build_derived(const std::string& source) {
+  const std::size_t n = num_views(), m = num_faces();
+  const std::size_t ne = num_edges();
   constexpr std::size_t kShort = std::size_t{1} << 16;
   short_faces_ = m <= kShort;
   short_views_ = n <= kShort;
+  transpose_sets();
+  // The 16-bit copy of the faces where their ids fit (visit_faces_of): 2 bytes
+  // more per nonzero, built once here (the views' copy by transpose_sets).
   short_set_faces_ = short_faces_ ? narrow_copy(set_faces) : std::vector<std::uint16_t>{};
-  short_face_views_ = short_views_ ? narrow_copy(face_views_) : std::vector<std::uint16_t>{};
   face_edge_offsets_.assign(m + 1, 0);
   for (FaceId f : edge_faces) ++face_edge_offsets_[f.index() + 1];
   for (std::size_t i = 0; i < m; ++i) face_edge_offsets_[i + 1] += face_edge_offsets_[i];

@@ -108,6 +108,7 @@ class Instance {
  private:
   void validate(const std::string& source) const;
   void build_derived(const std::string& source);
+  void transpose_sets();
   std::string compute_fingerprint() const;
 
   std::string fingerprint_;  // set by finalize
