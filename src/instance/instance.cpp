@@ -78,8 +78,8 @@ std::vector<std::uint16_t> narrow_copy(const std::vector<Id>& ids) {
 }  // namespace
 
 // Face -> views from view -> faces: counts give the offsets, then the views
-// are written face block by face block, each block's slots (about
-// kBlockNonzeros of them) small enough to stay in the cache while every view
+// are written face block by face block, each block's slots (about 2^17 of
+// them) small enough to stay in the cache while every view
 // writes its faces of the block; a cursor per view walks its sorted list.
 // Scattering the views into the whole array at once misses the cache on
 // almost every write once the lists outgrow it (docs/performance.md,
@@ -101,10 +101,12 @@ void Instance::transpose_sets() {
     advise_huge_pages(short_face_views_.data(), nnz * sizeof(std::uint16_t));
     short_face_views_.resize(nnz);
   }
-  constexpr std::int64_t kBlockNonzeros = std::int64_t{1} << 17;
+  // Every block visits every view's cursor: blocks of at least 4n slots keep
+  // that below a quarter of the nonzeros (OR-Library rail: 10^6 views).
+  const auto block_nonzeros = std::max<std::int64_t>(std::int64_t{1} << 17, 4 * static_cast<std::int64_t>(n));
   std::vector<std::int32_t> block_start{0};
   for (std::size_t f = 1; f < m; ++f)
-    if (face_offsets_[f] - face_offsets_[static_cast<std::size_t>(block_start.back())] >= kBlockNonzeros)
+    if (face_offsets_[f] - face_offsets_[static_cast<std::size_t>(block_start.back())] >= block_nonzeros)
       block_start.push_back(static_cast<std::int32_t>(f));
   block_start.push_back(static_cast<std::int32_t>(m));
   const std::size_t blocks = block_start.size() - 1;
