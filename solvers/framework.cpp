@@ -326,7 +326,9 @@ static void attach_certificate(const Instance& inst, double rcc, const std::vect
 
 void keep_bound_verifiable(const Instance& inst, const std::vector<double>& u, const Termination& term, Solution& sol) {
   if (!sol.lower_bound || !sol.bound_proof.empty() || u.empty()) return;
-  const double proved = certified_bound(inst, sol.rcc, u);
+  // attach_certificate computed L(u) of these multipliers: not again.
+  const double proved =
+      sol.certificate ? certified_bound(inst, sol.rcc, u, sol.certificate->value) : certified_bound(inst, sol.rcc, u);
   if (*sol.lower_bound <= proved + 1e-9 * std::max(1.0, std::abs(proved))) return;
   sol.extra["bound_not_certified"] = *sol.lower_bound;
   sol.lower_bound = proved;

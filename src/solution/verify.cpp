@@ -112,9 +112,12 @@ double lagrangian_bound(const Instance& inst, double rcc, const std::vector<doub
 }
 
 double certified_bound(const Instance& inst, double rcc, const std::vector<double>& u) {
-  const double bound = lagrangian_bound(inst, rcc, u);
-  if (!integral(inst.view_cost)) return bound;
-  const double whole = std::ceil(bound - 1e-6);
+  return certified_bound(inst, rcc, u, lagrangian_bound(inst, rcc, u));
+}
+
+double certified_bound(const Instance& inst, double rcc, const std::vector<double>& u, double lagrangian) {
+  if (!integral(inst.view_cost)) return lagrangian;
+  const double whole = std::ceil(lagrangian - 1e-6);
   return rcc >= 1.0 ? std::max(whole, componentwise_bound(inst, u)) : whole;
 }
 
@@ -139,7 +142,7 @@ void check_bound(const Instance& inst, const Solution& sol, double objective, Ve
       const double bound = lagrangian_bound(inst, sol.rcc, u);
       if (std::abs(bound - sol.certificate->value) > 1e-6 * std::max(1.0, std::abs(bound)))
         problem(fmt::format("bound certificate records L(u) = {}, recomputed {}", sol.certificate->value, bound));
-      v.certified_bound = certified_bound(inst, sol.rcc, u);
+      v.certified_bound = certified_bound(inst, sol.rcc, u, bound);
     }
   }
   if (!sol.lower_bound) return;

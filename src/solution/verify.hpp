@@ -41,6 +41,9 @@ double lagrangian_bound(const Instance& inst, double rcc, const std::vector<doub
 // the whole instance's coverage slack (a cover may leave all of it in one).
 // With fractional costs, L(u) itself.
 double certified_bound(const Instance& inst, double rcc, const std::vector<double>& u);
+// The same, given `lagrangian` = lagrangian_bound(inst, rcc, u) already
+// computed (a pass over every nonzero less).
+double certified_bound(const Instance& inst, double rcc, const std::vector<double>& u, double lagrangian);
 
 // The answer, its bound, and every alternative answer (a problem of one is
 // a problem of the file, named by the alternative).
