@@ -78,14 +78,14 @@ std::vector<std::uint16_t> narrow_copy(const std::vector<Id>& ids) {
 }  // namespace
 
 // Face -> views from view -> faces: counts give the offsets, then the views
-// are written face block by face block, each block's slots (about 2^17 of
-// them) small enough to stay in the cache while every view
-// writes its faces of the block; a cursor per view walks its sorted list.
-// Scattering the views into the whole array at once misses the cache on
-// almost every write once the lists outgrow it (docs/performance.md,
-// "Instance files"). Blocks are written in parallel; the views of a face
-// stay in increasing order, so the lists do not depend on the threads. The
-// 16-bit copy (visit_views_of) is written in the same pass.
+// are written face block by face block, each block's slots (about 2^17)
+// few enough to stay in the cache while every view writes its faces of the
+// block, a cursor per view walking its sorted list. Scattering the views
+// into the whole array at once misses the cache on almost every write once
+// the lists outgrow it (docs/performance.md, "Instance files"). Blocks are
+// written in parallel; the views of a face stay in increasing order, so the
+// lists do not depend on the threads. The 16-bit copy (visit_views_of) is
+// written in the same pass.
 void Instance::transpose_sets() {
   const std::size_t n = num_views(), m = num_faces(), nnz = set_faces.size();
   face_offsets_.assign(m + 1, 0);
