@@ -25,9 +25,10 @@
 // the threads' timing.
 // Tried and not kept (at most 5 % fewer nodes on knot and bunny sphere:100
 // at rcc 0.99, slower per node): a packing bound on faces with disjoint free
-// views, multipliers u + mu * area maximised over mu, and the critical
-// weight of faces left with a single free view (docs/performance.md,
-// "Exact solver").
+// views, multipliers u + mu * area maximised over mu, the critical weight of
+// faces left with a single free view, and the marginal bound of coverage
+// (covered weight plus the k - |chosen| largest gains of free views, with
+// the views it excludes) (docs/performance.md, "Exact solver").
 #pragma once
 #include <cstdint>
 #include <optional>

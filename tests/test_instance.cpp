@@ -73,9 +73,9 @@ TEST(Instance, TransposeIsTheDefinitionAcrossFaceBlocks) {
 // the digest must be that of the eight little-endian bytes, whatever the
 // number of significant bytes (0, every power of 256, all bits set, random).
 TEST(Fingerprint, WholeValuesHashAsTheirEightBytes) {
-  std::vector<std::uint64_t> values{0, 1, 255, ~std::uint64_t{0}};
-  for (int bits = 7; bits < 64; bits += 8)
-    for (std::uint64_t v : {std::uint64_t{1} << bits, std::uint64_t{1} << (bits + 1), (std::uint64_t{1} << bits) - 1})
+  std::vector<std::uint64_t> values{0, 1, 255, std::uint64_t{1} << 63, ~std::uint64_t{0}};
+  for (int bits = 8; bits < 64; bits += 8)
+    for (std::uint64_t v : {std::uint64_t{1} << (bits - 1), std::uint64_t{1} << bits, (std::uint64_t{1} << bits) - 1})
       values.push_back(v);
   std::mt19937_64 rng(3);
   for (int i = 0; i < 1000; ++i) values.push_back(rng() >> (rng() % 64));
